@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# The test command (README, .ci/run): install what is missing, check formatting and catkin_lint,
+# build with -Wall -Wextra, run every gtest/rostest/check of the workspace, and end with the line
+#   N passed, N failed
+# Exits non-zero when anything fails (a build error counts as a failure).
+set -uo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
+cd "$WS"
+
+summary_fail() {  # $1 = reason
+  echo "run_tests: $1" >&2
+  echo "0 passed, 1 failed"
+  exit 1
+}
+
+bash "$WS/scripts/setup.sh" || summary_fail "installing the Debian packages failed"
+
+# Per-run ROS home and logs, so two runs on one machine do not collide (rostest picks free ports).
+RUN_HOME="$(mktemp -d /tmp/trailer_ws_test.XXXXXX)"
+export ROS_HOME="$RUN_HOME/ros" ROS_LOG_DIR="$RUN_HOME/log"
+mkdir -p "$ROS_HOME" "$ROS_LOG_DIR"
+
+bash "$WS/scripts/build.sh" || summary_fail "build failed"
+
+results="$BUILD_DIR/test_results"
+rm -rf "$results"
+mkdir -p "$results/workspace_checks"
+python3 "$WS/scripts/workspace_checks.py" --ws "$WS" --out "$results/workspace_checks" \
+  || echo "run_tests: workspace checks reported failures" >&2
+
+# shellcheck disable=SC1091
+source "$DEVEL_DIR/setup.bash"
+catkin_make --source "$WS/src" --build "$BUILD_DIR" run_tests -j1 \
+  || echo "run_tests: some test targets returned non-zero" >&2
+
+out="$(catkin_test_results --all "$results" 2>&1)"
+rc=$?
+echo "$out" | grep -vE '^(Skipping|$)' | grep -E 'Failure|Error|failures|Summary|MISSING' | head -60
+line="$(echo "$out" | grep -E '^Summary: ' | tail -1)"
+[ -n "$line" ] || summary_fail "catkin_test_results printed no summary"
+tests=$(echo "$line" | sed -E 's/^Summary: ([0-9]+) tests.*/\1/')
+errors=$(echo "$line" | sed -E 's/.* ([0-9]+) errors.*/\1/')
+failures=$(echo "$line" | sed -E 's/.* ([0-9]+) failures.*/\1/')
+skipped=$(echo "$line" | sed -E 's/.* ([0-9]+) skipped.*/\1/')
+failed=$((errors + failures))
+passed=$((tests - failed - skipped))
+rm -rf "$RUN_HOME"
+if [ "$skipped" -gt 0 ]; then
+  echo "$passed passed, $failed failed, $skipped skipped"
+else
+  echo "$passed passed, $failed failed"
+fi
+if [ "$failed" -gt 0 ] || [ "$rc" -ne 0 ] || [ "$tests" -eq 0 ]; then exit 1; fi
+exit 0

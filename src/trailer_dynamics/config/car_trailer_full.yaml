@@ -1,0 +1,13 @@
+# Full-scale car-trailer combination, paper 000 Table 1. SI units.
+m1: 1300.0     # mass of the car [kg]
+m2: 400.0      # mass of the trailer [kg]
+J1: 1500.0     # yaw inertia of the car about C1 [kg m^2]
+J2: 160.0      # yaw inertia of the trailer about C2 [kg m^2]
+e_f: 1.4       # C1 to front axle [m]
+e_r: 1.6       # C1 to rear axle [m]
+b: 1.8         # C1 to hitch point I [m]
+l_c: 0.7       # hitch I to trailer C2 [m]
+l_2: 1.3       # trailer C2 to trailer axle T [m]
+C_F: 20000.0   # cornering stiffness, front axle [N/rad]
+C_R: 20000.0   # cornering stiffness, rear axle [N/rad]
+C_T: 20000.0   # cornering stiffness, trailer axle [N/rad]

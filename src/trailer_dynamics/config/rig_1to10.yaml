@@ -1,0 +1,13 @@
+# 1:10 car-trailer model of the treadmill rig, paper 000 Table 2. SI units.
+m1: 0.92       # mass of the car [kg]
+m2: 0.4        # mass of the trailer [kg]
+J1: 0.009      # yaw inertia of the car about C1 [kg m^2]
+J2: 0.0013     # yaw inertia of the trailer about C2 [kg m^2]
+e_f: 0.1       # C1 to front axle [m]
+e_r: 0.14      # C1 to rear axle [m]
+b: 0.19        # C1 to hitch point I [m]
+l_c: 0.2       # hitch I to trailer C2 [m]
+l_2: 0.02      # trailer C2 to trailer axle T [m]
+C_F: 50.0      # cornering stiffness, front axle [N/rad]
+C_R: 50.0      # cornering stiffness, rear axle [N/rad]
+C_T: 50.0      # cornering stiffness, trailer axle [N/rad]

@@ -1,0 +1,50 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "trailer_dynamics/car_trailer_params.h"
+#include "trailer_dynamics/param_file.h"
+
+using namespace trailer_dynamics;
+
+TEST(ParamFile, ShippedFilesHoldThePaperTables) {
+  // Table 1 and Table 2 of paper 000, typed here from the paper.
+  const double t1[] = {1300, 400, 1500, 160, 1.4, 1.6, 1.8, 0.7, 1.3, 20000, 20000, 20000};
+  const double t2[] = {0.92, 0.4, 0.009, 0.0013, 0.1, 0.14, 0.19, 0.2, 0.02, 50, 50, 50};
+  const ParamMap f1 = loadParamFile(std::string(CONFIG_DIR) + "/car_trailer_full.yaml");
+  const ParamMap f2 = loadParamFile(std::string(CONFIG_DIR) + "/rig_1to10.yaml");
+  const char* const* keys = carTrailerParamKeys();
+  for (int i = 0; keys[i]; ++i) {
+    EXPECT_DOUBLE_EQ(f1.numbers.at(keys[i]), t1[i]) << keys[i];
+    EXPECT_DOUBLE_EQ(f2.numbers.at(keys[i]), t2[i]) << keys[i];
+  }
+  const CarTrailerParams p = carTrailerParamsFromMap(f2);
+  EXPECT_DOUBLE_EQ(p.l_2, 0.02);
+}
+
+TEST(ParamFile, NestedMapsAreFlattenedAndTextIsKept) {
+  const ParamMap m = parseParamYaml("m: 1475\ntyre:\n  p_Cy1: 1.27\nname: suv\n");
+  EXPECT_DOUBLE_EQ(m.numbers.at("m"), 1475);
+  EXPECT_DOUBLE_EQ(m.numbers.at("tyre/p_Cy1"), 1.27);
+  EXPECT_EQ(m.text.at("name"), "suv");
+  try {
+    checkedParam(m, "name", Range::positive());
+    FAIL();
+  } catch (const ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a number"), std::string::npos);
+  }
+}
+
+TEST(ParamFile, BadFilesAreClearErrors) {
+  EXPECT_THROW(loadParamFile("/nonexistent/file.yaml"), ParamError);
+  EXPECT_THROW(parseParamYaml("[1, 2"), ParamError);
+  EXPECT_THROW(parseParamYaml("- 1\n- 2\n"), ParamError);
+}
+
+TEST(ParamMap, RangesDescribeThemselves) {
+  EXPECT_EQ(Range::positive().describe(), "(0, inf)");
+  EXPECT_EQ(Range::closed(-1, 2).describe(), "[-1, 2]");
+  EXPECT_FALSE(Range::positive().contains(0.0));
+  EXPECT_TRUE(Range::nonNegative().contains(0.0));
+  EXPECT_THROW(checkValue("x", std::nan(""), Range::any()), ParamError);
+}
