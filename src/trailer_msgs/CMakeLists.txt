@@ -11,6 +11,7 @@ add_message_files(
   VehicleState.msg
   YawMoment.msg
 )
+add_service_files(FILES SetState.srv)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs)

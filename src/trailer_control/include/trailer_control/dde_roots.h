@@ -1,0 +1,56 @@
+// Rightmost characteristic roots of linear systems with one delayed scalar feedback:
+//
+//   x'(t) = A x(t) + b u(t - tau),   u(t) = k^T x(t)          (n states, B = b k^T rank one)
+//   characteristic function  D(lambda) = det(lambda I - A - b k^T e^{-lambda tau})
+//                                      = det(lambda I - A) (1 - e^{-lambda tau} k^T (lambda I - A)^{-1} b)
+//
+// Method: Chebyshev collocation of the infinitesimal generator (Breda, Maset, Vermiglio) on the
+// history of the scalar u only, so the matrix is (n + N) x (n + N) instead of n(N+1); its
+// eigenvalues are refined by Newton steps on D; the node count N is raised until the rightmost
+// roots are converged (Newton residual and change with N). tau = 0 gives the eigenvalues of
+// A + b k^T. Used by trailer_stability (paper 000) and vsc_stability (paper 003).
+//
+// Contract (implemented in src/dde_roots.cpp, tested in test/test_dde_roots.cpp).
+#pragma once
+
+#include <Eigen/Core>
+#include <complex>
+#include <vector>
+
+namespace trailer_control {
+
+struct RankOneDde {
+  Eigen::MatrixXd A;  // n x n
+  Eigen::VectorXd b;  // n: input vector of the delayed scalar
+  Eigen::VectorXd k;  // n: feedback row, u = k^T x
+  double tau = 0.0;   // delay [s], >= 0
+};
+
+struct RootOptions {
+  int count = 6;         // how many rightmost roots to return (fewer if the spectrum is smaller)
+  int nodes = 0;         // Chebyshev nodes N; 0 chooses and adapts automatically
+  int max_nodes = 200;   // adaptive limit
+  double tol = 1e-10;    // Newton tolerance on |lambda| change (absolute + relative)
+};
+
+struct RootResult {
+  std::vector<std::complex<double>> roots;  // sorted by real part, largest first
+  double max_re = 0.0;                      // real part of the rightmost root
+  int nodes_used = 0;                       // N of the collocation that was used
+  double residual = 0.0;                    // largest |D(lambda)| / scale of the returned roots
+  bool converged = false;                   // self-check passed
+};
+
+// Rightmost roots. Throws std::invalid_argument on inconsistent sizes, tau < 0 or non-finite
+// input.
+RootResult rightmostRoots(const RankOneDde& sys, const RootOptions& opt = RootOptions());
+
+// D(lambda) and dD/dlambda (for Newton, residual checks and tests).
+std::complex<double> characteristic(const RankOneDde& sys, std::complex<double> lambda,
+                                    std::complex<double>* derivative = nullptr);
+
+// Number of roots with positive real part (the spectral count; roots with |Re| < eps count as
+// not unstable).
+int unstableRootCount(const RankOneDde& sys, double eps = 1e-9);
+
+}  // namespace trailer_control
