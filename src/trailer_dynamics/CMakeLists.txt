@@ -4,51 +4,105 @@ project(trailer_dynamics)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS
+  dynamic_reconfigure
+  geometry_msgs
+  nav_msgs
+  nodelet
+  pluginlib
+  roscpp
+  rosgraph_msgs
+  sensor_msgs
+  std_srvs
+  tf2_ros
+  trailer_msgs
+)
 find_package(Eigen3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
+find_package(urdfdom REQUIRED)
+
+generate_dynamic_reconfigure_options(cfg/PlantReconfigure.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES trailer_dynamics_core trailer_dynamics_params
-  DEPENDS EIGEN3 YAMLCPP
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_params ${PROJECT_NAME}_ros ${PROJECT_NAME}_urdf
+  CATKIN_DEPENDS dynamic_reconfigure geometry_msgs nav_msgs nodelet roscpp rosgraph_msgs sensor_msgs
+                 std_srvs tf2_ros trailer_msgs
+  DEPENDS EIGEN3 urdfdom
 )
 
 include_directories(include ${EIGEN3_INCLUDE_DIRS})
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 
-# Core: the model, its linearisation and the simulator. Eigen and the standard library only.
-add_library(trailer_dynamics_core
-  src/param_map.cpp
-  src/car_trailer_params.cpp
+# Core: the model, its linearisation, the simulator, parameter validation. Eigen + std only.
+add_library(${PROJECT_NAME}_core
   src/car_trailer_model.cpp
+  src/car_trailer_params.cpp
   src/car_trailer_simulator.cpp
+  src/param_map.cpp
+  src/plant_config.cpp
 )
 
 # Parameter files (YAML) for the command-line tools.
-add_library(trailer_dynamics_params src/param_file.cpp)
-target_include_directories(trailer_dynamics_params SYSTEM PRIVATE ${YAMLCPP_INCLUDE_DIRS})
-target_link_libraries(trailer_dynamics_params trailer_dynamics_core ${YAMLCPP_LIBRARIES})
+add_library(${PROJECT_NAME}_params src/param_file.cpp)
+target_include_directories(${PROJECT_NAME}_params SYSTEM PRIVATE ${YAMLCPP_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_params ${PROJECT_NAME}_core ${YAMLCPP_LIBRARIES})
 
-install(TARGETS trailer_dynamics_core trailer_dynamics_params
+# URDF geometry (urdfdom, no ROS).
+add_library(${PROJECT_NAME}_urdf src/urdf_geometry.cpp)
+target_include_directories(${PROJECT_NAME}_urdf SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_urdf ${PROJECT_NAME}_core ${urdfdom_LIBRARIES})
+
+# ROS side: parameter server reading, the simulation loop, the plant node and nodelet.
+add_library(${PROJECT_NAME}_ros src/plant_node.cpp src/ros_params.cpp src/sim_loop.cpp)
+add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${PROJECT_NAME}_urdf
+  ${catkin_LIBRARIES})
+
+add_executable(trailer_plant nodes/trailer_plant.cpp)
+target_link_libraries(trailer_plant ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+
+add_library(${PROJECT_NAME}_nodelet src/plant_nodelet.cpp)
+target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+
+install(TARGETS
+  ${PROJECT_NAME}_core
+  ${PROJECT_NAME}_nodelet
+  ${PROJECT_NAME}_params
+  ${PROJECT_NAME}_ros
+  ${PROJECT_NAME}_urdf
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
+install(TARGETS trailer_plant RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
-# Benchmarks (Google Benchmark): built always, run by scripts/run_benchmarks.sh.
+# Benchmarks (Google Benchmark), run by scripts/run_benchmarks.sh; installed with the package.
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(bench_car_trailer_model benchmark/bench_car_trailer_model.cpp)
-  target_link_libraries(bench_car_trailer_model trailer_dynamics_core benchmark::benchmark)
+  target_link_libraries(bench_car_trailer_model ${PROJECT_NAME}_core benchmark::benchmark)
+  install(TARGETS bench_car_trailer_model RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
+install(PROGRAMS benchmark/bench_plant_rtf.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
   catkin_add_gtest(test_car_trailer_model test/test_car_trailer_model.cpp)
-  target_link_libraries(test_car_trailer_model trailer_dynamics_core gtest_main)
+  target_link_libraries(test_car_trailer_model ${PROJECT_NAME}_core gtest_main)
   catkin_add_gtest(test_param_file test/test_param_file.cpp)
   target_compile_definitions(test_param_file PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  target_link_libraries(test_param_file trailer_dynamics_params gtest_main)
+  target_link_libraries(test_param_file ${PROJECT_NAME}_params gtest_main)
+  catkin_add_gtest(test_plant_config test/test_plant_config.cpp)
+  target_link_libraries(test_plant_config ${PROJECT_NAME}_core gtest_main)
+  catkin_add_gtest(test_urdf_geometry test/test_urdf_geometry.cpp)
+  target_link_libraries(test_urdf_geometry ${PROJECT_NAME}_urdf gtest_main)
+  add_rostest_gtest(test_plant_node test/plant_contract.test test/test_plant_node.cpp)
+  target_compile_definitions(test_plant_node PRIVATE PLANT_BINARY="$<TARGET_FILE:trailer_plant>")
+  target_link_libraries(test_plant_node ${catkin_LIBRARIES})
+  add_dependencies(test_plant_node trailer_plant)
 endif()

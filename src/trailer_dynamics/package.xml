@@ -11,6 +11,23 @@
   <build_depend>eigen</build_depend>
   <build_depend>pkg-config</build_depend>
   <build_export_depend>eigen</build_export_depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>geometry_msgs</depend>
+  <depend>urdfdom</depend>
+  <depend>nav_msgs</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>roscpp</depend>
+  <depend>sensor_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>tf2_ros</depend>
+  <depend>trailer_msgs</depend>
   <depend>yaml-cpp</depend>
+  <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

@@ -19,8 +19,8 @@ static void BM_Rk4Step(benchmark::State& st) {
     delta = -0.01 * sim.state()[kPsi2];  // keeps the state bounded and the work data-dependent
     benchmark::DoNotOptimize(sim.state());
   }
-  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()),
-                                                  benchmark::Counter::kIsRate);
+  st.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Rk4Step);
 

@@ -32,7 +32,8 @@ TyreForces CarTrailerModel::tyreForces(const State& x, double delta, double V) c
   // Trailer axle: longitudinal speed of its centre V + (l_2 + l_c) sigma3 sin(psi2), eq. (14).
   const double vT = V + L_ * s3 * std::sin(psi2);
   const double sT = sgn(vT);
-  f.alpha_T = sT == 0.0 ? 0.0 : sT * (std::atan((s1 - p_.b * s2 - L_ * s3 * std::cos(psi2)) / vT) - psi2);
+  f.alpha_T =
+      sT == 0.0 ? 0.0 : sT * (std::atan((s1 - p_.b * s2 - L_ * s3 * std::cos(psi2)) / vT) - psi2);
   f.F_F = -p_.C_F * f.alpha_F;
   f.F_R = -p_.C_R * f.alpha_R;
   f.F_T = -p_.C_T * f.alpha_T;
@@ -77,25 +78,23 @@ State CarTrailerModel::derivative(const State& x, double delta, double V) const 
   return dx;
 }
 
-Linearisation CarTrailerModel::linearise(double V, double P_Y, double P_psi1,
-                                         double P_psi2) const {
+Linearisation CarTrailerModel::linearise(double V, double P_Y, double P_psi1, double P_psi2) const {
   checkSpeed(V);
   const CarTrailerParams& p = p_;
   const double s = sgn(V), m12 = p.m1 + p.m2;
   Linearisation lin;
   lin.M.setIdentity();
   lin.M.topLeftCorner<3, 3>() << m12, -p.m2 * p.b, -p.m2 * p.l_c,  //
-      -p.m2 * p.b, p.J1 + p.m2 * p.b * p.b, p.m2 * p.b * p.l_c,      //
+      -p.m2 * p.b, p.J1 + p.m2 * p.b * p.b, p.m2 * p.b * p.l_c,    //
       -p.m2 * p.l_c, p.m2 * p.b * p.l_c, p.J2 + p.m2 * p.l_c * p.l_c;
 
   const double d11 = (-p.C_F - p.C_R - p.C_T) / V * s;
   const double d12 = ((-p.C_F * p.e_f + p.C_R * p.e_r + p.C_T * p.b) * s - m12 * V * V) / V;
   const double d13 = p.C_T * L_ / V * s;
   const double d21 = (-p.C_F * p.e_f + p.C_R * p.e_r + p.C_T * p.b) / V * s;
-  const double d22 =
-      ((-p.C_F * p.e_f * p.e_f - p.C_R * p.e_r * p.e_r - p.C_T * p.b * p.b) * s +
-       V * V * p.m2 * p.b) /
-      V;
+  const double d22 = ((-p.C_F * p.e_f * p.e_f - p.C_R * p.e_r * p.e_r - p.C_T * p.b * p.b) * s +
+                      V * V * p.m2 * p.b) /
+                     V;
   const double d23 = -p.C_T * L_ * p.b / V * s;
   const double d31 = p.C_T * L_ / V * s;
   const double d32 = (-p.C_T * L_ * p.b * s + V * V * p.m2 * p.l_c) / V;
@@ -103,8 +102,8 @@ Linearisation CarTrailerModel::linearise(double V, double P_Y, double P_psi1,
   lin.D << d11, d12, d13, 0, 0, p.C_T * s,      //
       d21, d22, d23, 0, 0, -p.C_T * p.b * s,    //
       d31, d32, d33, 0, 0, -p.C_T * L_ * s,     //
-      1, 0, 0, 0, V, 0,                          //
-      0, 1, 0, 0, 0, 0,                          //
+      1, 0, 0, 0, V, 0,                         //
+      0, 1, 0, 0, 0, 0,                         //
       0, -1, 1, 0, 0, 0;
 
   lin.b_raw << p.C_F * s, p.C_F * p.e_f * s, 0, 0, 0, 0;

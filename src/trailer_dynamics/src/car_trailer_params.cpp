@@ -6,15 +6,14 @@
 namespace trailer_dynamics {
 
 namespace {
-const char* const kKeys[] = {"m1",  "m2",  "J1",  "J2",  "e_f", "e_r", "b",
+const char* const kKeys[] = {"m1",  "m2",  "J1",  "J2",  "e_f", "e_r",  "b",
                              "l_c", "l_2", "C_F", "C_R", "C_T", nullptr};
 
 // Pointer to member for each key, same order as kKeys.
 double CarTrailerParams::*const kMembers[] = {
-    &CarTrailerParams::m1,  &CarTrailerParams::m2,  &CarTrailerParams::J1,
-    &CarTrailerParams::J2,  &CarTrailerParams::e_f, &CarTrailerParams::e_r,
-    &CarTrailerParams::b,   &CarTrailerParams::l_c, &CarTrailerParams::l_2,
-    &CarTrailerParams::C_F, &CarTrailerParams::C_R, &CarTrailerParams::C_T};
+    &CarTrailerParams::m1,  &CarTrailerParams::m2,  &CarTrailerParams::J1,  &CarTrailerParams::J2,
+    &CarTrailerParams::e_f, &CarTrailerParams::e_r, &CarTrailerParams::b,   &CarTrailerParams::l_c,
+    &CarTrailerParams::l_2, &CarTrailerParams::C_F, &CarTrailerParams::C_R, &CarTrailerParams::C_T};
 }  // namespace
 
 CarTrailerParams CarTrailerParams::table1() { return CarTrailerParams{}; }

@@ -35,13 +35,13 @@ struct TyreForces {
 
 // Matrices of the linearisation about straight motion at speed V (Appendix of paper 000).
 struct Linearisation {
-  LinearMatrix M;      // mass matrix
-  LinearMatrix D;      // stiffness/damping matrix
-  LinearMatrix B;      // input matrix as printed (columns 4-6 carry C_F, C_F e_f), times sgn V
-  LinearMatrix K;      // gain matrix as printed (diag(0,0,0,-P_Y,-P_psi1,-P_psi2))
-  LinearMatrix A;      // A = M^-1 D
-  LinearState b;       // steering input vector: x' = A x + b delta, b = M^-1 [C_F, C_F e_f, 0..] sgnV
-  LinearState b_raw;   // [C_F, C_F e_f, 0, 0, 0, 0] sgn V (before M^-1)
+  LinearMatrix M;  // mass matrix
+  LinearMatrix D;  // stiffness/damping matrix
+  LinearMatrix B;  // input matrix as printed (columns 4-6 carry C_F, C_F e_f), times sgn V
+  LinearMatrix K;  // gain matrix as printed (diag(0,0,0,-P_Y,-P_psi1,-P_psi2))
+  LinearMatrix A;  // A = M^-1 D
+  LinearState b;   // steering input vector: x' = A x + b delta, b = M^-1 [C_F, C_F e_f, 0..] sgnV
+  LinearState b_raw;  // [C_F, C_F e_f, 0, 0, 0, 0] sgn V (before M^-1)
 };
 
 class CarTrailerModel {

@@ -7,10 +7,10 @@
 namespace trailer_dynamics {
 
 struct SimulatorSettings {
-  double V = -1.0;                // signed longitudinal speed [m/s], V < 0 reversing
-  double dt = 1e-3;               // integration step [s]
-  double jackknife_limit = 1.2;   // |psi2| beyond this is a jackknife event [rad]
-  double steering_limit = 0.6;    // |delta| is clamped to this [rad]
+  double V = -1.0;               // signed longitudinal speed [m/s], V < 0 reversing
+  double dt = 1e-3;              // integration step [s]
+  double jackknife_limit = 1.2;  // |psi2| beyond this is a jackknife event [rad]
+  double steering_limit = 0.6;   // |delta| is clamped to this [rad]
 
   // Throws ParamError naming the field (V non-zero, dt in (0, 1], limits positive).
   void validate() const;

@@ -30,9 +30,7 @@ struct Range {
   bool hi_open = false;
 
   static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, true}; }
-  static Range nonNegative() {
-    return {0.0, std::numeric_limits<double>::infinity(), false, true};
-  }
+  static Range nonNegative() { return {0.0, std::numeric_limits<double>::infinity(), false, true}; }
   static Range any() { return {}; }
   static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
   static Range open(double lo, double hi) { return {lo, hi, true, true}; }

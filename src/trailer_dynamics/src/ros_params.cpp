@@ -1,0 +1,38 @@
+#include "trailer_dynamics/ros_params.h"
+
+#include <xmlrpcpp/XmlRpcValue.h>
+
+namespace trailer_dynamics {
+
+namespace {
+void flatten(XmlRpc::XmlRpcValue& v, const std::string& key, ParamMap& out) {
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeStruct:
+      for (auto& kv : v) flatten(kv.second, key.empty() ? kv.first : key + "/" + kv.first, out);
+      break;
+    case XmlRpc::XmlRpcValue::TypeDouble:
+      out.numbers[key] = static_cast<double>(v);
+      break;
+    case XmlRpc::XmlRpcValue::TypeInt:
+      out.numbers[key] = static_cast<int>(v);
+      break;
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      out.numbers[key] = static_cast<bool>(v) ? 1.0 : 0.0;
+      break;
+    case XmlRpc::XmlRpcValue::TypeString:
+      out.text[key] = static_cast<std::string>(v);
+      break;
+    default:
+      out.text[key] = "<unsupported type>";
+  }
+}
+}  // namespace
+
+ParamMap loadParamMap(const ros::NodeHandle& nh) {
+  ParamMap out;
+  XmlRpc::XmlRpcValue all;
+  if (nh.getParam(nh.getNamespace(), all)) flatten(all, "", out);
+  return out;
+}
+
+}  // namespace trailer_dynamics

@@ -1,0 +1,191 @@
+// Contract of the plant node (rostest): state at the set rate, /clock advancing, NaN commands
+// rejected while the run goes on, reconfigured V taking effect, reset, bad parameters.
+#include <dynamic_reconfigure/Reconfigure.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <trailer_msgs/CarTrailerState.h>
+#include <trailer_msgs/SetState.h>
+#include <trailer_msgs/SteeringCommand.h>
+
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <vector>
+
+namespace {
+
+std::mutex g_mutex;
+std::vector<trailer_msgs::CarTrailerState> g_states;
+std::vector<ros::Time> g_clock;
+
+void onState(const trailer_msgs::CarTrailerState::ConstPtr& m) {
+  std::lock_guard<std::mutex> l(g_mutex);
+  g_states.push_back(*m);
+}
+void onClock(const rosgraph_msgs::Clock::ConstPtr& m) {
+  std::lock_guard<std::mutex> l(g_mutex);
+  g_clock.push_back(m->clock);
+}
+
+std::vector<trailer_msgs::CarTrailerState> collect(double wall_seconds) {
+  {
+    std::lock_guard<std::mutex> l(g_mutex);
+    g_states.clear();
+    g_clock.clear();
+  }
+  ros::WallDuration(wall_seconds).sleep();
+  std::lock_guard<std::mutex> l(g_mutex);
+  return g_states;
+}
+
+trailer_msgs::CarTrailerState latest() {
+  for (int i = 0; i < 200; ++i) {
+    {
+      std::lock_guard<std::mutex> l(g_mutex);
+      if (!g_states.empty()) return g_states.back();
+    }
+    ros::WallDuration(0.01).sleep();
+  }
+  ADD_FAILURE() << "no state";
+  return {};
+}
+
+void sendSteering(ros::Publisher& pub, double delta) {
+  trailer_msgs::SteeringCommand c;
+  c.header.stamp = ros::Time::now();
+  c.state_stamp = c.header.stamp;
+  c.steering_angle = delta;
+  pub.publish(c);
+}
+
+// Waits (wall time) until the newest state's applied steering equals `delta`.
+bool appliedSteeringBecomes(double delta, double wall_timeout) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(wall_timeout);
+  while (ros::WallTime::now() < end) {
+    {
+      std::lock_guard<std::mutex> l(g_mutex);
+      if (!g_states.empty() && g_states.back().delta == delta) return true;
+    }
+    ros::WallDuration(0.01).sleep();
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST(PlantContract, StateIsPublishedAtTheSetRate) {
+  const auto states = collect(1.0);
+  ASSERT_GT(states.size(), 20u);
+  for (std::size_t i = 1; i < states.size(); ++i) {
+    const double dt = (states[i].header.stamp - states[i - 1].header.stamp).toSec();
+    // publish_every 10 at dt 1 ms: a state every 10 ms of sim time (a dropped message is 20 ms).
+    EXPECT_NEAR(std::fmod(dt + 1e-6, 0.010), 0.0, 2e-6) << "at " << i;
+    EXPECT_GT(dt, 0.0);
+  }
+  // real_time_factor 4: about 4 sim seconds per wall second.
+  const double sim = (states.back().header.stamp - states.front().header.stamp).toSec();
+  EXPECT_GT(sim, 2.0);
+  EXPECT_LT(sim, 6.0);
+  EXPECT_EQ(states.back().header.frame_id, "odom");
+  EXPECT_DOUBLE_EQ(states.back().V, -1.0);
+}
+
+TEST(PlantContract, ClockAdvances) {
+  collect(0.5);
+  std::lock_guard<std::mutex> l(g_mutex);
+  ASSERT_GT(g_clock.size(), 10u);
+  for (std::size_t i = 1; i < g_clock.size(); ++i) EXPECT_GE(g_clock[i], g_clock[i - 1]);
+  EXPECT_GT(g_clock.back(), g_clock.front());
+}
+
+TEST(PlantContract, NanCommandIsRejectedAndTheRunGoesOn) {
+  ros::NodeHandle nh;
+  ros::Publisher pub = nh.advertise<trailer_msgs::SteeringCommand>("steering_cmd", 10);
+  for (int i = 0; i < 100 && pub.getNumSubscribers() == 0; ++i) ros::WallDuration(0.02).sleep();
+  sendSteering(pub, 0.0125);
+  ASSERT_TRUE(appliedSteeringBecomes(0.0125, 5.0));
+  sendSteering(pub, std::nan(""));
+  sendSteering(pub, std::numeric_limits<double>::infinity());
+  const auto states = collect(0.5);
+  ASSERT_GT(states.size(), 10u) << "the run goes on";
+  for (const auto& s : states) EXPECT_EQ(s.delta, 0.0125) << "last valid command kept";
+  sendSteering(pub, 0.0);
+  ASSERT_TRUE(appliedSteeringBecomes(0.0, 5.0));
+}
+
+TEST(PlantContract, ReconfiguredSpeedTakesEffect) {
+  ros::NodeHandle nh;
+  dynamic_reconfigure::Reconfigure srv;
+  dynamic_reconfigure::DoubleParameter v;
+  v.name = "V";
+  v.value = -2.5;
+  srv.request.config.doubles.push_back(v);
+  ASSERT_TRUE(ros::service::waitForService("trailer_plant/set_parameters", 5000));
+  ASSERT_TRUE(ros::service::call("trailer_plant/set_parameters", srv));
+  ros::WallDuration(0.3).sleep();
+  const auto states = collect(0.5);
+  ASSERT_GT(states.size(), 5u);
+  EXPECT_DOUBLE_EQ(states.back().V, -2.5);
+  // X' = V cos(psi1): straight reversing at 2.5 m/s.
+  const double dX = states.back().X - states.front().X;
+  const double dt = (states.back().header.stamp - states.front().header.stamp).toSec();
+  EXPECT_NEAR(dX / dt, -2.5, 0.01);
+
+  // V = 0 is refused (singular model): the speed stays.
+  srv.request.config.doubles[0].value = 0.0;
+  ASSERT_TRUE(ros::service::call("trailer_plant/set_parameters", srv));
+  ros::WallDuration(0.3).sleep();
+  EXPECT_DOUBLE_EQ(latest().V, -2.5);
+}
+
+TEST(PlantContract, ResetPutsThePlantIntoTheGivenState) {
+  trailer_msgs::SetState srv;
+  srv.request.state.psi2 = 0.05;
+  srv.request.state.Y = 0.3;
+  ASSERT_TRUE(ros::service::call("trailer_plant/reset", srv));
+  EXPECT_TRUE(srv.response.success) << srv.response.message;
+  ros::WallDuration(0.05).sleep();
+  {
+    std::lock_guard<std::mutex> l(g_mutex);
+    g_states.clear();
+  }
+  const auto s = latest();
+  EXPECT_LT(s.header.stamp.toSec(), 1.0) << "time restarts at 0";
+  EXPECT_NEAR(s.Y, 0.3, 0.05);
+  srv.request.state.psi2 = 3.0;  // beyond the jackknife limit
+  ASSERT_TRUE(ros::service::call("trailer_plant/reset", srv));
+  EXPECT_FALSE(srv.response.success);
+}
+
+TEST(PlantContract, BadParameterMakesTheNodeExitNonZeroNamingTheKey) {
+  ros::NodeHandle nh;
+  const char* keys[] = {"m1", "m2",  "J1",  "J2",  "e_f", "e_r",
+                        "b",  "l_c", "l_2", "C_F", "C_R", "C_T"};
+  for (const char* k : keys) nh.setParam(std::string("/bad_plant/") + k, 1.0);
+  nh.setParam("/bad_plant/l_c", -0.7);
+  const std::string cmd = std::string(PLANT_BINARY) + " __name:=bad_plant 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) out += buf;
+  const int status = pclose(p);
+  EXPECT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2) << out;
+  EXPECT_NE(out.find("'l_c'"), std::string::npos) << out;
+  EXPECT_NE(out.find("-0.7"), std::string::npos) << out;
+  EXPECT_NE(out.find("(0, inf)"), std::string::npos) << out;
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_plant_node");
+  ros::NodeHandle nh;
+  ros::Subscriber s1 = nh.subscribe("state", 1000, onState);
+  ros::Subscriber s2 = nh.subscribe("/clock", 1000, onClock);
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  ros::WallDuration(0.5).sleep();
+  return RUN_ALL_TESTS();
+}
