@@ -24,6 +24,7 @@
   <depend>tf2_ros</depend>
   <depend>trailer_msgs</depend>
   <depend>yaml-cpp</depend>
+  <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
 

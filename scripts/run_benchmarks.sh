@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The benchmark command: install what is missing, build (Release), run every benchmark of the
+# suite and print one table of figures with their targets. Raw outputs go to out/benchmarks/.
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
+cd "$WS"
+bash "$WS/scripts/setup.sh"
+mkdir -p "$WS/out"
+bash "$WS/scripts/build.sh" >"$WS/out/build.log" 2>&1 || { tail -30 "$WS/out/build.log"; exit 1; }
+true
+export ROS_HOME="$(mktemp -d /tmp/trailer_ws_bench.XXXXXX)"
+# shellcheck disable=SC1091
+source "$DEVEL_DIR/setup.bash"
+python3 "$WS/scripts/run_benchmarks.py" "$WS/out/benchmarks"
