@@ -54,8 +54,12 @@ def check_lint(ws):
     r = subprocess.run(["catkin_lint", "-W2", "--quiet", "src"], cwd=ws,
                        capture_output=True, text=True)
     text = (r.stdout + r.stderr).strip()
-    issues = [l for l in text.splitlines() if "error" in l or "warning" in l]
-    return [("catkin_lint_W2", "\n".join(issues) if issues or r.returncode else None)]
+    # -W2 reports errors, warnings and notices; clean means none of them.
+    issues = [l for l in text.splitlines() if ": error:" in l or ": warning:" in l
+              or ": notice:" in l]
+    if r.returncode and not issues:
+        issues = [text or "catkin_lint exited %d" % r.returncode]
+    return [("catkin_lint_W2", "\n".join(issues) if issues else None)]
 
 
 def check_rosinstall(ws):
