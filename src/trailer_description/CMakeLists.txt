@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.10)
+project(trailer_description)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(catkin REQUIRED)
+if(CATKIN_ENABLE_TESTING)
+  find_package(catkin REQUIRED COMPONENTS roslaunch rostest trailer_dynamics)
+  find_package(urdfdom REQUIRED)
+endif()
+
+# Data-only package: the URDF is generated from the vehicle YAML by scripts/generate_urdf.py
+# (run by hand, the output is committed; test_generate_urdf checks that it is up to date).
+catkin_package()
+
+catkin_install_python(PROGRAMS scripts/generate_urdf.py scripts/viz_markers.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY config launch rviz urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  roslaunch_add_file_check(launch)
+
+  # The generator: regenerating gives the committed files, the numbers equal the YAML,
+  # check_urdf accepts them, bad input exits 2 naming the key.
+  catkin_add_nosetests(test/test_generate_urdf.py)
+
+  # The URDF as the plant reads it (urdfdom, trailer_dynamics::geometryFromUrdf) equals the
+  # YAML path (trailer_dynamics::loadParamFile) for both vehicles.
+  catkin_add_gtest(test_urdf_model test/test_urdf_model.cpp)
+  target_compile_definitions(test_urdf_model PRIVATE
+    URDF_DIR="${PROJECT_SOURCE_DIR}/urdf"
+    DYNAMICS_CONFIG_DIR="${trailer_dynamics_SOURCE_PREFIX}/config")
+  target_include_directories(test_urdf_model SYSTEM PRIVATE ${catkin_INCLUDE_DIRS}
+    ${urdfdom_INCLUDE_DIRS})
+  target_link_libraries(test_urdf_model ${catkin_LIBRARIES} ${urdfdom_LIBRARIES} gtest_main)
+
+  # rviz under Xvfb with rviz/<vehicle>.rviz draws the model to scale at the held hitch angle;
+  # the PNG stays in the test results (test_results/trailer_description/screenshot_*.png).
+  foreach(vehicle car_trailer_full rig_1to10)
+    add_rostest(test/screenshot.test ARGS vehicle:=${vehicle}
+      results_dir:=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME})
+  endforeach()
+endif()

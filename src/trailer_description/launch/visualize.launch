@@ -1,0 +1,33 @@
+<?xml version="1.0"?>
+<!-- Visualisation of a running plant or rig: robot_description, robot_state_publisher on the
+     plant's joint_states, the marker publisher (driven path, reference lane, hitch angle) and
+     rviz. Include it next to the plant, in the same namespace:
+       <include file="$(find trailer_description)/launch/visualize.launch">
+         <arg name="vehicle" value="rig_1to10"/> <arg name="Y_ref" value="0.0"/>
+       </include>
+     The plant must publish odom -> base_link (tf) and joint_states. -->
+<launch>
+  <arg name="vehicle" default="car_trailer_full"/>
+  <arg name="rviz" default="true"/>
+  <arg name="rviz_config" default="$(find trailer_description)/rviz/$(arg vehicle).rviz"/>
+  <arg name="load_description" default="true"
+       doc="set robot_description here (false if the caller already did)"/>
+  <arg name="Y_ref" default="0.0" doc="lateral position of the reference lane [m]"/>
+  <arg name="lane_width" default="3.5" doc="[m]"/>
+  <arg name="text_height" default="0.5" doc="hitch-angle text height [m]"/>
+  <arg name="text_z" default="2.0" doc="hitch-angle text above the ground [m]"/>
+
+  <param if="$(arg load_description)" name="robot_description"
+         textfile="$(find trailer_description)/urdf/$(arg vehicle).urdf"/>
+
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+
+  <node pkg="trailer_description" type="viz_markers.py" name="viz_markers">
+    <param name="Y_ref" value="$(arg Y_ref)"/>
+    <param name="lane_width" value="$(arg lane_width)"/>
+    <param name="text_height" value="$(arg text_height)"/>
+    <param name="text_z" value="$(arg text_z)"/>
+  </node>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>
+</launch>

@@ -1,0 +1,216 @@
+#!/usr/bin/env python3
+"""rviz helpers for the car-trailer: the driven path, the reference lane, a hitch-angle text.
+
+Subscribes
+  state         trailer_msgs/CarTrailerState  (plant or rig driver)
+Publishes
+  driven_path   nav_msgs/Path                  C1 of the car in ~frame_id (odom)
+  viz_markers   visualization_msgs/MarkerArray ns "lane" (ids 0 left edge, 1 centre line at
+                Y_ref, 2 right edge) in ~frame_id; ns "hitch_angle" (id 0, text above the
+                hitch, frame hitch_link, red once jackknifed)
+
+Private parameters (validated at start; a bad value stops the node with a message naming it)
+  ~Y_ref         0.0    lateral position of the reference lane's centre line [m]
+  ~lane_width    3.5    distance between the lane edges [m]
+  ~lane_length   100.0  length of the drawn lane, centred near the car [m]
+  ~line_width    0.05   width of the lane lines and the path [m]
+  ~path_spacing  0.05   minimum distance between stored path points [m]
+  ~max_path_points 20000  oldest points are dropped beyond this
+  ~text_height   0.5    height of the hitch-angle text [m]
+  ~text_z        2.0    height of the text above the ground [m]
+  ~publish_period 0.1   minimum state-time between two publications [s]
+  ~frame_id      odom   ground frame
+  ~hitch_frame   hitch_link
+
+Times are the state's stamps (sim time under the plant), so output is deterministic. A state
+with a non-finite field is dropped with a throttled warning; a stamp that goes backwards (a
+reset or a restarted plant) clears the path.
+"""
+
+import math
+
+# ROS-free part (tested without a master) -----------------------------------------------------
+
+
+class ParamError(ValueError):
+    pass
+
+
+PARAM_SPECS = (
+    # name, default, check, allowed (text)
+    ("Y_ref", 0.0, lambda v: True, "finite"),
+    ("lane_width", 3.5, lambda v: v > 0.0, "finite, > 0"),
+    ("lane_length", 100.0, lambda v: v > 0.0, "finite, > 0"),
+    ("line_width", 0.05, lambda v: v > 0.0, "finite, > 0"),
+    ("path_spacing", 0.05, lambda v: v >= 0.0, "finite, >= 0"),
+    ("max_path_points", 20000, lambda v: v >= 2 and v == int(v), "integer >= 2"),
+    ("text_height", 0.5, lambda v: v > 0.0, "finite, > 0"),
+    ("text_z", 2.0, lambda v: True, "finite"),
+    ("publish_period", 0.1, lambda v: v >= 0.0, "finite, >= 0"),
+)
+STRING_PARAMS = (("frame_id", "odom"), ("hitch_frame", "hitch_link"))
+
+
+def validate_params(raw):
+    """Returns a dict of checked values; raises ParamError naming the key, value and range."""
+    out = {}
+    for name, default, ok, allowed in PARAM_SPECS:
+        value = raw.get(name, default)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParamError("~%s = %r is not a number (allowed: %s)" % (name, value, allowed))
+        value = float(value)
+        if not math.isfinite(value) or not ok(value):
+            raise ParamError("~%s = %r is out of range (allowed: %s)" % (name, value, allowed))
+        out[name] = int(value) if name == "max_path_points" else value
+    for name, default in STRING_PARAMS:
+        value = raw.get(name, default)
+        if not isinstance(value, str) or not value:
+            raise ParamError("~%s = %r must be a non-empty frame name" % (name, value))
+        out[name] = value
+    return out
+
+
+STATE_FIELDS = ("X", "Y", "psi1", "psi2", "sigma1", "sigma2", "sigma3", "delta", "V")
+
+
+def state_is_finite(state):
+    return all(math.isfinite(getattr(state, f)) for f in STATE_FIELDS)
+
+
+class PathAccumulator:
+    """Decimated, bounded history of (t, X, Y, psi1)."""
+
+    def __init__(self, spacing, max_points):
+        self.spacing = spacing
+        self.max_points = max_points
+        self.points = []
+
+    def add(self, t, x, y, psi1):
+        """Adds a point; returns True if the stored path changed. A time step back clears it."""
+        if self.points and t < self.points[-1][0]:
+            self.points = []
+        if self.points:
+            _, lx, ly, _ = self.points[-1]
+            if math.hypot(x - lx, y - ly) < self.spacing:
+                return False
+        self.points.append((t, x, y, psi1))
+        if len(self.points) > self.max_points:
+            del self.points[: len(self.points) - self.max_points]
+        return True
+
+
+def lane_span(x, length):
+    """[x0, x1] of the drawn lane: `length` long, its centre snapped to length/4 near x (the
+    car is always at least length/4 from either end)."""
+    step = length / 4.0
+    centre = round(x / step) * step
+    return centre - length / 2.0, centre + length / 2.0
+
+
+def hitch_text(psi2, jackknifed):
+    text = "hitch %+.1f deg" % math.degrees(psi2)
+    return text + "  JACKKNIFED" if jackknifed else text
+
+
+# ROS node -------------------------------------------------------------------------------------
+
+
+def main():
+    import rospy
+    from geometry_msgs.msg import Point, PoseStamped
+    from nav_msgs.msg import Path
+    from std_msgs.msg import ColorRGBA
+    from trailer_msgs.msg import CarTrailerState
+    from visualization_msgs.msg import Marker, MarkerArray
+
+    rospy.init_node("viz_markers")
+    raw = {}
+    for name, default, _, _ in PARAM_SPECS:
+        raw[name] = rospy.get_param("~" + name, default)
+    for name, default in STRING_PARAMS:
+        raw[name] = rospy.get_param("~" + name, default)
+    try:
+        p = validate_params(raw)
+    except ParamError as e:
+        rospy.logfatal("viz_markers: %s", e)
+        raise SystemExit(2)
+
+    path_pub = rospy.Publisher("driven_path", Path, queue_size=1, latch=True)
+    marker_pub = rospy.Publisher("viz_markers", MarkerArray, queue_size=1, latch=True)
+    acc = PathAccumulator(p["path_spacing"], p["max_path_points"])
+    last = {"t": None}
+
+    def color(r, g, b, a=1.0):
+        return ColorRGBA(r, g, b, a)
+
+    def lane_markers(x0, x1):
+        markers = []
+        half = p["lane_width"] / 2.0
+        for i, (y, c) in enumerate(((p["Y_ref"] + half, color(1.0, 1.0, 1.0)),
+                                    (p["Y_ref"], color(1.0, 0.85, 0.0)),
+                                    (p["Y_ref"] - half, color(1.0, 1.0, 1.0)))):
+            m = Marker()
+            m.header.frame_id = p["frame_id"]
+            m.ns = "lane"
+            m.id = i
+            m.type = Marker.LINE_STRIP
+            m.action = Marker.ADD
+            m.pose.orientation.w = 1.0
+            m.scale.x = p["line_width"]
+            m.color = c
+            m.points = [Point(x0, y, 0.0), Point(x1, y, 0.0)]
+            markers.append(m)
+        return markers
+
+    def text_marker(state):
+        m = Marker()
+        m.header.frame_id = p["hitch_frame"]
+        m.ns = "hitch_angle"
+        m.id = 0
+        m.type = Marker.TEXT_VIEW_FACING
+        m.action = Marker.ADD
+        m.frame_locked = True
+        m.pose.position.z = p["text_z"]
+        m.pose.orientation.w = 1.0
+        m.scale.z = p["text_height"]
+        m.color = color(1.0, 0.2, 0.2) if state.jackknifed else color(1.0, 1.0, 1.0)
+        m.text = hitch_text(state.psi2, state.jackknifed)
+        return m
+
+    def on_state(state):
+        if not state_is_finite(state):
+            rospy.logwarn_throttle(5.0, "viz_markers: dropping a state with a non-finite field")
+            return
+        t = state.header.stamp.to_sec()
+        if last["t"] is not None and t < last["t"]:
+            last["t"] = None  # time went back: start over
+        changed = acc.add(t, state.X, state.Y, state.psi1)
+        if last["t"] is not None and t - last["t"] < p["publish_period"]:
+            return
+        last["t"] = t
+        if changed or len(acc.points) <= 1:
+            msg = Path()
+            msg.header.frame_id = p["frame_id"]
+            msg.header.stamp = state.header.stamp
+            for (pt, x, y, yaw) in acc.points:
+                ps = PoseStamped()
+                ps.header.frame_id = p["frame_id"]
+                ps.header.stamp = rospy.Time.from_sec(pt)
+                ps.pose.position.x = x
+                ps.pose.position.y = y
+                ps.pose.orientation.z = math.sin(yaw / 2.0)
+                ps.pose.orientation.w = math.cos(yaw / 2.0)
+                msg.poses.append(ps)
+            path_pub.publish(msg)
+        # Lane and text together in every (latched) array, so a late rviz gets both.
+        array = MarkerArray()
+        array.markers.extend(lane_markers(*lane_span(state.X, p["lane_length"])))
+        array.markers.append(text_marker(state))
+        marker_pub.publish(array)
+
+    rospy.Subscriber("state", CarTrailerState, on_state, queue_size=10)
+    rospy.spin()
+
+
+if __name__ == "__main__":
+    main()

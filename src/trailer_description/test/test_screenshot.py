@@ -1,0 +1,213 @@
+#!/usr/bin/env python3
+"""Screenshot test: rviz with the package's config under Xvfb draws the car and the trailer.
+
+Started by test/screenshot.test (robot_description, joint_state_publisher at fixed angles,
+robot_state_publisher, odom -> base_link at the origin). This node starts its own Xvfb (a free
+display chosen by Xvfb itself through -displayfd, so parallel runs do not collide) and rviz with
+rviz/<vehicle>.rviz, grabs the screen with ImageMagick's `import -window root`, and checks the
+picture against the geometry, which it computes from the vehicle and visual YAML (not from the
+URDF): the view is TopDownOrtho at `Scale` pixels per metre, x to the right and y up.
+
+- pixels in the car's colour (material car_red) cover the car body's area, and those in the
+  trailer's colour (trailer_blue) the trailer body's area (within 8 %);
+- the trailer blob's long axis is turned by the hitch angle the joint state publisher holds
+  (robot_state_publisher moved the model), the car's is not turned;
+- the offset from the car blob's centre to the trailer blob's centre equals the one from the
+  geometry (hitch b behind C1, C2 l_c behind the hitch, the bodies' extents), within 3 pixels.
+The PNG is kept as a test artifact (argument --out).
+"""
+
+import argparse
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+import xml.etree.ElementTree as ET
+
+import numpy
+import yaml
+from PIL import Image
+
+PKG = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ARGS = None
+
+
+def load_yaml(path):
+    with open(path) as f:
+        return {k: v for k, v in yaml.safe_load(f).items()}
+
+
+def material_rgb(urdf_path, name):
+    robot = ET.parse(urdf_path).getroot()
+    for m in robot.findall("material"):
+        if m.get("name") == name:
+            return [float(c) * 255.0 for c in m.find("color").get("rgba").split()[:3]]
+    raise KeyError(name)
+
+
+def blob(img, rgb, tol=30.0):
+    """Pixels within `tol` (per channel) of `rgb`: (count, centre (col, row), long-axis angle
+    in the ground frame [rad, y up], in (-pi/2, pi/2])."""
+    diff = numpy.abs(img.astype(numpy.float64) - numpy.array(rgb)[None, None, :])
+    mask = numpy.all(diff <= tol, axis=2)
+    rows, cols = numpy.nonzero(mask)
+    n = len(rows)
+    if n < 10:
+        return n, None, None
+    cx, cy = cols.mean(), rows.mean()
+    # Second moments in ground axes (x = col, y = -row).
+    dx, dy = cols - cx, -(rows - cy)
+    sxx, syy, sxy = (dx * dx).mean(), (dy * dy).mean(), (dx * dy).mean()
+    angle = 0.5 * math.atan2(2.0 * sxy, sxx - syy)
+    return n, (cx, cy), angle
+
+
+def rviz_view(config):
+    with open(config) as f:
+        cfg = yaml.safe_load(f)
+    view = cfg["Visualization Manager"]["Views"]["Current"]
+    assert view["Class"] == "rviz/TopDownOrtho", "the test expects a TopDownOrtho view"
+    assert float(view["Angle"]) == 0.0, "the test expects Angle 0 (x right, y up)"
+    geo = cfg["Window Geometry"]
+    return float(view["Scale"]), int(geo["Width"]), int(geo["Height"])
+
+
+class ScreenshotTest(unittest.TestCase):
+
+    def setUp(self):
+        self.procs = []
+        self.tmp = tempfile.mkdtemp(prefix="trailer_screenshot_")
+
+    def tearDown(self):
+        for p in reversed(self.procs):  # only the processes this test started
+            if p.poll() is None:
+                p.terminate()
+                try:
+                    p.wait(timeout=10)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    p.wait()
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def start_xvfb(self, width, height):
+        rfd, wfd = os.pipe()
+        xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(wfd), "-screen", "0",
+                                 "%dx%dx24" % (width, height), "-nolisten", "tcp"],
+                                pass_fds=(wfd,), stdout=subprocess.DEVNULL,
+                                stderr=open(os.path.join(self.tmp, "xvfb.log"), "w"))
+        self.procs.append(xvfb)
+        os.close(wfd)
+        with os.fdopen(rfd) as r:
+            number = r.readline().strip()
+        self.assertTrue(number.isdigit(), "Xvfb did not report a display number")
+        return ":" + number
+
+    def grab(self, display, path):
+        subprocess.run(["import", "-display", display, "-window", "root", path], check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=30)
+        return numpy.asarray(Image.open(path).convert("RGB"))
+
+    def test_model_is_drawn(self):
+        vehicle = load_yaml(ARGS.vehicle_yaml)
+        visual = load_yaml(ARGS.visual_yaml)
+        scale, width, height = rviz_view(ARGS.rviz_config)
+        car_rgb = material_rgb(ARGS.urdf, "car_red")
+        trailer_rgb = material_rgb(ARGS.urdf, "trailer_blue")
+
+        display = self.start_xvfb(width, height)
+        env = dict(os.environ, DISPLAY=display, LIBGL_ALWAYS_SOFTWARE="1")
+        rviz = subprocess.Popen(["rviz", "-d", ARGS.rviz_config, "__name:=screenshot_rviz"],
+                                env=env, stdout=open(os.path.join(self.tmp, "rviz.log"), "w"),
+                                stderr=subprocess.STDOUT)
+        self.procs.append(rviz)
+
+        # Expected picture, from the YAML geometry.
+        e_f, e_r, b, l_c, l_2 = (float(vehicle[k]) for k in ("e_f", "e_r", "b", "l_c", "l_2"))
+        psi2 = ARGS.hitch_angle
+        car_len = e_f + e_r + visual["body_front_overhang"] + visual["body_rear_overhang"]
+        car_cx = (e_f + visual["body_front_overhang"] - e_r - visual["body_rear_overhang"]) / 2
+        tr_len = visual["trailer_body_front"] + l_2 + visual["trailer_body_rear"]
+        tr_cx = (visual["trailer_body_front"] - l_2 - visual["trailer_body_rear"]) / 2  # from C2
+        r = tr_cx - l_c  # trailer body centre, from the hitch, along the trailer axis
+        trailer_centre = (-b + r * math.cos(psi2), r * math.sin(psi2))
+        car_area = car_len * visual["body_width"] * scale ** 2
+        trailer_area = tr_len * visual["trailer_body_width"] * scale ** 2
+        offset = ((trailer_centre[0] - car_cx) * scale, trailer_centre[1] * scale)
+
+        # rviz needs a few seconds under software GL; wait until both bodies are drawn and the
+        # picture has settled (two equal analyses in a row).
+        shot = os.path.join(self.tmp, "shot.png")
+        deadline = time.time() + ARGS.timeout
+        previous, result = None, None
+        while time.time() < deadline:
+            time.sleep(1.0)
+            self.assertIsNone(rviz.poll(), "rviz exited early, see its log")
+            img = self.grab(display, shot)
+            car = blob(img, car_rgb)
+            trailer = blob(img, trailer_rgb)
+            current = (car[0], trailer[0])
+            if car[1] is not None and trailer[1] is not None and current == previous:
+                result = (img, car, trailer)
+                break
+            previous = current
+        if ARGS.out:
+            os.makedirs(os.path.dirname(os.path.abspath(ARGS.out)), exist_ok=True)
+            shutil.copyfile(shot, ARGS.out)
+        self.assertIsNotNone(result, "rviz did not draw the car (%d px) and the trailer (%d px) "
+                                     "within %g s" % (previous[0] if previous else 0,
+                                                      previous[1] if previous else 0,
+                                                      ARGS.timeout))
+        img, car, trailer = result
+        self.assertEqual(img.shape[:2], (height, width))
+        sys.stderr.write("screenshot: car %d px (expected %.0f), axis %.2f deg; trailer %d px "
+                         "(expected %.0f), axis %.2f deg (expected %.2f); offset (%.1f, %.1f) px "
+                         "(expected (%.1f, %.1f))\n"
+                         % (car[0], car_area, math.degrees(car[2]), trailer[0], trailer_area,
+                            math.degrees(trailer[2]), math.degrees(psi2),
+                            trailer[1][0] - car[1][0], car[1][1] - trailer[1][1],
+                            offset[0], offset[1]))
+
+        # Areas (the bodies are not occluded in a top view: wheels, axes and the drawbar sit
+        # lower; only the bodies' edge pixels are antialiased).
+        self.assertAlmostEqual(car[0] / car_area, 1.0, delta=0.08,
+                               msg="car: %d px, expected %.0f" % (car[0], car_area))
+        self.assertAlmostEqual(trailer[0] / trailer_area, 1.0, delta=0.08,
+                               msg="trailer: %d px, expected %.0f" % (trailer[0], trailer_area))
+        # Orientation: the car is not turned, the trailer by the hitch angle.
+        self.assertLess(abs(car[2]), math.radians(1.0))
+        self.assertAlmostEqual(trailer[2], psi2, delta=math.radians(1.5))
+        # Relative placement of the two bodies (pixels; image rows grow downwards).
+        dcol = trailer[1][0] - car[1][0]
+        drow = -(trailer[1][1] - car[1][1])
+        self.assertAlmostEqual(dcol, offset[0], delta=3.0, msg="trailer offset along x [px]")
+        self.assertAlmostEqual(drow, offset[1], delta=3.0, msg="trailer offset along y [px]")
+
+
+def main():
+    global ARGS
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--vehicle", default="car_trailer_full")
+    ap.add_argument("--hitch-angle", type=float, default=0.3,
+                    help="the angle display.launch holds the hitch at [rad]")
+    ap.add_argument("--timeout", type=float, default=45.0)
+    ap.add_argument("--out", default="")
+    args, _ = ap.parse_known_args([a for a in sys.argv[1:] if not a.startswith("__")])
+    import rospkg
+    dyn = rospkg.RosPack().get_path("trailer_dynamics")
+    visual = {"car_trailer_full": "visual_full.yaml", "rig_1to10": "visual_rig.yaml"}
+    args.vehicle_yaml = os.path.join(dyn, "config", args.vehicle + ".yaml")
+    args.visual_yaml = os.path.join(PKG, "config", visual[args.vehicle])
+    args.urdf = os.path.join(PKG, "urdf", args.vehicle + ".urdf")
+    args.rviz_config = os.path.join(PKG, "rviz", args.vehicle + ".rviz")
+    ARGS = args
+    import rostest
+    rostest.rosrun("trailer_description", "screenshot_" + args.vehicle, ScreenshotTest,
+                   sys.argv)
+
+
+if __name__ == "__main__":
+    main()
