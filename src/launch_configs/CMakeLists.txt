@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.10)
+project(launch_configs)
+
+# Launch files, parameter sets, the run-info publisher and the bag analysis (python). No C++.
+find_package(catkin REQUIRED)
+
+catkin_python_setup()
+catkin_package()
+
+catkin_install_python(PROGRAMS nodes/run_info scripts/bag_report scripts/gain_sweep
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/main_job.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
+  find_package(rostest REQUIRED)
+  # Every launch file resolves (includes, args, node types) with its defaults.
+  file(GLOB _launch_files RELATIVE ${PROJECT_SOURCE_DIR} launch/*.launch)
+  foreach(_f ${_launch_files})
+    roslaunch_add_file_check(${_f})
+  endforeach()
+  # Pure analysis and bag_report on bags synthesised in the test (no master).
+  catkin_add_nosetests(test/test_analysis.py)
+  catkin_add_nosetests(test/test_bag_report.py)
+  # One rostest per scenario: it comes up (sim time, lockstep) and produces state.
+  #add_rostest(test/reversing.test)
+  #add_rostest(test/lane_change.test)
+  #add_rostest(test/run_info.test)
+endif()

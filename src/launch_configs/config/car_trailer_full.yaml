@@ -1,0 +1,1 @@
+../../trailer_dynamics/config/car_trailer_full.yaml

@@ -1,0 +1,1 @@
+../../vsc_delay/config/vsc_oversteer.yaml

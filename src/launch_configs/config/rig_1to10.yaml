@@ -1,0 +1,1 @@
+../../trailer_dynamics/config/rig_1to10.yaml

@@ -1,0 +1,86 @@
+<?xml version="1.0"?>
+<!-- Core of every car-trailer simulation of this package (included by sim.launch and its
+     wrappers; not meant to be started alone): the plant (trailer_dynamics/trailer_plant) and the
+     controller (trailer_control/trailer_controller) in sim time and lockstep, the run-info
+     publisher that also starts the plant once the loop is closed, optional recording and rviz.
+     Parameters: vehicle file -> plant; scenario file (top-level keys = node names) -> plant and
+     controller; then each non-empty argument overrides one value. -->
+<launch>
+  <arg name="vehicle"/>
+  <arg name="scenario"/>
+  <arg name="scenario_file"/>
+  <arg name="speed"/>
+  <arg name="P_Y"/>
+  <arg name="P_psi1"/>
+  <arg name="P_psi2"/>
+  <arg name="delay"/>
+  <arg name="filter"/>
+  <arg name="sample"/>
+  <arg name="duration"/>
+  <arg name="psi2_0"/>
+  <arg name="dt"/>
+  <arg name="publish_every"/>
+  <arg name="real_time_factor"/>
+  <arg name="lockstep"/>
+  <arg name="record"/>
+  <arg name="bag"/>
+  <arg name="bag_dir"/>
+  <arg name="rviz"/>
+  <arg name="description"/>
+  <arg name="required"/>
+
+  <param name="/use_sim_time" value="true"/>
+
+  <!-- scenario blocks trailer_plant: / trailer_controller: land in the nodes' private ns -->
+  <rosparam command="load" file="$(arg scenario_file)"/>
+
+  <node pkg="trailer_dynamics" type="trailer_plant" name="trailer_plant" output="screen"
+        required="$(arg required)">
+    <rosparam command="load" file="$(arg vehicle)"/>
+    <param name="dt" value="$(arg dt)"/>
+    <param name="publish_every" value="$(arg publish_every)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="start_paused" value="true"/>
+    <param if="$(eval speed != '')" name="V" value="$(arg speed)"/>
+    <param if="$(eval duration != '')" name="duration" value="$(arg duration)"/>
+    <param if="$(eval psi2_0 != '')" name="initial/psi2" value="$(arg psi2_0)"/>
+  </node>
+
+  <node pkg="trailer_control" type="trailer_controller" name="trailer_controller"
+        output="screen">
+    <param name="mode" value="event"/>
+    <param if="$(eval speed != '')" name="V" value="$(arg speed)"/>
+    <param if="$(eval P_Y != '')" name="P_Y" value="$(arg P_Y)"/>
+    <param if="$(eval P_psi1 != '')" name="P_psi1" value="$(arg P_psi1)"/>
+    <param if="$(eval P_psi2 != '')" name="P_psi2" value="$(arg P_psi2)"/>
+    <param if="$(eval delay != '')" name="tau" value="$(arg delay)"/>
+    <param if="$(eval filter != '')" name="T_f" value="$(arg filter)"/>
+    <param if="$(eval sample != '')" name="T_s" value="$(arg sample)"/>
+  </node>
+
+  <node pkg="launch_configs" type="run_info" name="run_info" output="screen">
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="vehicle_file" value="$(arg vehicle)"/>
+    <param name="scenario_file" value="$(arg scenario_file)"/>
+    <param name="namespaces" value="trailer_plant trailer_controller"/>
+    <param name="start_when_subscribed"
+           value="$(eval 'trailer_controller recorder' if record else 'trailer_controller')"/>
+    <param name="unpause_service" value="trailer_plant/pause"/>
+    <rosparam subst_value="true">
+      args: {speed: '$(arg speed)', P_Y: '$(arg P_Y)', P_psi1: '$(arg P_psi1)',
+             P_psi2: '$(arg P_psi2)', delay: '$(arg delay)', filter: '$(arg filter)',
+             sample: '$(arg sample)', duration: '$(arg duration)', psi2_0: '$(arg psi2_0)'}
+    </rosparam>
+  </node>
+
+  <include file="$(find launch_configs)/launch/record.launch" if="$(arg record)">
+    <arg name="bag" value="$(arg bag)"/>
+    <arg name="bag_dir" value="$(arg bag_dir)"/>
+    <arg name="prefix" value="$(arg scenario)"/>
+  </include>
+
+  <include file="$(find launch_configs)/launch/rviz.launch" if="$(arg rviz)">
+    <arg name="description" value="$(arg description)"/>
+  </include>
+</launch>

@@ -1,0 +1,36 @@
+<?xml version="1.0"?>
+<!-- Reversing lane change (3.5 m to the left over 20 s, from t = 5 s):
+     sim.launch with scenario:=lane_change. Every argument of sim.launch can be given, e.g.
+       roslaunch launch_configs lane_change.launch P_Y:=-0.5 delay:=0.1 record:=true rviz:=true -->
+<launch>
+  <arg name="scenario" default="lane_change"/>
+  <arg name="vehicle" default="$(find launch_configs)/config/car_trailer_full.yaml"/>
+  <arg name="speed" default=""/>
+  <arg name="P_Y" default=""/>
+  <arg name="P_psi1" default=""/>
+  <arg name="P_psi2" default=""/>
+  <arg name="delay" default=""/>
+  <arg name="filter" default=""/>
+  <arg name="sample" default=""/>
+  <arg name="duration" default=""/>
+  <arg name="real_time_factor" default="0"/>
+  <arg name="record" default="false"/>
+  <arg name="bag" default=""/>
+  <arg name="rviz" default="false"/>
+  <include file="$(find launch_configs)/launch/sim.launch">
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="vehicle" value="$(arg vehicle)"/>
+    <arg name="speed" value="$(arg speed)"/>
+    <arg name="P_Y" value="$(arg P_Y)"/>
+    <arg name="P_psi1" value="$(arg P_psi1)"/>
+    <arg name="P_psi2" value="$(arg P_psi2)"/>
+    <arg name="delay" value="$(arg delay)"/>
+    <arg name="filter" value="$(arg filter)"/>
+    <arg name="sample" value="$(arg sample)"/>
+    <arg name="duration" value="$(arg duration)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="record" value="$(arg record)"/>
+    <arg name="bag" value="$(arg bag)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+  </include>
+</launch>

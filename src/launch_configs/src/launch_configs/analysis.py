@@ -1,0 +1,334 @@
+"""Response analysis of a closed-loop run: numpy only, no ROS (the 'core' of bag_report).
+
+All functions take plain arrays (time [s], signals in SI units / rad) and return plain dicts,
+so that they can be tested on analytic responses.
+
+Decay rate: the small-perturbation response of a linear(ised) closed loop is dominated, once
+the faster roots have died out, by its rightmost root lambda = -zeta + i omega:
+    x(t) ~ A exp(-zeta t) cos(omega t + phi).
+The extrema of x (peaks of |x|) then lie exactly on A' exp(-zeta t) (they are spaced pi/omega
+apart), so a least-squares line through log|x| at the peaks has slope -zeta. A non-oscillatory
+response (real rightmost root) has no interior peaks; there log|x| itself is fitted over the
+tail where it is linear. zeta > 0 means decaying (stable), zeta < 0 growing.
+"""
+import math
+
+import numpy as np
+
+SETTLING_BAND = 0.02  # settling band, fraction of the largest deviation [-]
+
+
+class AnalysisError(ValueError):
+    """Input arrays that cannot be analysed (too short, non-finite, non-increasing time)."""
+
+
+def check_series(t, x, name, min_samples=10):
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    if t.ndim != 1 or x.shape != t.shape:
+        raise AnalysisError("%s: time and values must be 1-D arrays of equal length (got %s, %s)"
+                            % (name, t.shape, x.shape))
+    if t.size < min_samples:
+        raise AnalysisError("%s: %d samples, at least %d needed" % (name, t.size, min_samples))
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(x))):
+        raise AnalysisError("%s: non-finite samples (NaN/Inf)" % name)
+    if np.any(np.diff(t) <= 0):
+        raise AnalysisError("%s: time stamps do not increase" % name)
+    return t, x
+
+
+def noise_level(x):
+    """Robust estimate of white measurement noise [unit of x] from the second difference.
+
+    For a smooth signal sampled finely the second difference is ~x'' dt^2 (tiny); for white noise
+    of std s it has std s sqrt(6). The MAD makes it insensitive to a few jumps.
+    """
+    x = np.asarray(x, dtype=float)
+    if x.size < 5:
+        return 0.0
+    d2 = np.diff(x, 2)
+    mad = np.median(np.abs(d2 - np.median(d2)))
+    return 1.4826 * mad / math.sqrt(6.0)
+
+
+def _refine_peak(t, a, i):
+    """Parabolic refinement of a peak of a = |x| at sample i, done on log a (exact for a pure
+    exponential, good near the extremum of a cosine). Returns (t_peak, a_peak)."""
+    if i <= 0 or i >= len(a) - 1 or a[i - 1] <= 0 or a[i + 1] <= 0 or a[i] <= 0:
+        return t[i], a[i]
+    y0, y1, y2 = math.log(a[i - 1]), math.log(a[i]), math.log(a[i + 1])
+    h0, h1 = t[i] - t[i - 1], t[i + 1] - t[i]
+    # parabola through (-h0, y0), (0, y1), (h1, y2)
+    denom = h0 * h1 * (h0 + h1)
+    if denom <= 0:
+        return t[i], a[i]
+    c2 = (h0 * (y2 - y1) + h1 * (y0 - y1)) / denom
+    c1 = ((y2 - y1) * h0 * h0 - (y0 - y1) * h1 * h1) / denom
+    if c2 >= 0:
+        return t[i], a[i]
+    s = -c1 / (2 * c2)
+    if not (-h0 <= s <= h1):
+        return t[i], a[i]
+    return t[i] + s, math.exp(y1 + c1 * s + c2 * s * s)
+
+
+def find_peaks_abs(t, x, floor):
+    """One peak of |x| per half-cycle: list of (t_peak, |x|_peak), refined.
+
+    Half-cycles are separated by sign changes with hysteresis (x must pass beyond +-floor on the
+    other side), so measurement noise around a zero crossing does not create peaks. A half-cycle
+    whose maximum is at the first or last sample (start of the window, or cut off by its end) is
+    not a peak.
+    """
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    a = np.abs(x)
+    n = len(a)
+    peaks = []
+    sign = 0
+    seg_start = 0
+    bounds = []
+    for i in range(n):
+        if x[i] > floor:
+            s = 1
+        elif x[i] < -floor:
+            s = -1
+        else:
+            continue
+        if sign == 0:
+            sign = s
+        elif s != sign:
+            bounds.append((seg_start, i))
+            seg_start = i
+            sign = s
+    bounds.append((seg_start, n))
+    for lo, hi in bounds:
+        i = lo + int(np.argmax(a[lo:hi]))
+        if i == 0 or i == n - 1 or a[i] <= floor:
+            continue
+        peaks.append(_refine_peak(t, a, i))
+    return peaks
+
+
+def _linfit(x, y, w=None):
+    """Weighted least-squares line y = slope x + intercept; returns (slope, intercept, r2)."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    w = np.ones_like(x) if w is None else np.asarray(w, dtype=float)
+    sw = np.sqrt(w)
+    A = np.vstack([x, np.ones_like(x)]).T
+    coef, _, _, _ = np.linalg.lstsq(A * sw[:, None], y * sw, rcond=None)
+    yhat = A @ coef
+    ybar = float(np.sum(w * y) / np.sum(w))
+    ss_res = float(np.sum(w * (y - yhat) ** 2))
+    ss_tot = float(np.sum(w * (y - ybar) ** 2))
+    r2 = 1.0 - ss_res / ss_tot if ss_tot > 0 else 1.0
+    return float(coef[0]), float(coef[1]), r2
+
+
+def fit_decay_rate(t, x, t_start=None, t_end=None, floor=None, skip_fraction=0.5, name="signal"):
+    """Fitted exponential decay rate zeta [1/s] of x(t) about 0 on [t_start, t_end].
+
+    floor: amplitudes at or below it are ignored (numerical floor or measurement noise); default
+    max(1e-7 max|x|, 20 x noise_level(x)).
+    skip_fraction: peaks above skip_fraction * (largest peak) at the very start are kept only if
+    fewer than 3 peaks would remain (they carry the faster roots); for the log-linear tail only
+    samples below skip_fraction * max|x| are used.
+    Returns a dict: rate (zeta, > 0 decays), method ('peaks' | 'log-linear' | None), points,
+    r2, t_from, t_to, omega (from the peak spacing, [rad/s], None if not oscillatory),
+    amplitude (envelope at t_from), message.
+    """
+    t, x = check_series(t, x, name)
+    sel = np.ones_like(t, dtype=bool)
+    if t_start is not None:
+        sel &= t >= t_start
+    if t_end is not None:
+        sel &= t <= t_end
+    t, x = t[sel], x[sel]
+    out = {"rate": None, "method": None, "points": 0, "r2": None, "t_from": None, "t_to": None,
+           "omega": None, "amplitude": None, "message": ""}
+    if t.size < 10:
+        out["message"] = "%s: fewer than 10 samples in the analysis window" % name
+        return out
+    a = np.abs(x)
+    amax = float(np.max(a))
+    if amax <= 0:
+        out["message"] = "%s is identically zero in the analysis window" % name
+        return out
+    noise = noise_level(x)
+    if floor is None:
+        floor = max(1e-7 * amax, 20.0 * noise)
+    peaks = find_peaks_abs(t, x, floor)
+    # start at the largest peak (before it the response is still building up), unless the
+    # largest peak is in the last third of the peaks: then the response grows, keep them all
+    if peaks:
+        k0 = int(np.argmax([p[1] for p in peaks]))
+        if k0 < (2 * len(peaks)) // 3 or len(peaks) < 3:
+            peaks = peaks[k0:]
+    # drop the leading peaks dominated by the faster roots when enough peaks remain
+    if len(peaks) >= 6:
+        lead = [p for p in peaks if p[1] > skip_fraction * peaks[0][1]]
+        if len(peaks) - len(lead) >= 3:
+            peaks = peaks[len(lead):]
+    if len(peaks) >= 3:
+        tp = np.array([p[0] for p in peaks])
+        ap = np.array([p[1] for p in peaks])
+        # the error of log|x| at a peak is ~ noise / |x|: weight accordingly
+        w = 1.0 / ((noise / ap) ** 2 + 1e-6)
+        slope, icpt, r2 = _linfit(tp, np.log(ap), w)
+        out.update(rate=-slope, method="peaks", points=len(peaks), r2=r2, t_from=float(tp[0]),
+                   t_to=float(tp[-1]), amplitude=float(math.exp(icpt + slope * tp[0])))
+        spacing = np.diff(tp)
+        if spacing.size:
+            out["omega"] = float(math.pi / np.mean(spacing))
+        return out
+    # non-oscillatory: log-linear tail after the maximum, away from the floor and the start
+    imax = int(np.argmax(a))
+    tail = np.arange(t.size) >= imax
+    use = tail & (a > floor) & (a < skip_fraction * amax)
+    # one sign only (after the last zero crossing of the tail)
+    sgn = np.sign(x)
+    cross = np.where(tail[1:] & (sgn[1:] != sgn[:-1]))[0]
+    if cross.size:
+        use &= np.arange(t.size) > cross[-1]
+    idx = np.where(use)[0]
+    if idx.size < 5:
+        # growing response: fit from the start to the maximum
+        if imax >= 5 and a[imax] > 2 * a[0] and a[0] > floor:
+            idx = np.arange(0, imax + 1)
+            idx = idx[a[idx] > floor]
+        if idx.size < 5:
+            out["message"] = ("%s: no usable decay (fewer than 3 peaks and no exponential tail "
+                              "above the floor %.3g)" % (name, floor))
+            return out
+    slope, icpt, r2 = _linfit(t[idx], np.log(a[idx]))
+    out.update(rate=-slope, method="log-linear", points=int(idx.size), r2=r2,
+               t_from=float(t[idx[0]]), t_to=float(t[idx[-1]]),
+               amplitude=float(math.exp(icpt + slope * t[idx[0]])))
+    return out
+
+
+def settling_time(t, x, target=0.0, t_start=None, t_end=None, band=SETTLING_BAND, scale=None):
+    """Time [s] after t_start from which |x - target| stays within band * scale until t_end.
+
+    scale defaults to the largest |x - target| in the window. Returns None when the last sample
+    is outside the band (not settled) and 0 when the whole window is inside.
+    """
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    sel = np.ones_like(t, dtype=bool)
+    if t_start is not None:
+        sel &= t >= t_start
+    if t_end is not None:
+        sel &= t <= t_end
+    t, x = t[sel], x[sel]
+    if t.size == 0:
+        return None
+    dev = np.abs(x - target)
+    if scale is None:
+        scale = float(np.max(dev))
+    if scale <= 0:
+        return 0.0
+    outside = np.where(dev > band * scale)[0]
+    t0 = t[0] if t_start is None else t_start
+    if outside.size == 0:
+        return 0.0
+    last = outside[-1]
+    if last == t.size - 1:
+        return None
+    return float(t[last + 1] - t0)
+
+
+def jackknife_events(t, psi2, flag=None, limit=1.2):
+    """Times [s] at which the jackknife condition starts: the plant's flag rising (when given)
+    or |psi2| first exceeding limit [rad]. Returns a sorted list of dicts {t, psi2, source}."""
+    t = np.asarray(t, dtype=float)
+    psi2 = np.asarray(psi2, dtype=float)
+    events = []
+    if flag is not None:
+        f = np.asarray(flag, dtype=bool)
+        rise = np.where(f & ~np.concatenate([[False], f[:-1]]))[0]
+        for i in rise:
+            events.append({"t": float(t[i]), "psi2": float(psi2[i]), "source": "plant flag"})
+    over = np.abs(psi2) > limit
+    rise = np.where(over & ~np.concatenate([[False], over[:-1]]))[0]
+    for i in rise:
+        if not any(abs(e["t"] - t[i]) < 1e-9 for e in events):
+            events.append({"t": float(t[i]), "psi2": float(psi2[i]),
+                           "source": "|psi2| > %.3g rad" % limit})
+    events.sort(key=lambda e: e["t"])
+    return events
+
+
+def classify(fit, jackknifes, amp_start, amp_end, rate_tol=1e-3):
+    """Stable / unstable verdict of a perturbation response.
+
+    fit: result of fit_decay_rate for the headline signal; jackknifes: list of events;
+    amp_start, amp_end: largest |x| in the first and last 10 % of the window.
+    Returns (verdict, reason) with verdict in 'stable', 'unstable', 'marginal', 'inconclusive'.
+    """
+    if jackknifes:
+        return "unstable", "jackknife at t = %.3f s" % jackknifes[0]["t"]
+    rate = fit.get("rate") if fit else None
+    if rate is not None and fit.get("r2") is not None and fit["r2"] > 0.9:
+        if rate > rate_tol:
+            if amp_end > amp_start:
+                return "inconclusive", ("fitted decay %.4g 1/s but the amplitude grew over the "
+                                        "window" % rate)
+            return "stable", "fitted decay rate %.4g 1/s > 0" % rate
+        if rate < -rate_tol:
+            return "unstable", "fitted growth rate %.4g 1/s" % (-rate)
+        return "marginal", "fitted rate %.3g 1/s within +-%.g of zero" % (rate, rate_tol)
+    if amp_start > 0 and amp_end < 0.1 * amp_start:
+        return "stable", "amplitude fell below 10 % of its start (no clean exponential fit)"
+    if amp_start > 0 and amp_end > 2 * amp_start:
+        return "unstable", "amplitude more than doubled (no clean exponential fit)"
+    return "inconclusive", fit.get("message", "") if fit else "no fit"
+
+
+def edge_amplitudes(t, x, t_start=None, t_end=None, fraction=0.1):
+    """Largest |x| in the first and in the last `fraction` of the window."""
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    t0 = t[0] if t_start is None else t_start
+    t1 = t[-1] if t_end is None else t_end
+    span = t1 - t0
+    first = (t >= t0) & (t <= t0 + fraction * span)
+    last = (t >= t1 - fraction * span) & (t <= t1)
+    a0 = float(np.max(np.abs(x[first]))) if np.any(first) else 0.0
+    a1 = float(np.max(np.abs(x[last]))) if np.any(last) else 0.0
+    return a0, a1
+
+
+def trailer_path(X, Y, psi1, psi2, b, l_c, l_2):
+    """Ground positions [m] of the hitch I and the trailer axle T from the car's C1 pose
+    (paper 000 eq. 6: hitch b behind C1 along the car, trailer heading psi1 + psi2)."""
+    X, Y, psi1, psi2 = (np.asarray(v, dtype=float) for v in (X, Y, psi1, psi2))
+    hx = X - b * np.cos(psi1)
+    hy = Y - b * np.sin(psi1)
+    th = psi1 + psi2
+    tx = hx - (l_c + l_2) * np.cos(th)
+    ty = hy - (l_c + l_2) * np.sin(th)
+    return (hx, hy), (tx, ty)
+
+
+def lane_change_metrics(t, Y, width, t_start, t_end=None):
+    """Lane change to Y = width starting at t_start: final error, overshoot beyond the target
+    [m] (positive past the lane, in the direction of the change), settling time [s]."""
+    t = np.asarray(t, dtype=float)
+    Y = np.asarray(Y, dtype=float)
+    sel = t >= t_start
+    if t_end is not None:
+        sel &= t <= t_end
+    if not np.any(sel) or width == 0:
+        return None
+    ts, ys = t[sel], Y[sel]
+    sgn = 1.0 if width > 0 else -1.0
+    overshoot = float(max(0.0, np.max(sgn * (ys - width))))
+    return {
+        "width": float(width),
+        "final_error": float(ys[-1] - width),
+        "overshoot": overshoot,
+        "settling_time": settling_time(ts, ys, target=width, t_start=t_start,
+                                       scale=abs(width)),
+    }

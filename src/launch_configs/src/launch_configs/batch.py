@@ -1,0 +1,175 @@
+"""Batch view over a folder of bags: measured stable/unstable gain points over the theoretical
+boundary (paper 000, Fig. 5). Runs are grouped by everything but (P_Y, P_psi1): vehicle, V,
+P_psi2, delay, filter, sampling; each group gets one chart."""
+import csv
+import glob
+import os
+import sys
+import time
+
+import numpy as np
+
+from . import report, theory
+from .bag_io import BagError, read_run, run_parameters
+
+
+def _group_key(s):
+    p = s["parameters"]
+    veh = tuple(sorted((s.get("vehicle") or {}).items()))
+    return (veh, p["V"], p["P_psi2"], p["tau"] or 0.0, p["T_f"] or 0.0, p["T_s"] or 0.0)
+
+
+def find_bags(folder):
+    bags = sorted(glob.glob(os.path.join(folder, "**", "*.bag"), recursive=True))
+    bags += sorted(glob.glob(os.path.join(folder, "**", "*.bag.active"), recursive=True))
+    return bags
+
+
+def run_batch(folder, out_dir, overrides=None, tool=None, theory_enabled=True, per_bag=False,
+              grid_n=61, progress=True):
+    """Analyses every bag under folder; writes out_dir/batch.md, points.csv, chart_<k>.png.
+    Returns dict points (list), skipped (list of (bag, message)), groups."""
+    bags = find_bags(folder)
+    if not bags:
+        raise BagError("%s: no *.bag files found" % folder)
+    points, skipped = [], []
+    t0 = time.time()
+    for k, b in enumerate(bags):
+        if progress:
+            el = time.time() - t0
+            eta = el / k * (len(bags) - k) if k else float("nan")
+            sys.stderr.write("batch: %d/%d %s (ETA %.0f s)\n" % (k + 1, len(bags),
+                                                               os.path.basename(b), eta))
+        try:
+            run = read_run(b)
+            params = report.apply_overrides(run_parameters(run), overrides)
+            if per_bag:
+                d = os.path.join(out_dir, "runs", os.path.splitext(os.path.basename(b))[0])
+                os.makedirs(d, exist_ok=True)
+                s = report.make_report(run, d, overrides, tool, theory_enabled, chart=False)
+            else:
+                s = report.analyse(run, params)
+            if s["parameters"]["P_Y"] is None or s["parameters"]["P_psi1"] is None:
+                skipped.append((b, "gains unknown (no run_info)"))
+                continue
+            points.append(s)
+        except BagError as e:
+            skipped.append((b, str(e)))
+    groups = {}
+    for s in points:
+        groups.setdefault(_group_key(s), []).append(s)
+    charts = []
+    for gi, (key, pts) in enumerate(sorted(groups.items(), key=lambda kv: str(kv[0]))):
+        charts.append(_group_chart(gi, key, pts, out_dir, tool, theory_enabled, grid_n))
+    _write_points(points, os.path.join(out_dir, "points.csv"))
+    _write_md(folder, points, skipped, charts, os.path.join(out_dir, "batch.md"))
+    return {"points": points, "skipped": skipped, "charts": charts}
+
+
+def _group_chart(gi, key, pts, out_dir, tool, theory_enabled, n, ranges=None, png=None):
+    """Chart of one group: theory (if available) and the measured points by verdict.
+    ranges: ((a, b, N), (a, b, N)) of the points' grid; the chart extends it by half a cell."""
+    veh, V, P2, tau, T_f, T_s = key
+    py = np.array([s["parameters"]["P_Y"] for s in pts])
+    p1 = np.array([s["parameters"]["P_psi1"] for s in pts])
+    if ranges:
+        (ya, yb, yn), (pa, pb, pn) = ranges
+        hy = 0.5 * (yb - ya) / max(int(yn) - 1, 1)
+        hp = 0.5 * (pb - pa) / max(int(pn) - 1, 1)
+        rng_y, rng_1 = (ya - hy, yb + hy, n), (pa - hp, pb + hp, n)
+    else:
+        span_y = max(np.ptp(py), 0.2 * max(abs(py).max(), 0.1))
+        span_1 = max(np.ptp(p1), 0.2 * max(abs(p1).max(), 1.0))
+        rng_y = (min(py.min() - 0.3 * span_y, -0.05 * span_y),
+                 max(py.max() + 0.3 * span_y, 0.05 * span_y), n)
+        rng_1 = (p1.min() - 0.3 * span_1, p1.max() + 0.3 * span_1, n)
+    info = {"index": gi, "V": V, "P_psi2": P2, "tau": tau, "T_f": T_f, "T_s": T_s,
+            "n": len(pts), "png": png or "chart_%d.png" % gi, "error": None, "agree": None}
+    chart = None
+    if theory_enabled and veh and V is not None and P2 is not None:
+        try:
+            tdir = os.path.join(out_dir, "theory_%d" % gi)
+            os.makedirs(tdir, exist_ok=True)
+            pf = theory.write_vehicle_file(dict(veh), os.path.join(tdir, "vehicle.yaml"))
+            chart = theory.chart(pf, V, P2, rng_y, rng_1, os.path.join(tdir, "chart.csv"),
+                                 tau, T_f, T_s, tool=tool)
+        except theory.TheoryError as e:
+            info["error"] = str(e)
+    elif theory_enabled:
+        info["error"] = "vehicle, V or P_psi2 unknown"
+    if chart is not None:
+        # theory verdict at each measured point, by nearest grid cell
+        agree = 0
+        for s in pts:
+            iy = int(np.argmin(np.abs(chart["PY"] - s["parameters"]["P_Y"])))
+            i1 = int(np.argmin(np.abs(chart["Ppsi1"] - s["parameters"]["P_psi1"])))
+            th = "stable" if chart["max_re"][i1, iy] < 0 else "unstable"
+            s["theory_verdict_grid"] = th
+            agree += int(th == s["verdict"])
+        info["agree"] = agree
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 5.5))
+    title = "V = %g m/s, P_psi2 = %g, tau = %g s, T_f = %g s" % (V or 0, P2 or 0, tau, T_f)
+    if chart is not None:
+        report.draw_chart(ax, chart, title)
+    else:
+        ax.set_title(title + " (no theory)")
+        ax.set_xlabel("P_Y [rad/m]")
+        ax.set_ylabel("P_psi1 [-]")
+    style = {"stable": ("o", "g"), "unstable": ("x", "r"), "marginal": ("s", "orange"),
+             "inconclusive": ("^", "0.4")}
+    for v, (m, c) in style.items():
+        sel = [s for s in pts if s["verdict"] == v]
+        if sel:
+            ax.plot([s["parameters"]["P_Y"] for s in sel],
+                    [s["parameters"]["P_psi1"] for s in sel], m, color=c, ms=7, mew=2,
+                    ls="none", label="%s (%d)" % (v, len(sel)))
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, info["png"]), dpi=110)
+    plt.close(fig)
+    return info
+
+
+def _write_points(points, path):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["bag", "V", "P_Y", "P_psi1", "P_psi2", "tau", "T_f", "verdict",
+                    "decay_rate", "peak_hitch_angle", "jackknife", "theory_verdict_grid"])
+        for s in points:
+            p = s["parameters"]
+            w.writerow([s["bag"], p["V"], p["P_Y"], p["P_psi1"], p["P_psi2"], p["tau"], p["T_f"],
+                        s["verdict"], s["decay_rate"], s["peak_hitch_angle"],
+                        int(bool(s["jackknife_events"])), s.get("theory_verdict_grid", "")])
+
+
+def _write_md(folder, points, skipped, charts, path):
+    L = ["# Batch report: %s\n" % os.path.abspath(folder),
+         "%d runs analysed, %d skipped.\n" % (len(points), len(skipped))]
+    for c in charts:
+        L.append("## V = %g m/s, P_psi2 = %g, tau = %g s, T_f = %g s (%d runs)\n" % (
+            c["V"] or 0, c["P_psi2"] or 0, c["tau"], c["T_f"], c["n"]))
+        if c["error"]:
+            L.append("theory: %s\n" % c["error"])
+        if c["agree"] is not None:
+            L.append("measured verdict equals the linear theory at %d of %d points.\n"
+                     % (c["agree"], c["n"]))
+        L.append("![chart](%s)\n" % c["png"])
+    L.append("| bag | P_Y | P_psi1 | verdict | decay rate [1/s] | peak psi2 [rad] |")
+    L.append("|---|---|---|---|---|---|")
+    for s in points:
+        p = s["parameters"]
+        L.append("| %s | %.4g | %.4g | %s | %s | %.3g |" % (
+            os.path.basename(s["bag"]), p["P_Y"], p["P_psi1"], s["verdict"],
+            "n/a" if s["decay_rate"] is None else "%.4g" % s["decay_rate"],
+            s["peak_hitch_angle"]))
+    if skipped:
+        L.append("\n## Skipped\n")
+        for b, m in skipped:
+            L.append("- `%s`: %s" % (b, m))
+    with open(path, "w") as f:
+        f.write("\n".join(L) + "\n")

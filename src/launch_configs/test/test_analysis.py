@@ -1,0 +1,140 @@
+#!/usr/bin/env python3
+"""Unit tests of launch_configs.analysis on analytic responses (expectations from closed forms)."""
+import math
+import os
+import sys
+import unittest
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "src"))
+from launch_configs import analysis  # noqa: E402
+
+
+class DecayRateTest(unittest.TestCase):
+    def test_damped_cosine(self):
+        # x = A e^{-zeta t} cos(omega t + phi): the extrema lie on A' e^{-zeta t} exactly
+        zeta, omega = 0.37, 1.3
+        t = np.arange(0.0, 30.0, 0.001)
+        x = 0.05 * np.exp(-zeta * t) * np.cos(omega * t + 0.4)
+        f = analysis.fit_decay_rate(t, x)
+        self.assertEqual(f["method"], "peaks")
+        self.assertAlmostEqual(f["rate"], zeta, delta=1e-4 * zeta)
+        self.assertAlmostEqual(f["omega"], omega, delta=1e-3 * omega)
+        self.assertGreater(f["r2"], 0.999999)
+
+    def test_dominant_root_behind_a_fast_mode(self):
+        # a faster mode (rate 2) must not bias the rate of the dominant one (0.37)
+        t = np.arange(0.0, 30.0, 0.001)
+        x = 0.05 * np.exp(-0.37 * t) * np.cos(1.3 * t + 0.4) + 0.04 * np.exp(-2.0 * t)
+        f = analysis.fit_decay_rate(t, x)
+        self.assertAlmostEqual(f["rate"], 0.37, delta=1e-3)
+
+    def test_real_roots_log_linear(self):
+        # overdamped: two real roots -0.5 and -3; the tail decays at 0.5
+        t = np.arange(0.0, 25.0, 0.002)
+        x = 0.05 * np.exp(-0.5 * t) - 0.03 * np.exp(-3.0 * t)
+        f = analysis.fit_decay_rate(t, x)
+        self.assertEqual(f["method"], "log-linear")
+        self.assertAlmostEqual(f["rate"], 0.5, delta=5e-3)
+
+    def test_growing_oscillation_is_negative(self):
+        t = np.arange(0.0, 20.0, 0.001)
+        x = 1e-3 * np.exp(0.2 * t) * np.sin(2.0 * t)
+        f = analysis.fit_decay_rate(t, x)
+        self.assertAlmostEqual(f["rate"], -0.2, delta=1e-3)
+
+    def test_noise_floor(self):
+        # white noise of 1e-4 on a 0.1 amplitude: the fit stays within 5 % over 5 seeds
+        t = np.arange(0.0, 20.0, 0.01)
+        for seed in range(5):
+            rng = np.random.default_rng(seed)
+            x = 0.1 * np.exp(-0.5 * t) * np.cos(3.0 * t) + rng.normal(0.0, 1e-4, t.size)
+            f = analysis.fit_decay_rate(t, x)
+            self.assertAlmostEqual(f["rate"], 0.5, delta=0.05 * 0.5, msg="seed %d" % seed)
+            self.assertAlmostEqual(analysis.noise_level(x), 1e-4, delta=3e-5)
+
+    def test_window(self):
+        # decays at 0.4 before t = 20, then something else: the window excludes it
+        t = np.arange(0.0, 40.0, 0.001)
+        x = np.where(t < 20, 0.05 * np.exp(-0.4 * t) * np.cos(2 * t), 0.3 * np.sin(t))
+        f = analysis.fit_decay_rate(t, x, t_start=0.0, t_end=19.99)
+        self.assertAlmostEqual(f["rate"], 0.4, delta=1e-3)
+        self.assertLess(f["t_to"], 20.0)
+
+    def test_zero_signal_has_no_rate(self):
+        t = np.arange(0.0, 1.0, 0.01)
+        f = analysis.fit_decay_rate(t, np.zeros_like(t))
+        self.assertIsNone(f["rate"])
+        self.assertIn("zero", f["message"])
+
+    def test_bad_input(self):
+        t = np.arange(0.0, 1.0, 0.01)
+        x = np.ones_like(t)
+        x[3] = float("nan")
+        with self.assertRaises(analysis.AnalysisError):
+            analysis.fit_decay_rate(t, x)
+        with self.assertRaises(analysis.AnalysisError):
+            analysis.fit_decay_rate(t[::-1], np.ones_like(t))
+        with self.assertRaises(analysis.AnalysisError):
+            analysis.fit_decay_rate(t[:5], np.ones(5))
+
+
+class OtherMetricsTest(unittest.TestCase):
+    def test_settling_time_of_an_exponential(self):
+        # |x| = e^{-zeta t} enters the 2 % band at ln(50) / zeta
+        zeta = 0.5
+        t = np.arange(0.0, 20.0, 0.001)
+        st = analysis.settling_time(t, 0.1 * np.exp(-zeta * t))
+        self.assertAlmostEqual(st, math.log(50.0) / zeta, delta=0.0011)
+
+    def test_not_settled(self):
+        t = np.arange(0.0, 10.0, 0.01)
+        self.assertIsNone(analysis.settling_time(t, np.sin(t)))
+
+    def test_jackknife_events(self):
+        t = np.arange(0.0, 10.0, 0.01)
+        psi2 = 0.2 * t
+        flag = np.abs(psi2) > 1.2
+        ev = analysis.jackknife_events(t, psi2, flag, 1.2)
+        self.assertEqual(len(ev), 1)
+        self.assertAlmostEqual(ev[0]["t"], 6.01, delta=0.011)
+        ev = analysis.jackknife_events(t, -psi2, None, 1.0)
+        self.assertAlmostEqual(ev[0]["t"], 5.01, delta=0.011)
+        self.assertEqual(analysis.jackknife_events(t, 0 * t, None, 1.0), [])
+
+    def test_classify(self):
+        ok = {"rate": 0.3, "r2": 0.999}
+        self.assertEqual(analysis.classify(ok, [], 0.05, 1e-4)[0], "stable")
+        self.assertEqual(analysis.classify({"rate": -0.3, "r2": 0.999}, [], 0.01, 0.1)[0],
+                         "unstable")
+        self.assertEqual(analysis.classify(ok, [{"t": 3.0}], 0.05, 1e-4)[0], "unstable")
+        self.assertEqual(analysis.classify({"rate": None, "message": "x"}, [], 0.0, 0.0)[0],
+                         "inconclusive")
+
+    def test_trailer_path_straight(self):
+        # straight and aligned: hitch b behind C1, axle l_c + l_2 behind the hitch
+        (hx, hy), (tx, ty) = analysis.trailer_path([5.0], [1.0], [0.0], [0.0], 1.8, 0.7, 1.3)
+        self.assertAlmostEqual(hx[0], 3.2)
+        self.assertAlmostEqual(tx[0], 5.0 - 1.8 - 2.0)
+        self.assertAlmostEqual(ty[0], 1.0)
+        # trailer folded by +90 deg: its axle lies to the right of the hitch... heading psi1+psi2
+        (hx, hy), (tx, ty) = analysis.trailer_path([0.0], [0.0], [0.0], [math.pi / 2], 1.0, 0.5,
+                                                   0.5)
+        self.assertAlmostEqual(tx[0], -1.0)
+        self.assertAlmostEqual(ty[0], -1.0)
+
+    def test_lane_change_metrics(self):
+        t = np.arange(0.0, 30.0, 0.01)
+        W = 3.5
+        # a step response with a known overshoot of 0.2 m, settling afterwards
+        s = np.clip((t - 5.0) / 10.0, 0, 1)
+        Y = W * s + 0.2 * np.sin(np.pi * np.clip((t - 12.0) / 6.0, 0, 1))
+        m = analysis.lane_change_metrics(t, Y, W, 5.0)
+        self.assertAlmostEqual(m["overshoot"], 0.2, delta=2e-3)
+        self.assertAlmostEqual(m["final_error"], 0.0, delta=1e-9)
+        self.assertIsNotNone(m["settling_time"])
+
+
+if __name__ == "__main__":
+    unittest.main()
