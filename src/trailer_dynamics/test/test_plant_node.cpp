@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <vector>
 
@@ -158,12 +159,9 @@ TEST(PlantContract, ResetPutsThePlantIntoTheGivenState) {
   EXPECT_FALSE(srv.response.success);
 }
 
-TEST(PlantContract, BadParameterMakesTheNodeExitNonZeroNamingTheKey) {
-  ros::NodeHandle nh;
-  const char* keys[] = {"m1", "m2",  "J1",  "J2",  "e_f", "e_r",
-                        "b",  "l_c", "l_2", "C_F", "C_R", "C_T"};
-  for (const char* k : keys) nh.setParam(std::string("/bad_plant/") + k, 1.0);
-  nh.setParam("/bad_plant/l_c", -0.7);
+TEST(PlantContract, BadParameterFileMakesTheNodeExitNonZeroNamingTheKey) {
+  const std::string load = std::string("rosparam load ") + BAD_VEHICLE_FILE + " /bad_plant";
+  ASSERT_EQ(std::system(load.c_str()), 0) << load;
   const std::string cmd = std::string(PLANT_BINARY) + " __name:=bad_plant 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
