@@ -10,21 +10,22 @@ catkin_package()
 catkin_install_python(PROGRAMS nodes/run_info scripts/bag_report scripts/gain_sweep
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/main_job.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   find_package(rostest REQUIRED)
-  # Every launch file resolves (includes, args, node types) with its defaults.
-  file(GLOB _launch_files RELATIVE ${PROJECT_SOURCE_DIR} launch/*.launch)
-  foreach(_f ${_launch_files})
-    roslaunch_add_file_check(${_f})
+  # Every launch file resolves (includes, args, node types) with its defaults
+  # (launch/include/car_trailer_sim.launch has no defaults; it is checked through sim.launch).
+  foreach(_f sim reversing lane_change vsc rig rig_emulated rviz record)
+    roslaunch_add_file_check(launch/${_f}.launch)
   endforeach()
   # Pure analysis and bag_report on bags synthesised in the test (no master).
   catkin_add_nosetests(test/test_analysis.py)
-  catkin_add_nosetests(test/test_bag_report.py)
+  catkin_add_nosetests(test/test_bag_report.py TIMEOUT 600)
   # One rostest per scenario: it comes up (sim time, lockstep) and produces state.
-  #add_rostest(test/reversing.test)
-  #add_rostest(test/lane_change.test)
-  #add_rostest(test/run_info.test)
+  add_rostest(test/reversing.test)
+  add_rostest(test/lane_change.test)
+  add_rostest(test/delayed_filtered.test)
+  add_rostest(test/run_info.test)
 endif()

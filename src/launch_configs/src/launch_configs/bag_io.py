@@ -228,6 +228,9 @@ def run_parameters(run):
             for k in GAIN_KEYS:
                 out[k] = _num(d[k])
             out["sources"]["gains"] = path or "/"
+            if out["V"] is None and _num(d.get("V")) is not None:
+                out["V"] = _num(d["V"])  # the rig: no plant, the controller knows V
+                out["sources"]["V"] = path + "/V"
             for key, names in (("tau", ("tau", "delay")), ("T_f", ("T_f", "filter")),
                                ("T_s", ("T_s", "sample"))):
                 for n in names:
@@ -249,6 +252,11 @@ def run_parameters(run):
             if "start" in lc:
                 out["lane_change"] = lc
                 out["sources"]["lane_change"] = path
+    if out["V"] is None and run.get("V") is not None and len(run["V"]):
+        v = float(np.median(run["V"]))
+        if v != 0.0:
+            out["V"] = v  # as the plant or the rig driver reported it in the state
+            out["sources"]["V"] = "state messages (median)"
     lc = out["lane_change"]
     if lc and "duration" not in lc and lc.get("length") and out["V"]:
         lc["duration"] = lc["length"] / abs(out["V"])

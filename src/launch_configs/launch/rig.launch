@@ -1,0 +1,64 @@
+<?xml version="1.0"?>
+<!-- The 1:10 treadmill rig (paper 000, section 4): the rig driver (UDP link to the rig's
+     real-time controller), the steering controller (the same node as in simulation), run_info,
+     optional rviz and recording. Wall time: the rig owns the time stamps.
+       roslaunch launch_configs rig.launch record:=true bag:=/data/run1.bag P_Y:=-8
+     The driver sends steering only after it has been armed (rig_driver's arm service). -->
+<launch>
+  <arg name="vehicle" default="$(find launch_configs)/config/rig_1to10.yaml"
+       doc="vehicle file of the rig (for run_info and the theory)"/>
+  <arg name="gains_file" default="$(find rig_driver)/config/rig_gains.yaml"
+       doc="P_Y, P_psi1, P_psi2, V of the rig"/>
+  <arg name="scenario" default="rig_straight"/>
+  <arg name="scenario_file" default="$(find launch_configs)/config/scenarios/$(arg scenario).yaml"/>
+  <arg name="speed" default="" doc="treadmill speed as signed V [m/s]"/>
+  <arg name="P_Y" default=""/>
+  <arg name="P_psi1" default=""/>
+  <arg name="P_psi2" default=""/>
+  <arg name="delay" default="" doc="extra feedback delay tau [s]"/>
+  <arg name="filter" default="" doc="measurement filter T_f [s]"/>
+  <arg name="sample" default="" doc="sample-and-hold T_s [s]"/>
+  <arg name="driver" default="true" doc="start rig_driver (false: it runs elsewhere)"/>
+  <arg name="record" default="false"/>
+  <arg name="bag" default=""/>
+  <arg name="bag_dir" default="$(optenv HOME /tmp)"/>
+  <arg name="rviz" default="false"/>
+
+  <param name="/use_sim_time" value="false"/>
+
+  <include if="$(arg driver)" file="$(find rig_driver)/launch/driver.launch"/>
+
+  <!-- the vehicle, so that the bag carries it (the rig has no plant node to hold it) -->
+  <rosparam ns="vehicle" command="load" file="$(arg vehicle)"/>
+  <rosparam ns="trailer_controller" command="load" file="$(arg gains_file)"/>
+  <rosparam command="load" file="$(arg scenario_file)"/>
+
+  <node pkg="trailer_control" type="trailer_controller" name="trailer_controller"
+        output="screen">
+    <param name="mode" value="event"/>
+    <param if="$(eval speed != '')" name="V" value="$(arg speed)"/>
+    <param if="$(eval P_Y != '')" name="P_Y" value="$(arg P_Y)"/>
+    <param if="$(eval P_psi1 != '')" name="P_psi1" value="$(arg P_psi1)"/>
+    <param if="$(eval P_psi2 != '')" name="P_psi2" value="$(arg P_psi2)"/>
+    <param if="$(eval delay != '')" name="tau" value="$(arg delay)"/>
+    <param if="$(eval filter != '')" name="T_f" value="$(arg filter)"/>
+    <param if="$(eval sample != '')" name="T_s" value="$(arg sample)"/>
+  </node>
+
+  <node pkg="launch_configs" type="run_info" name="run_info" output="screen">
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="vehicle_file" value="$(arg vehicle)"/>
+    <param name="scenario_file" value="$(arg scenario_file)"/>
+    <param name="namespaces" value="vehicle trailer_controller rig_driver rig_emulator"/>
+  </node>
+
+  <include file="$(find launch_configs)/launch/record.launch" if="$(arg record)">
+    <arg name="bag" value="$(arg bag)"/>
+    <arg name="bag_dir" value="$(arg bag_dir)"/>
+    <arg name="prefix" value="$(arg scenario)"/>
+  </include>
+
+  <include file="$(find launch_configs)/launch/rviz.launch" if="$(arg rviz)">
+    <arg name="description" value="rig_1to10"/>
+  </include>
+</launch>
