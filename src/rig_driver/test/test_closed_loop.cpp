@@ -1,0 +1,89 @@
+// Driver core + emulator core in one process (no sockets), closed by eq. (15) with the rig gains
+// at V = -0.3 m/s: the perturbed reversing motion converges, also with 5 % loss both ways; the
+// same perturbation without arming jackknifes (so the test can fail).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "rig_driver/rig_driver_core.h"
+#include "rig_driver/rig_emulator.h"
+
+using namespace rig_driver;
+namespace td = trailer_dynamics;
+
+namespace {
+constexpr double kPY = -10.0, kP1 = 8.0, kP2 = 10.0;  // config/rig_gains.yaml
+
+struct Outcome {
+  double final_abs_psi2_max = 0, final_abs_Y_max = 0, final_abs_psi1_max = 0;
+  double peak_psi2 = 0;
+  bool jackknifed = false;
+  std::uint64_t lost = 0;
+};
+
+Outcome run(double loss, bool arm, double seconds) {
+  EmulatorConfig ec;
+  ec.initial[td::kPsi2] = 0.1;
+  ec.initial[td::kY] = 0.02;
+  ec.psi1_offset = 12000;
+  ec.psi2_offset = 50;
+  ec.y_offset = -3000;
+  ec.measurement_faults.loss = loss;
+  ec.command_faults.loss = loss;
+  ec.seed = 11;
+  RigEmulator emu(ec);
+  DriverConfig dc;
+  dc.calibration.psi1_offset = 12000;
+  dc.calibration.psi2_offset = 50;
+  dc.calibration.y_offset = -3000;
+  RigDriverCore drv(dc);
+  Outcome r;
+  std::uint8_t buf[FaultInjector::kMaxBytes], cmd[kCommandSize];
+  const int steps = static_cast<int>(seconds / ec.dt);
+  bool armed_once = false;
+  for (int i = 0; i < steps; ++i) {
+    emu.step();
+    const double t = emu.time();
+    for (std::size_t n; (n = emu.popOutgoing(t, buf)) != 0;) {
+      RigSample s;
+      if (drv.onDatagram(t, buf, n, &s) != RigDriverCore::Input::kMeasurement) continue;
+      if (arm && !armed_once) armed_once = drv.arm(t);
+      drv.onSteering(t, -(kP1 * s.psi1 + kP2 * s.psi2 + kPY * s.Y));  // eq. (15)
+      drv.makeCommand(t, cmd);
+      emu.onDatagram(t, cmd, sizeof cmd);
+    }
+    const td::State& x = emu.state();
+    r.peak_psi2 = std::max(r.peak_psi2, std::abs(x[td::kPsi2]));
+    if (t > seconds - 3.0) {
+      r.final_abs_psi2_max = std::max(r.final_abs_psi2_max, std::abs(x[td::kPsi2]));
+      r.final_abs_psi1_max = std::max(r.final_abs_psi1_max, std::abs(x[td::kPsi1]));
+      r.final_abs_Y_max = std::max(r.final_abs_Y_max, std::abs(x[td::kY]));
+    }
+  }
+  r.jackknifed = drv.jackknifed();
+  r.lost = drv.sequence().lost();
+  return r;
+}
+}  // namespace
+
+TEST(ClosedLoop, ConvergesAtTreadmillSpeed) {
+  const Outcome r = run(0.0, true, 20.0);
+  EXPECT_FALSE(r.jackknifed);
+  // Residual set by sensor noise, quantisation and the servo dead band (a few mrad, a few mm).
+  EXPECT_LT(r.final_abs_psi2_max, 0.01);
+  EXPECT_LT(r.final_abs_psi1_max, 0.01);
+  EXPECT_LT(r.final_abs_Y_max, 0.005);
+}
+
+TEST(ClosedLoop, ConvergesWithFivePercentLoss) {
+  const Outcome r = run(0.05, true, 20.0);
+  EXPECT_GT(r.lost, 100u);  // the loss really happened (~5 % of 5000)
+  EXPECT_FALSE(r.jackknifed);
+  EXPECT_LT(r.final_abs_psi2_max, 0.01);
+  EXPECT_LT(r.final_abs_Y_max, 0.005);
+}
+
+TEST(ClosedLoop, WithoutArmingItJackknifes) {
+  const Outcome r = run(0.0, false, 20.0);
+  EXPECT_GT(r.peak_psi2, 1.0);
+}
