@@ -6,6 +6,7 @@ find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
 add_message_files(
   FILES
   CarTrailerState.msg
+  RigRaw.msg
   RunInfo.msg
   SteeringCommand.msg
   VehicleState.msg
