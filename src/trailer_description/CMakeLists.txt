@@ -24,6 +24,14 @@ if(CATKIN_ENABLE_TESTING)
   # The generator: regenerating gives the committed files, the numbers equal the YAML,
   # check_urdf accepts them, bad input exits 2 naming the key.
   catkin_add_nosetests(test/test_generate_urdf.py)
+  # The ROS-free part of scripts/viz_markers.py.
+  catkin_add_nosetests(test/test_viz_core.py)
+  # viz_markers node: path, lane, text from fed states; hostile states and parameters.
+  add_rostest(test/viz_markers.test)
+  # While the plant runs (geometry from robot_description): the tf chain odom -> base_link ->
+  # hitch_link -> trailer_link -> trailer_axle equals the plant's state and the YAML geometry.
+  add_rostest(test/tf_chain.test ARGS vehicle:=car_trailer_full speed:=-1.0)
+  add_rostest(test/tf_chain.test ARGS vehicle:=rig_1to10 speed:=-0.3)
 
   # The URDF as the plant reads it (urdfdom, trailer_dynamics::geometryFromUrdf) equals the
   # YAML path (trailer_dynamics::loadParamFile) for both vehicles.
