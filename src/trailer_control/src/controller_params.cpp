@@ -1,0 +1,43 @@
+#include "trailer_control/controller_params.h"
+
+#include <limits>
+
+namespace trailer_control {
+
+using trailer_dynamics::checkedParam;
+using trailer_dynamics::ParamError;
+using trailer_dynamics::Range;
+
+ControllerParams controllerParamsFromMap(const trailer_dynamics::ParamMap& map) {
+  ControllerParams p;
+  p.tau_max = checkedParam(map, "tau_max", Range::closed(0.0, 10.0), p.tau_max);
+  p.min_state_period =
+      checkedParam(map, "min_state_period", Range::closed(1e-6, 1.0), p.min_state_period);
+  if (p.tau_max / p.min_state_period > 1e7) {
+    throw ParamError("min_state_period", "parameters 'tau_max' / 'min_state_period' = " +
+                                             std::to_string(p.tau_max / p.min_state_period) +
+                                             " samples of delay history; allowed: at most 1e7");
+  }
+  p.settings = controlSettingsFromMap(map, p.tau_max);
+  const auto mode = map.text.find("mode");
+  if (mode != map.text.end()) {
+    if (mode->second == "event") {
+      p.mode = ControllerParams::Mode::kEvent;
+    } else if (mode->second == "timer") {
+      p.mode = ControllerParams::Mode::kTimer;
+    } else {
+      throw ParamError("mode", "parameter 'mode' = '" + mode->second +
+                                   "' is not allowed; allowed: 'event', 'timer'");
+    }
+  } else if (map.has("mode")) {
+    throw ParamError("mode", "parameter 'mode' is a number; allowed: 'event', 'timer'");
+  }
+  p.control_rate = checkedParam(map, "control_rate", {0.0, 1e5, true, false}, p.control_rate);
+  p.state_timeout = checkedParam(map, "state_timeout", {0.0, 60.0, true, false}, p.state_timeout);
+  const double V = map.has("V") ? checkedParam(map, "V", Range::any())
+                                : std::numeric_limits<double>::quiet_NaN();
+  p.reference = referenceFromMap(map, V);
+  return p;
+}
+
+}  // namespace trailer_control
