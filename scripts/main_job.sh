@@ -13,5 +13,7 @@ echo "main_job: building (log: out/build.log)"
 bash "$WS/scripts/build.sh" >"$WS/out/build.log" 2>&1 || { tail -40 "$WS/out/build.log"; exit 1; }
 export ROS_HOME="${ROS_HOME:-$(mktemp -d /tmp/trailer_ws_main.XXXXXX)}"
 # shellcheck disable=SC1091
+set +u  # ROS setup scripts read unset variables
 source "$DEVEL_DIR/setup.bash"
+set -u
 exec bash "$WS/src/launch_configs/scripts/main_job.sh" "$out"

@@ -10,5 +10,7 @@ bash "$WS/scripts/build.sh" >"$WS/out/build.log" 2>&1 || { tail -30 "$WS/out/bui
 true
 export ROS_HOME="$(mktemp -d /tmp/trailer_ws_bench.XXXXXX)"
 # shellcheck disable=SC1091
+set +u  # ROS setup scripts read unset variables
 source "$DEVEL_DIR/setup.bash"
+set -u
 python3 "$WS/scripts/run_benchmarks.py" "$WS/out/benchmarks"

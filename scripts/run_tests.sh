@@ -29,7 +29,9 @@ python3 "$WS/scripts/workspace_checks.py" --ws "$WS" --out "$results/workspace_c
   || echo "run_tests: workspace checks reported failures" >&2
 
 # shellcheck disable=SC1091
+set +u  # ROS setup scripts read unset variables
 source "$DEVEL_DIR/setup.bash"
+set -u
 catkin_make --source "$WS/src" --build "$BUILD_DIR" run_tests -j1 \
   || echo "run_tests: some test targets returned non-zero" >&2
 
