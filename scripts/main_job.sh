@@ -2,11 +2,11 @@
 # The main job (README): install what is missing, build, and run a headless closed-loop
 # reversing run on defaults (Table 1, V = -1 m/s, the paper's gains, an initial hitch-angle
 # perturbation, then a lane change) in sim time, record a bag and write its report.
-# Usage: bash scripts/main_job.sh [OUTPUT_DIR]   (default: out/main_job)
+# Usage: bash scripts/main_job.sh [OUTPUT_DIR]   (default: out/; each run gets out/main_job_<UTC time>/)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$WS"
-out="${1:-$WS/out/main_job}"
+out="${1:-$WS/out}"
 bash "$WS/scripts/setup.sh"
 mkdir -p "$WS/out"
 echo "main_job: building (log: out/build.log)"
