@@ -5,17 +5,19 @@
        <include file="$(find trailer_description)/launch/visualize.launch">
          <arg name="vehicle" value="rig_1to10"/> <arg name="Y_ref" value="0.0"/>
        </include>
-     The plant must publish odom -> base_link (tf) and joint_states. -->
+     The plant must publish odom -> base_link (tf), joint_states and state. Marker sizes come
+     from config/viz_<vehicle>.yaml; the arguments left empty keep them. -->
 <launch>
-  <arg name="vehicle" default="car_trailer_full"/>
+  <arg name="vehicle" default="car_trailer_full" doc="car_trailer_full | rig_1to10"/>
   <arg name="rviz" default="true"/>
   <arg name="rviz_config" default="$(find trailer_description)/rviz/$(arg vehicle).rviz"/>
   <arg name="load_description" default="true"
        doc="set robot_description here (false if the caller already did)"/>
-  <arg name="Y_ref" default="0.0" doc="lateral position of the reference lane [m]"/>
-  <arg name="lane_width" default="3.5" doc="[m]"/>
-  <arg name="text_height" default="0.5" doc="hitch-angle text height [m]"/>
-  <arg name="text_z" default="2.0" doc="hitch-angle text above the ground [m]"/>
+  <arg name="Y_ref" default="" doc="lateral position of the reference lane [m]"/>
+  <arg name="reference_from" default=""
+       doc="controller node whose reference/... parameters give the lane (e.g. trailer_controller); empty: the straight lane Y = Y_ref"/>
+  <arg name="lane_width" default="" doc="[m]"/>
+  <arg name="text_height" default="" doc="hitch-angle text height [m]"/>
 
   <param if="$(arg load_description)" name="robot_description"
          textfile="$(find trailer_description)/urdf/$(arg vehicle).urdf"/>
@@ -23,10 +25,11 @@
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
 
   <node pkg="trailer_description" type="viz_markers.py" name="viz_markers">
-    <param name="Y_ref" value="$(arg Y_ref)"/>
-    <param name="lane_width" value="$(arg lane_width)"/>
-    <param name="text_height" value="$(arg text_height)"/>
-    <param name="text_z" value="$(arg text_z)"/>
+    <rosparam command="load" file="$(find trailer_description)/config/viz_$(arg vehicle).yaml"/>
+    <param if="$(eval Y_ref != '')" name="Y_ref" value="$(arg Y_ref)"/>
+    <param name="reference_from" value="$(arg reference_from)"/>
+    <param if="$(eval lane_width != '')" name="lane_width" value="$(arg lane_width)"/>
+    <param if="$(eval text_height != '')" name="text_height" value="$(arg text_height)"/>
   </node>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>

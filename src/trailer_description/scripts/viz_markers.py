@@ -9,6 +9,14 @@ Publishes
                 Y_ref, 2 right edge) in ~frame_id; ns "hitch_angle" (id 0, text above the
                 hitch, frame hitch_link, red once jackknifed)
 
+The reference lane is the straight line Y = ~Y_ref, or, with ~reference_from set to the
+controller's node name (e.g. trailer_controller), the controller's own reference
+(<reference_from>/reference/{type,Y0,width,start,duration|length}, the keys of
+trailer_control/control_law.h): a minimum-jerk lane change
+  s = clamp((t - start) / duration, 0, 1),  Y_ref = Y0 + width (10 s^3 - 15 s^4 + 6 s^5),
+t counted from the first state. It is drawn over X through X(t) = X_first + V (t - t_first),
+which is where the car is when it holds the speed V along the road.
+
 Private parameters (validated at start; a bad value stops the node with a message naming it)
   ~Y_ref         0.0    lateral position of the reference lane's centre line [m]
   ~lane_width    3.5    distance between the lane edges [m]
@@ -21,6 +29,7 @@ Private parameters (validated at start; a bad value stops the node with a messag
   ~publish_period 0.1   minimum state-time between two publications [s]
   ~frame_id      odom   ground frame
   ~hitch_frame   hitch_link
+  ~reference_from ""    node whose reference/... parameters define the lane (empty: ~Y_ref)
 
 Times are the state's stamps (sim time under the plant), so output is deterministic. A state
 with a non-finite field is dropped with a throttled warning; a stamp that goes backwards (a
@@ -49,6 +58,68 @@ PARAM_SPECS = (
     ("publish_period", 0.1, lambda v: v >= 0.0, "finite, >= 0"),
 )
 STRING_PARAMS = (("frame_id", "odom"), ("hitch_frame", "hitch_link"))
+
+
+class Reference:
+    """Y_ref(t) of the controller: straight, or a minimum-jerk lane change."""
+
+    def __init__(self, kind="straight", Y0=0.0, width=0.0, start=0.0, duration=None,
+                 length=None):
+        self.kind, self.Y0, self.width, self.start = kind, Y0, width, start
+        self.duration, self.length = duration, length
+
+    def duration_at(self, speed):
+        """Duration of the change [s]; from `length` [m] at |speed| when given that way."""
+        if self.duration is not None:
+            return self.duration
+        return self.length / abs(speed) if speed != 0.0 else math.inf
+
+    def at(self, t, speed):
+        """Y_ref [m] at time t [s] since the first state."""
+        if self.kind == "straight":
+            return self.Y0
+        d = self.duration_at(speed)
+        s = 0.0 if math.isinf(d) else min(max((t - self.start) / d, 0.0), 1.0)
+        return self.Y0 + self.width * s ** 3 * (10.0 - 15.0 * s + 6.0 * s * s)
+
+
+def reference_from_params(raw):
+    """A Reference from the controller's reference/... map; ParamError names the key."""
+    kind = raw.get("type", "straight")
+    if kind not in ("straight", "lane_change"):
+        raise ParamError("reference/type = %r (allowed: 'straight', 'lane_change')" % (kind,))
+    vals = {}
+    for key, default in (("Y0", 0.0), ("width", 0.0), ("start", 0.0)):
+        v = raw.get(key, default)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise ParamError("reference/%s = %r is not a finite number" % (key, v))
+        vals[key] = float(v)
+    duration, length = raw.get("duration"), raw.get("length")
+    if kind == "lane_change":
+        if (duration is None) == (length is None):
+            raise ParamError("reference: give exactly one of reference/duration [s] and "
+                             "reference/length [m]")
+        for key, v in (("duration", duration), ("length", length)):
+            if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)) or
+                                  not math.isfinite(v) or v <= 0.0):
+                raise ParamError("reference/%s = %r is out of range (allowed: finite, > 0)"
+                                 % (key, v))
+    return Reference(kind, vals["Y0"], vals["width"], vals["start"],
+                     None if duration is None else float(duration),
+                     None if length is None else float(length))
+
+
+def reference_polyline(ref, x0, x1, x_first, speed, t_now, n=200):
+    """[(X, Y_ref)] over [x0, x1]: X is mapped to the time the car passes it at `speed`
+    (t = (X - x_first) / speed since the first state); at standstill, Y_ref(t_now)."""
+    pts = []
+    for i in range(n + 1):
+        x = x0 + (x1 - x0) * i / n
+        t = (x - x_first) / speed if speed != 0.0 else t_now
+        pts.append((x, ref.at(t, speed)))
+    if ref.kind == "straight":
+        pts = [pts[0], pts[-1]]
+    return pts
 
 
 def validate_params(raw):
@@ -131,6 +202,15 @@ def main():
         raw[name] = rospy.get_param("~" + name, default)
     try:
         p = validate_params(raw)
+        source = rospy.get_param("~reference_from", "")
+        if not isinstance(source, str):
+            raise ParamError("~reference_from = %r must be a node name" % (source,))
+        if source:
+            name = rospy.resolve_name(source.rstrip("/") + "/reference")
+            ref = reference_from_params(rospy.get_param(name, {}))
+            rospy.loginfo("viz_markers: reference lane from %s (%s)", name, ref.kind)
+        else:
+            ref = Reference("straight", p["Y_ref"])
     except ParamError as e:
         rospy.logfatal("viz_markers: %s", e)
         raise SystemExit(2)
@@ -139,16 +219,19 @@ def main():
     marker_pub = rospy.Publisher("viz_markers", MarkerArray, queue_size=1, latch=True)
     acc = PathAccumulator(p["path_spacing"], p["max_path_points"])
     last = {"t": None}
+    first = {"t": None, "X": None}  # first state (reference time origin)
 
     def color(r, g, b, a=1.0):
         return ColorRGBA(r, g, b, a)
 
-    def lane_markers(x0, x1):
+    def lane_markers(state, x0, x1):
         markers = []
         half = p["lane_width"] / 2.0
-        for i, (y, c) in enumerate(((p["Y_ref"] + half, color(1.0, 1.0, 1.0)),
-                                    (p["Y_ref"], color(1.0, 0.85, 0.0)),
-                                    (p["Y_ref"] - half, color(1.0, 1.0, 1.0)))):
+        t_now = state.header.stamp.to_sec() - first["t"]
+        centre = reference_polyline(ref, x0, x1, first["X"], state.V, t_now)
+        for i, (dy, c) in enumerate(((half, color(1.0, 1.0, 1.0)),
+                                     (0.0, color(1.0, 0.85, 0.0)),
+                                     (-half, color(1.0, 1.0, 1.0)))):
             m = Marker()
             m.header.frame_id = p["frame_id"]
             m.ns = "lane"
@@ -158,7 +241,7 @@ def main():
             m.pose.orientation.w = 1.0
             m.scale.x = p["line_width"]
             m.color = c
-            m.points = [Point(x0, y, 0.0), Point(x1, y, 0.0)]
+            m.points = [Point(x, y + dy, 0.0) for x, y in centre]
             markers.append(m)
         return markers
 
@@ -184,6 +267,9 @@ def main():
         t = state.header.stamp.to_sec()
         if last["t"] is not None and t < last["t"]:
             last["t"] = None  # time went back: start over
+            first["t"] = None
+        if first["t"] is None:
+            first["t"], first["X"] = t, state.X
         changed = acc.add(t, state.X, state.Y, state.psi1)
         if last["t"] is not None and t - last["t"] < p["publish_period"]:
             return
@@ -204,7 +290,7 @@ def main():
             path_pub.publish(msg)
         # Lane and text together in every (latched) array, so a late rviz gets both.
         array = MarkerArray()
-        array.markers.extend(lane_markers(*lane_span(state.X, p["lane_length"])))
+        array.markers.extend(lane_markers(state, *lane_span(state.X, p["lane_length"])))
         array.markers.append(text_marker(state))
         marker_pub.publish(array)
 

@@ -99,5 +99,66 @@ class LaneAndTextTest(unittest.TestCase):
         self.assertEqual(vm.hitch_text(-math.radians(70.0), True), "hitch -70.0 deg  JACKKNIFED")
 
 
+def min_jerk(y0, width, start, duration, t):
+    """The controller's lane change (trailer_control/control_law.h), typed in again here."""
+    s = min(max((t - start) / duration, 0.0), 1.0)
+    return y0 + width * (10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5)
+
+
+class ReferenceTest(unittest.TestCase):
+
+    def test_straight(self):
+        ref = vm.reference_from_params({"type": "straight", "Y0": 0.7})
+        for t in (-5.0, 0.0, 3.0, 1e6):
+            self.assertEqual(ref.at(t, -1.0), 0.7)
+        self.assertEqual(vm.reference_from_params({}).at(1.0, 1.0), 0.0)
+
+    def test_lane_change_shape(self):
+        ref = vm.reference_from_params({"type": "lane_change", "Y0": 1.0, "width": 3.5,
+                                        "start": 5.0, "duration": 20.0})
+        self.assertEqual(ref.at(0.0, -1.0), 1.0)
+        self.assertEqual(ref.at(5.0, -1.0), 1.0)
+        self.assertAlmostEqual(ref.at(15.0, -1.0), 1.0 + 3.5 / 2, places=12)  # symmetric
+        self.assertAlmostEqual(ref.at(25.0, -1.0), 4.5, places=12)
+        self.assertEqual(ref.at(100.0, -1.0), 4.5)
+        # Largest slope 1.875 width / duration at the middle (central difference).
+        h = 1e-4
+        slope = (ref.at(15.0 + h, -1.0) - ref.at(15.0 - h, -1.0)) / (2 * h)
+        self.assertAlmostEqual(slope, 1.875 * 3.5 / 20.0, places=6)
+        for t in (6.0, 9.5, 17.25, 24.0):
+            self.assertAlmostEqual(ref.at(t, -1.0), min_jerk(1.0, 3.5, 5.0, 20.0, t), places=12)
+
+    def test_length_uses_the_speed(self):
+        ref = vm.reference_from_params({"type": "lane_change", "width": 2.0, "length": 10.0})
+        # 10 m at 0.5 m/s take 20 s: halfway at 10 s.
+        self.assertAlmostEqual(ref.at(10.0, -0.5), 1.0, places=12)
+        self.assertAlmostEqual(ref.at(10.0, 2.0), 2.0, places=12)  # 5 s at 2 m/s
+        self.assertEqual(ref.at(10.0, 0.0), 0.0)  # standing still: never starts
+
+    def test_bad_reference_names_the_key(self):
+        bad = [({"type": "circle"}, "reference/type"),
+               ({"type": "lane_change", "width": 1.0}, "duration"),
+               ({"type": "lane_change", "duration": 1.0, "length": 2.0}, "exactly one"),
+               ({"type": "lane_change", "duration": -1.0}, "reference/duration"),
+               ({"type": "lane_change", "length": float("nan")}, "reference/length"),
+               ({"type": "lane_change", "duration": 1.0, "Y0": float("inf")}, "reference/Y0"),
+               ({"width": "wide"}, "reference/width")]
+        for raw, words in bad:
+            with self.assertRaises(vm.ParamError, msg=str(raw)) as ctx:
+                vm.reference_from_params(raw)
+            self.assertIn(words, str(ctx.exception))
+
+    def test_polyline_maps_x_to_passing_time(self):
+        ref = vm.reference_from_params({"type": "lane_change", "width": 3.5, "start": 5.0,
+                                        "duration": 20.0})
+        # Reversing at 1 m/s from X = 2: the car passes X at t = (2 - X) / 1.
+        pts = vm.reference_polyline(ref, -48.0, 2.0, 2.0, -1.0, 0.0, n=50)
+        self.assertEqual(len(pts), 51)
+        for x, y in pts:
+            self.assertAlmostEqual(y, min_jerk(0.0, 3.5, 5.0, 20.0, 2.0 - x), places=12)
+        straight = vm.reference_polyline(vm.Reference("straight", 0.3), -1.0, 1.0, 0.0, -1.0, 0.0)
+        self.assertEqual(straight, [(-1.0, 0.3), (1.0, 0.3)])
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -117,6 +117,37 @@ class VizMarkersTest(unittest.TestCase):
             lambda: abs(self.paths[-1].poses[-1].pose.position.x - (5.0 + 0.2 * 79)) < 1e-9))
         self.assertEqual(len(self.paths[-1].poses), 50)
 
+    def test_lane_change_reference_from_the_controller(self):
+        # lc/fake_controller/reference: lane_change Y0 0.5, width 2, start 1 s, duration 4 s.
+        arrays = []
+        sub = rospy.Subscriber("lc/viz_markers", MarkerArray, lambda m: arrays.append(m))
+        pub = rospy.Publisher("lc/state", CarTrailerState, queue_size=10)
+        deadline = time.time() + 20.0
+        while (pub.get_num_connections() == 0 or sub.get_num_connections() == 0) and \
+                time.time() < deadline:
+            time.sleep(0.05)
+        s = CarTrailerState()
+        s.header.stamp = rospy.Time.from_sec(10.0)  # first state: the reference's t = 0
+        s.X, s.V = 3.0, -0.5
+        pub.publish(s)
+        self.assertTrue(self.wait_for(lambda: len(arrays) > 0))
+        lane = {m.id: m for m in arrays[-1].markers if m.ns == "lane"}
+        self.assertEqual(set(lane), {0, 1, 2})
+        centre = lane[1].points
+        self.assertGreater(len(centre), 10)
+        for pt in centre:
+            t = (pt.x - 3.0) / -0.5  # when the car passes X reversing at 0.5 m/s
+            u = min(max((t - 1.0) / 4.0, 0.0), 1.0)
+            y = 0.5 + 2.0 * (10 * u ** 3 - 15 * u ** 4 + 6 * u ** 5)
+            self.assertAlmostEqual(pt.y, y, places=9)
+        for a, c, b in zip(lane[0].points, centre, lane[2].points):
+            self.assertAlmostEqual(a.y - c.y, 0.5, places=9)  # lane_width / 2
+            self.assertAlmostEqual(c.y - b.y, 0.5, places=9)
+        ys = [pt.y for pt in centre]
+        self.assertAlmostEqual(min(ys), 0.5, places=9)  # both lanes are in the drawn span
+        self.assertAlmostEqual(max(ys), 2.5, places=9)
+        sub.unregister()
+
     def test_bad_parameter_exits_2_naming_it(self):
         cases = (("_lane_width:=-1.0", "~lane_width"), ("_Y_ref:=.nan", "~Y_ref"),
                  ("_max_path_points:=1", "~max_path_points"), ("_text_height:=big", "~text_height"))
