@@ -32,7 +32,14 @@ find_package(Threads REQUIRED)
 target_link_libraries(vsc_delay_core trailer_control_stability trailer_dynamics_core
   Threads::Threads)
 
-install(TARGETS vsc_delay_core
+# The vsc_stability tool as a library function (tested in-process) and its executable.
+add_library(vsc_delay_cli src/vsc_stability_cli.cpp)
+target_compile_definitions(vsc_delay_cli PRIVATE VSC_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+target_link_libraries(vsc_delay_cli vsc_delay_core trailer_dynamics_params)
+add_executable(vsc_stability nodes/vsc_stability.cpp)
+target_link_libraries(vsc_stability vsc_delay_cli)
+
+install(TARGETS vsc_delay_core vsc_delay_cli vsc_stability
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
@@ -43,5 +50,11 @@ install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_vsc_model test/test_vsc_model.cpp)
   target_compile_definitions(test_vsc_model PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  target_link_libraries(test_vsc_model vsc_delay_core gtest_main)
+  target_link_libraries(test_vsc_model vsc_delay_core trailer_dynamics_params gtest_main)
+  catkin_add_gtest(test_vsc_analysis test/test_vsc_analysis.cpp)
+  target_compile_definitions(test_vsc_analysis PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  target_link_libraries(test_vsc_analysis vsc_delay_core trailer_dynamics_params gtest_main)
+  catkin_add_gtest(test_vsc_cli test/test_vsc_cli.cpp)
+  target_compile_definitions(test_vsc_cli PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  target_link_libraries(test_vsc_cli vsc_delay_cli gtest_main)
 endif()

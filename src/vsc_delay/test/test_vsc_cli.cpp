@@ -1,0 +1,154 @@
+// vsc_stability in-process: the interfaces.md contract (commands, JSON fields, exit status 2 naming
+// the flag or key, values starting with '-').
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "vsc_delay/vsc_stability_cli.h"
+
+namespace {
+struct CliRun {
+  int rc;
+  std::string out, err;
+};
+CliRun run(std::vector<std::string> args) {
+  args.insert(args.begin(), "vsc_stability");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(&a[0]);
+  std::ostringstream o, e;
+  const int rc = vsc_delay::runVscStability(static_cast<int>(argv.size()), argv.data(), o, e);
+  return {rc, o.str(), e.str()};
+}
+const std::string kUs = std::string(CONFIG_DIR) + "/vsc_understeer.yaml";
+const std::string kOs = std::string(CONFIG_DIR) + "/vsc_oversteer.yaml";
+
+double field(const std::string& json, const std::string& key) {
+  const std::regex re("\"" + key + "\": (-?[0-9.eE+-]+|null)");
+  std::smatch m;
+  if (!std::regex_search(json, m, re)) return std::nan("missing");
+  return m[1] == "null" ? std::nan("null") : std::stod(m[1]);
+}
+bool isNull(const std::string& json, const std::string& key) {
+  return json.find("\"" + key + "\": null") != std::string::npos;
+}
+// exactly one JSON object on stdout
+bool oneObject(const std::string& s) {
+  return !s.empty() && s.front() == '{' && s.find('\n') == s.size() - 1 && s[s.size() - 2] == '}';
+}
+}  // namespace
+
+TEST(Cli, LinearOversteerReproducesThePaper) {
+  const CliRun r = run({"linear", "--params", kOs, "--speed", "35", "--json"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(oneObject(r.out)) << r.out;
+  EXPECT_NEAR(field(r.out, "u_cr"), 21.13, 0.005);
+  EXPECT_NEAR(field(r.out, "tau_cr"), 0.691, 0.0005);
+  for (const char* k : {"a11", "a12", "a21", "a22", "b0", "c0"})
+    EXPECT_TRUE(std::isfinite(field(r.out, k))) << k;
+  EXPECT_LT(field(r.out, "c0"), 0.0);
+  const CliRun u = run({"linear", "--params=" + kUs, "--speed=35", "--json"});
+  ASSERT_EQ(u.rc, 0);
+  EXPECT_TRUE(isNull(u.out, "u_cr"));
+  EXPECT_TRUE(isNull(u.out, "tau_cr"));
+  EXPECT_NEAR(field(u.out, "understeer_moment"), -4867.3, 0.05);
+}
+
+TEST(Cli, EquilibriaRootsAndZetaMax) {
+  const CliRun e =
+      run({"equilibria", "--params", kOs, "--speed", "15", "--steer", "0.07", "--json"});
+  ASSERT_EQ(e.rc, 0) << e.err;
+  EXPECT_TRUE(oneObject(e.out));
+  EXPECT_NE(e.out.find("\"type\": \"saddle\""), std::string::npos);
+  EXPECT_NE(e.out.find("\"type\": \"stable"), std::string::npos);
+  // negative gain value right after its flag
+  const CliRun r = run({"roots", "--params", kUs, "--speed", "15", "--steer", "0.2", "--gains",
+                        "-0.2,3", "--delay", "0.2", "--count", "4", "--json"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(oneObject(r.out));
+  EXPECT_NE(r.out.find("\"stable\": true"), std::string::npos);
+  EXPECT_EQ(field(r.out, "unstable_roots"), field(r.out, "stepan_count"));
+  // linear, below tau_star: zeta_max equals eq. (41)
+  const CliRun z =
+      run({"zeta-max", "--params", kUs, "--speed", "35", "--linear", "--delay", "0.3", "--json"});
+  ASSERT_EQ(z.rc, 0) << z.err;
+  EXPECT_TRUE(oneObject(z.out));
+  EXPECT_NEAR(field(z.out, "zeta_max"), field(z.out, "formula"), 1e-6);
+  EXPECT_TRUE(std::isfinite(field(z.out, "kv")));
+  EXPECT_TRUE(std::isfinite(field(z.out, "kr")));
+}
+
+TEST(Cli, BadInputExitsTwoNamingTheFlagOrKey) {
+  struct Case {
+    std::vector<std::string> args;
+    std::string mention;
+  };
+  const std::vector<Case> cases = {
+      {{"roots", "--params", kUs, "--speed", "15", "--gains", "1", "--delay", "0.1"}, "--gains"},
+      {{"roots", "--params", kUs, "--speed", "15", "--gains", "1,x", "--delay", "0.1"}, "--gains"},
+      {{"roots", "--params", kUs, "--speed", "15", "--gains", "1,2", "--delay", "-0.1"}, "--delay"},
+      {{"roots", "--params", kUs, "--speed", "15", "--gains", "1,2", "--delay", "nan"}, "--delay"},
+      {{"roots", "--params", kUs, "--speed", "15", "--gains", "1,2"}, "--delay"},
+      {{"roots", "--params", kUs, "--speed", "15", "--gains", "1,2", "--delay", "0.1", "--bogus",
+        "1"},
+       "--bogus"},
+      {{"linear", "--params", "/nonexistent.yaml", "--speed", "15"}, "file"},
+      {{"linear", "--params", kUs, "--speed", "-3"}, "speed"},
+      {{"equilibria", "--params", kUs, "--speed", "15", "--steer", "7"}, "steer"},
+      {{"chart", "--params", kUs, "--speed", "15", "--delay", "0.1", "--kv", "0:1", "--kr", "0:1:3",
+        "--out", "/tmp/x.csv"},
+       "--kv"},
+      {{"frobnicate"}, "frobnicate"},
+      {{}, "command"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = run(c.args);
+    EXPECT_EQ(r.rc, 2) << c.mention << ": " << r.err;
+    EXPECT_NE(r.err.find(c.mention), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+  }
+  // a bad key in the parameter file is named
+  const std::string bad = "/tmp/vsc_cli_bad_params.yaml";
+  {
+    std::ifstream in(kUs);
+    std::ofstream out(bad);
+    std::string line;
+    while (std::getline(in, line)) out << (line.rfind("I_z:", 0) == 0 ? "I_z: -5" : line) << "\n";
+  }
+  const CliRun r = run({"linear", "--params", bad, "--speed", "15", "--json"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("I_z"), std::string::npos) << r.err;
+  std::remove(bad.c_str());
+}
+
+TEST(Cli, ChartCsvColumnsAndStepanCount) {
+  const std::string out = "/tmp/vsc_cli_chart_test.csv";
+  const CliRun r = run({"chart", "--params", kOs, "--speed", "35", "--linear", "--delay", "0.2",
+                        "--kv", "-1:2:12", "--kr", "-5:15:10", "--out", out});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  std::ifstream f(out);
+  std::string header;
+  std::getline(f, header);
+  EXPECT_EQ(header, "kv,kr,max_re,unstable_roots");
+  int rows = 0, stable = 0, unstable = 0;
+  std::string line;
+  while (std::getline(f, line)) {
+    double kv, kr, mre;
+    int n;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%d", &kv, &kr, &mre, &n), 4) << line;
+    EXPECT_EQ(n == 0, mre < 0) << line;  // the two methods agree on stability
+    stable += n == 0;
+    unstable += n > 0;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 120);
+  EXPECT_GT(stable, 0);
+  EXPECT_GT(unstable, 0);
+  EXPECT_NE(r.err.find("ETA"), std::string::npos);  // progress on stderr
+  std::remove(out.c_str());
+}
