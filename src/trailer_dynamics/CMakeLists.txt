@@ -55,7 +55,8 @@ target_include_directories(${PROJECT_NAME}_urdf SYSTEM PRIVATE ${urdfdom_INCLUDE
 target_link_libraries(${PROJECT_NAME}_urdf ${PROJECT_NAME}_core ${urdfdom_LIBRARIES})
 
 # ROS side: parameter server reading, the simulation loop, the plant node and nodelet.
-add_library(${PROJECT_NAME}_ros src/plant_node.cpp src/ros_params.cpp src/sim_loop.cpp)
+add_library(${PROJECT_NAME}_ros src/plant_node.cpp src/ros_params.cpp src/sim_loop.cpp
+  src/state_outputs.cpp)
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${PROJECT_NAME}_urdf
   ${catkin_LIBRARIES})

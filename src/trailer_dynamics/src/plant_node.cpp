@@ -1,8 +1,5 @@
 #include "trailer_dynamics/plant_node.h"
 
-#include <geometry_msgs/TransformStamped.h>
-#include <nav_msgs/Odometry.h>
-#include <sensor_msgs/JointState.h>
 #include <trailer_msgs/CarTrailerState.h>
 
 #include <cmath>
@@ -11,15 +8,6 @@
 #include "trailer_dynamics/urdf_geometry.h"
 
 namespace trailer_dynamics {
-
-namespace {
-geometry_msgs::Quaternion yawQuaternion(double yaw) {
-  geometry_msgs::Quaternion q;
-  q.z = std::sin(0.5 * yaw);
-  q.w = std::cos(0.5 * yaw);
-  return q;
-}
-}  // namespace
 
 PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   cfg_ = plantConfigFromMap(loadParamMap(pnh_));
@@ -35,9 +23,7 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
   sim_ = std::make_unique<CarTrailerSimulator>(cfg_.vehicle, cfg_.sim);
   sim_->reset(cfg_.initial, 0.0);
 
-  state_pub_ = nh_.advertise<trailer_msgs::CarTrailerState>("state", 10);
-  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
-  joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+  outputs_ = std::make_unique<StateOutputs>(nh_);
   cmd_sub_ = nh_.subscribe("steering_cmd", 10, &PlantNode::onCommand, this,
                            ros::TransportHints().tcpNoDelay());
   reset_srv_ = pnh_.advertiseService("reset", &PlantNode::onReset, this);
@@ -207,35 +193,7 @@ void PlantNode::publish(const ros::Time& t) {
   s.delta = sim_->appliedSteering();
   s.V = cfg_.sim.V;
   s.jackknifed = sim_->jackknifed();
-  state_pub_.publish(s);
-
-  if (odom_pub_.getNumSubscribers() > 0) {
-    nav_msgs::Odometry o;
-    o.header = s.header;
-    o.child_frame_id = "base_link";
-    o.pose.pose.position.x = s.X;
-    o.pose.pose.position.y = s.Y;
-    o.pose.pose.orientation = yawQuaternion(s.psi1);
-    o.twist.twist.linear.x = s.V;
-    o.twist.twist.linear.y = s.sigma1;
-    o.twist.twist.angular.z = s.sigma2;
-    odom_pub_.publish(o);
-  }
-  if (joint_pub_.getNumSubscribers() > 0) {
-    sensor_msgs::JointState j;
-    j.header.stamp = t;
-    j.name = {"hitch_joint", "front_left_steer_joint", "front_right_steer_joint"};
-    j.position = {s.psi2, s.delta, s.delta};
-    j.velocity = {s.sigma3 - s.sigma2, 0.0, 0.0};
-    joint_pub_.publish(j);
-  }
-  geometry_msgs::TransformStamped tf;
-  tf.header = s.header;
-  tf.child_frame_id = "base_link";
-  tf.transform.translation.x = s.X;
-  tf.transform.translation.y = s.Y;
-  tf.transform.rotation = yawQuaternion(s.psi1);
-  tf_.sendTransform(tf);
+  outputs_->publish(s);
 }
 
 void PlantNode::step(const ros::Time& t) {

@@ -6,7 +6,6 @@
 #include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
 #include <std_srvs/SetBool.h>
-#include <tf2_ros/transform_broadcaster.h>
 #include <trailer_dynamics/PlantReconfigureConfig.h>
 #include <trailer_msgs/SetState.h>
 #include <trailer_msgs/SteeringCommand.h>
@@ -19,6 +18,7 @@
 #include "trailer_dynamics/car_trailer_simulator.h"
 #include "trailer_dynamics/plant_config.h"
 #include "trailer_dynamics/sim_loop.h"
+#include "trailer_dynamics/state_outputs.h"
 
 namespace trailer_dynamics {
 
@@ -44,10 +44,9 @@ class PlantNode {
   PlantConfig cfg_;
   std::unique_ptr<CarTrailerSimulator> sim_;
   std::unique_ptr<SimLoop> loop_;
-  ros::Publisher state_pub_, odom_pub_, joint_pub_;
+  std::unique_ptr<StateOutputs> outputs_;
   ros::Subscriber cmd_sub_;
   ros::ServiceServer reset_srv_, pause_srv_;
-  tf2_ros::TransformBroadcaster tf_;
   std::unique_ptr<dynamic_reconfigure::Server<PlantReconfigureConfig>> reconfigure_;
   boost::recursive_mutex reconfigure_mutex_;
 
