@@ -67,6 +67,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_control_law trailer_control_core gtest_main)
   catkin_add_gtest(test_controller_params test/test_controller_params.cpp)
   target_link_libraries(test_controller_params trailer_control_core gtest_main)
+  # Closed loop around the simulator; the delayed case uses the stability engine.
+  catkin_add_gtest(test_closed_loop test/test_closed_loop.cpp)
+  target_link_libraries(test_closed_loop trailer_control_core trailer_control_stability gtest_main)
 endif()
 
 include(${PROJECT_SOURCE_DIR}/stability.cmake)
