@@ -17,9 +17,26 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # Every launch file resolves (includes, args, node types) with its defaults
   # (launch/include/car_trailer_sim.launch has no defaults; it is checked through sim.launch).
-  foreach(_f sim reversing lane_change vsc rig rig_emulated rviz record)
+  foreach(_f sim reversing lane_change rviz record)
     roslaunch_add_file_check(launch/${_f}.launch)
   endforeach()
+  # The rig and vsc launch files include rig_driver's and vsc_delay's launch files: checked and
+  # tested once those exist (a configure message says when they are skipped).
+  set(_rig_launch ${PROJECT_SOURCE_DIR}/../rig_driver/launch/driver.launch)
+  set(_emu_launch ${PROJECT_SOURCE_DIR}/../rig_driver/launch/emulator.launch)
+  set(_vsc_launch ${PROJECT_SOURCE_DIR}/../vsc_delay/launch/vsc_closed_loop.launch)
+  if(EXISTS ${_rig_launch} AND EXISTS ${_emu_launch})
+    roslaunch_add_file_check(launch/rig.launch)
+    roslaunch_add_file_check(launch/rig_emulated.launch)
+    add_rostest(test/rig_emulated.test)
+  else()
+    message(STATUS "launch_configs: rig_driver launch files missing; rig tests skipped")
+  endif()
+  if(EXISTS ${_vsc_launch})
+    roslaunch_add_file_check(launch/vsc.launch)
+  else()
+    message(STATUS "launch_configs: vsc_delay/launch/vsc_closed_loop.launch missing; vsc tests skipped")
+  endif()
   # Pure analysis and bag_report on bags synthesised in the test (no master).
   catkin_add_nosetests(test/test_analysis.py)
   catkin_add_nosetests(test/test_bag_report.py TIMEOUT 600)

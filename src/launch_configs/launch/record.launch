@@ -9,6 +9,7 @@
   <arg name="bag_dir" default="$(optenv HOME /tmp)" doc="directory for the time-stamped default name"/>
   <arg name="prefix" default="trailer_run"/>
   <arg name="topics" default="state steering_cmd odom joint_states run_info /tf /diagnostics"/>
+  <arg name="output" value="$(eval ('-O ' + bag) if bag else ('-o ' + bag_dir + '/' + prefix))"/>
   <node pkg="rosbag" type="record" name="recorder" output="screen"
-        args="$(eval ('-O ' + bag) if bag else ('-o ' + bag_dir + '/' + prefix)) $(arg topics)"/>
+        args="$(arg output) $(arg topics)"/>
 </launch>

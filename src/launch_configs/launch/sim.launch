@@ -28,6 +28,8 @@
   <arg name="record" default="false" doc="rosbag of the run"/>
   <arg name="bag" default="" doc="bag file (default: bag_dir/scenario_DATE.bag)"/>
   <arg name="bag_dir" default="$(optenv HOME /tmp)"/>
+  <arg name="record_topics" default="state steering_cmd odom joint_states run_info /tf /diagnostics"
+       doc="topics recorded (relative to ns)"/>
   <arg name="rviz" default="false"/>
   <arg name="description" default="$(eval vehicle.split('/')[-1].rsplit('.', 1)[0])"
        doc="trailer_description model: car_trailer_full | rig_1to10"/>
@@ -55,6 +57,7 @@
       <arg name="record" value="$(arg record)"/>
       <arg name="bag" value="$(arg bag)"/>
       <arg name="bag_dir" value="$(arg bag_dir)"/>
+      <arg name="record_topics" value="$(arg record_topics)"/>
       <arg name="rviz" value="$(arg rviz)"/>
       <arg name="description" value="$(arg description)"/>
       <arg name="required" value="$(arg required)"/>

@@ -2,9 +2,10 @@
 # The main job (called by the root README's command after building and sourcing devel):
 # reverses the Table 1 car-trailer at V = -1 m/s with the paper's gains (P_Y = -0.6566,
 # P_psi1 = 6.182, P_psi2 = 10) from an initial hitch angle of 0.05 rad, then changes lane by
-# 3.5 m (scenario perturbed_lane_change: 90 s of sim time), headless, in sim time and lockstep;
-# records a bag, runs bag_report (with the theory from trailer_stability) and prints a short
-# summary and where the report is. No display, no hardware, own ROS master on a free port.
+# 3.5 m from t = 60 s (scenario perturbed_lane_change, 110 s of sim time), headless, in sim
+# time and lockstep; records a bag, runs bag_report (with the theory from trailer_stability)
+# and prints a short summary and where the report is. No display, no hardware, own ROS master
+# on a free port.
 #
 #   main_job.sh [OUT_DIR]        default: $WS/out (WS = the workspace root)
 #
@@ -35,11 +36,12 @@ unset DISPLAY
 bag="$run/reversing_lane_change.bag"
 
 echo "main_job: reversing (Table 1, V = -1 m/s, P_Y = -0.6566, P_psi1 = 6.182, P_psi2 = 10),"
-echo "main_job: psi2(0) = 0.05 rad, lane change 3.5 m at t = 40 s; 90 s sim time, lockstep ..."
+echo "main_job: psi2(0) = 0.05 rad, lane change 3.5 m at t = 60 s; 110 s sim time, lockstep ..."
 t0=$(date +%s.%N)
 # shellcheck disable=SC2086
 if ! timeout 900 roslaunch -p "$port" --no-summary launch_configs sim.launch \
       scenario:=perturbed_lane_change record:=true bag:="$bag" rviz:=false \
+      record_topics:="state steering_cmd run_info /diagnostics" \
       ${MAIN_JOB_ARGS:-} >"$run/roslaunch.log" 2>&1; then
   tail -n 30 "$run/roslaunch.log" >&2
   die "the simulation failed (log: $run/roslaunch.log)"

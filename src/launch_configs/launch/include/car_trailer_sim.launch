@@ -25,6 +25,7 @@
   <arg name="record"/>
   <arg name="bag"/>
   <arg name="bag_dir"/>
+  <arg name="record_topics"/>
   <arg name="rviz"/>
   <arg name="description"/>
   <arg name="required"/>
@@ -59,7 +60,8 @@
     <param if="$(eval sample != '')" name="T_s" value="$(arg sample)"/>
   </node>
 
-  <node pkg="launch_configs" type="run_info" name="run_info" output="screen">
+  <node pkg="launch_configs" type="run_info" name="run_info" output="screen"
+        required="$(arg required)">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="vehicle_file" value="$(arg vehicle)"/>
     <param name="scenario_file" value="$(arg scenario_file)"/>
@@ -78,6 +80,7 @@
     <arg name="bag" value="$(arg bag)"/>
     <arg name="bag_dir" value="$(arg bag_dir)"/>
     <arg name="prefix" value="$(arg scenario)"/>
+    <arg name="topics" value="$(arg record_topics)"/>
   </include>
 
   <include file="$(find launch_configs)/launch/rviz.launch" if="$(arg rviz)">

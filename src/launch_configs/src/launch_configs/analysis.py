@@ -51,6 +51,17 @@ def noise_level(x):
     return 1.4826 * mad / math.sqrt(6.0)
 
 
+def _half_cycles(x, floor):
+    """Number of sign runs of x beyond +-floor (zero crossings with hysteresis, plus one)."""
+    sign, runs = 0, 0
+    for v in x:
+        s = 1 if v > floor else (-1 if v < -floor else 0)
+        if s and s != sign:
+            runs += 1
+            sign = s
+    return runs
+
+
 def _refine_peak(t, a, i):
     """Parabolic refinement of a peak of a = |x| at sample i, done on log a (exact for a pure
     exponential, good near the extremum of a cosine). Returns (t_peak, a_peak)."""
@@ -78,7 +89,7 @@ def find_peaks_abs(t, x, floor):
     Half-cycles are separated by sign changes with hysteresis (x must pass beyond +-floor on the
     other side), so measurement noise around a zero crossing does not create peaks. A half-cycle
     whose maximum is at the first or last sample (start of the window, or cut off by its end) is
-    not a peak.
+    not a peak, nor is the last one unless |x| has fallen below half its maximum by the end.
     """
     t = np.asarray(t, dtype=float)
     x = np.asarray(x, dtype=float)
@@ -102,10 +113,12 @@ def find_peaks_abs(t, x, floor):
             seg_start = i
             sign = s
     bounds.append((seg_start, n))
-    for lo, hi in bounds:
+    for k, (lo, hi) in enumerate(bounds):
         i = lo + int(np.argmax(a[lo:hi]))
         if i == 0 or i == n - 1 or a[i] <= floor:
             continue
+        if k == len(bounds) - 1 and a[-1] > 0.5 * a[i]:
+            continue  # last half-cycle cut by the window end: its maximum may lie beyond it
         peaks.append(_refine_peak(t, a, i))
     return peaks
 
@@ -181,6 +194,10 @@ def fit_decay_rate(t, x, t_start=None, t_end=None, floor=None, skip_fraction=0.5
         spacing = np.diff(tp)
         if spacing.size:
             out["omega"] = float(math.pi / np.mean(spacing))
+        return out
+    if len(peaks) > 0 and _half_cycles(x, floor) >= 3:
+        out["message"] = ("%s oscillates but has only %d usable peaks in the window; a longer "
+                          "window is needed" % (name, len(peaks)))
         return out
     # non-oscillatory: log-linear tail after the maximum, away from the floor and the start
     imax = int(np.argmax(a))
@@ -283,7 +300,10 @@ def classify(fit, jackknifes, amp_start, amp_end, rate_tol=1e-3):
         return "stable", "amplitude fell below 10 % of its start (no clean exponential fit)"
     if amp_start > 0 and amp_end > 2 * amp_start:
         return "unstable", "amplitude more than doubled (no clean exponential fit)"
-    return "inconclusive", fit.get("message", "") if fit else "no fit"
+    if rate is not None:
+        return "inconclusive", ("no clean exponential: fit r^2 = %.3f over %d points (window too "
+                                "short or response not exponential)" % (fit["r2"], fit["points"]))
+    return "inconclusive", (fit.get("message") or "no fit") if fit else "no fit"
 
 
 def edge_amplitudes(t, x, t_start=None, t_end=None, fraction=0.1):

@@ -80,9 +80,6 @@ def _pick_topic(path, topics, wanted_type, explicit, role, required):
                    % (path, role, wanted_type, hint, _topic_table(topics)))
 
 
-def _stamp(msg, bag_time):
-    st = msg.header.stamp.to_sec()
-    return st if st > 0 else bag_time.to_sec()
 
 
 def read_run(path, state_topic=None, run_info_topic=None, min_states=MIN_STATES):
@@ -112,11 +109,13 @@ def read_run(path, state_topic=None, run_info_topic=None, min_states=MIN_STATES)
                 if topic == st:
                     if msg.header.stamp.to_sec() <= 0:
                         zero_stamps += 1
-                    rows.append([_stamp(msg, bt)] + [getattr(msg, f) for f in STATE_FIELDS])
+                    rows.append([msg.header.stamp.to_sec()] +
+                                [getattr(msg, f) for f in STATE_FIELDS])
                     flags.append(bool(msg.jackknifed))
                     bag_stamps.append(bt.to_sec())
                 elif topic == cmd:
-                    cmds.append((_stamp(msg, bt), msg.steering_angle, msg.state_stamp.to_sec()))
+                    cmds.append((msg.header.stamp.to_sec(), msg.steering_angle,
+                                 msg.state_stamp.to_sec()))
                 elif topic == ri:
                     infos.append(msg)
         except BagError:
@@ -130,10 +129,13 @@ def read_run(path, state_topic=None, run_info_topic=None, min_states=MIN_STATES)
     if len(rows) < min_states:
         raise BagError("%s: state topic %s has %d messages, at least %d are needed"
                        % (path, st, len(rows), min_states))
-    if zero_stamps:
-        warnings.append("%d state messages have a zero header stamp; the bag time is used for "
-                        "them" % zero_stamps)
     data = np.array(rows, dtype=float)
+    if zero_stamps == len(rows):
+        # a recorder without stamps in the messages: the bag's receive times are what there is
+        warnings.append("no state message has a header stamp; the bag's receive times are used")
+        data[:, 0] = np.array(bag_stamps)
+    elif zero_stamps > 1:
+        warnings.append("%d state messages have a zero header stamp" % zero_stamps)
     jk = np.array(flags, dtype=bool)
     finite = np.all(np.isfinite(data), axis=1)
     if not np.all(finite):

@@ -44,7 +44,8 @@ def run_point(out_bag, launch_args, timeout, log_path):
                ROS_LOG_DIR=os.path.join(home, "log"))
     env.pop("DISPLAY", None)
     cmd = ["roslaunch", "-p", str(port), "--no-summary", "launch_configs", "sim.launch",
-           "record:=true", "bag:=%s" % out_bag, "rviz:=false", "required:=true"] + \
+           "record:=true", "bag:=%s" % out_bag, "rviz:=false", "required:=true",
+           "record_topics:=state run_info"] + \
         ["%s:=%s" % kv for kv in launch_args.items()]
     with open(log_path, "w") as log:
         log.write(" ".join(cmd) + "\n")
