@@ -6,8 +6,8 @@ Subscribes
 Publishes
   driven_path   nav_msgs/Path                  C1 of the car in ~frame_id (odom)
   viz_markers   visualization_msgs/MarkerArray ns "lane" (ids 0 left edge, 1 centre line at
-                Y_ref, 2 right edge) in ~frame_id; ns "hitch_angle" (id 0, text above the
-                hitch, frame hitch_link, red once jackknifed)
+                Y_ref, 2 right edge) in ~frame_id; ns "hitch_angle" (id 0, text beside the
+                car at (~text_x, ~text_y, ~text_z) in ~text_frame, red once jackknifed)
 
 The reference lane is the straight line Y = ~Y_ref, or, with ~reference_from set to the
 controller's node name (e.g. trailer_controller), the controller's own reference
@@ -25,10 +25,12 @@ Private parameters (validated at start; a bad value stops the node with a messag
   ~path_spacing  0.05   minimum distance between stored path points [m]
   ~max_path_points 20000  oldest points are dropped beyond this
   ~text_height   0.5    height of the hitch-angle text [m]
+  ~text_x, ~text_y 0.0, 2.5  text position in ~text_frame (beside the car, so that a top
+                        view does not hide the model under it) [m]
   ~text_z        2.0    height of the text above the ground [m]
   ~publish_period 0.1   minimum state-time between two publications [s]
   ~frame_id      odom   ground frame
-  ~hitch_frame   hitch_link
+  ~text_frame    base_link
   ~reference_from ""    node whose reference/... parameters define the lane (empty: ~Y_ref)
 
 Times are the state's stamps (sim time under the plant), so output is deterministic. A state
@@ -54,10 +56,12 @@ PARAM_SPECS = (
     ("path_spacing", 0.05, lambda v: v >= 0.0, "finite, >= 0"),
     ("max_path_points", 20000, lambda v: v >= 2 and v == int(v), "integer >= 2"),
     ("text_height", 0.5, lambda v: v > 0.0, "finite, > 0"),
+    ("text_x", 0.0, lambda v: True, "finite"),
+    ("text_y", 2.5, lambda v: True, "finite"),
     ("text_z", 2.0, lambda v: True, "finite"),
     ("publish_period", 0.1, lambda v: v >= 0.0, "finite, >= 0"),
 )
-STRING_PARAMS = (("frame_id", "odom"), ("hitch_frame", "hitch_link"))
+STRING_PARAMS = (("frame_id", "odom"), ("text_frame", "base_link"))
 
 
 class Reference:
@@ -247,12 +251,14 @@ def main():
 
     def text_marker(state):
         m = Marker()
-        m.header.frame_id = p["hitch_frame"]
+        m.header.frame_id = p["text_frame"]
         m.ns = "hitch_angle"
         m.id = 0
         m.type = Marker.TEXT_VIEW_FACING
         m.action = Marker.ADD
         m.frame_locked = True
+        m.pose.position.x = p["text_x"]
+        m.pose.position.y = p["text_y"]
         m.pose.position.z = p["text_z"]
         m.pose.orientation.w = 1.0
         m.scale.z = p["text_height"]

@@ -9,7 +9,6 @@
 - hostile input (missing key, NaN, negative, text, bad flags) exits 2 naming the problem.
 """
 
-import math
 import os
 import subprocess
 import tempfile

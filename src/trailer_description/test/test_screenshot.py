@@ -2,10 +2,10 @@
 """Screenshot test: rviz with the package's config under Xvfb draws the car and the trailer.
 
 Started by test/screenshot.test (robot_description, joint_state_publisher at fixed angles,
-robot_state_publisher, odom -> base_link at the origin). This node starts its own Xvfb (a free
-display chosen by Xvfb itself through -displayfd, so parallel runs do not collide) and rviz with
-rviz/<vehicle>.rviz, grabs the screen with ImageMagick's `import -window root`, and checks the
-picture against the geometry, which it computes from the vehicle and visual YAML (not from the
+robot_state_publisher, odom -> base_link at the origin). Through scripts/rviz_screenshot.py this node
+starts its own Xvfb (a free display chosen by Xvfb itself through -displayfd, so parallel runs
+do not collide) and rviz with rviz/<vehicle>.rviz, grabs the screen with ImageMagick's
+`import -window root`, and checks the picture against the geometry, which it computes from the vehicle and visual YAML (not from the
 URDF): the view is TopDownOrtho at `Scale` pixels per metre, x to the right and y up.
 
 - pixels in the car's colour (material car_red) cover the car body's area, and those in the
@@ -21,7 +21,6 @@ import argparse
 import math
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 import time
@@ -33,6 +32,8 @@ import yaml
 from PIL import Image
 
 PKG = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(PKG, "scripts"))
+from rviz_screenshot import VirtualRviz, window_size  # noqa: E402
 ARGS = None
 
 
@@ -72,44 +73,16 @@ def rviz_view(config):
     view = cfg["Visualization Manager"]["Views"]["Current"]
     assert view["Class"] == "rviz/TopDownOrtho", "the test expects a TopDownOrtho view"
     assert float(view["Angle"]) == 0.0, "the test expects Angle 0 (x right, y up)"
-    geo = cfg["Window Geometry"]
-    return float(view["Scale"]), int(geo["Width"]), int(geo["Height"])
+    return (float(view["Scale"]),) + window_size(config)
 
 
 class ScreenshotTest(unittest.TestCase):
 
     def setUp(self):
-        self.procs = []
         self.tmp = tempfile.mkdtemp(prefix="trailer_screenshot_")
 
     def tearDown(self):
-        for p in reversed(self.procs):  # only the processes this test started
-            if p.poll() is None:
-                p.terminate()
-                try:
-                    p.wait(timeout=10)
-                except subprocess.TimeoutExpired:
-                    p.kill()
-                    p.wait()
         shutil.rmtree(self.tmp, ignore_errors=True)
-
-    def start_xvfb(self, width, height):
-        rfd, wfd = os.pipe()
-        xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(wfd), "-screen", "0",
-                                 "%dx%dx24" % (width, height), "-nolisten", "tcp"],
-                                pass_fds=(wfd,), stdout=subprocess.DEVNULL,
-                                stderr=open(os.path.join(self.tmp, "xvfb.log"), "w"))
-        self.procs.append(xvfb)
-        os.close(wfd)
-        with os.fdopen(rfd) as r:
-            number = r.readline().strip()
-        self.assertTrue(number.isdigit(), "Xvfb did not report a display number")
-        return ":" + number
-
-    def grab(self, display, path):
-        subprocess.run(["import", "-display", display, "-window", "root", path], check=True,
-                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=30)
-        return numpy.asarray(Image.open(path).convert("RGB"))
 
     def test_model_is_drawn(self):
         vehicle = load_yaml(ARGS.vehicle_yaml)
@@ -117,13 +90,6 @@ class ScreenshotTest(unittest.TestCase):
         scale, width, height = rviz_view(ARGS.rviz_config)
         car_rgb = material_rgb(ARGS.urdf, "car_red")
         trailer_rgb = material_rgb(ARGS.urdf, "trailer_blue")
-
-        display = self.start_xvfb(width, height)
-        env = dict(os.environ, DISPLAY=display, LIBGL_ALWAYS_SOFTWARE="1")
-        rviz = subprocess.Popen(["rviz", "-d", ARGS.rviz_config, "__name:=screenshot_rviz"],
-                                env=env, stdout=open(os.path.join(self.tmp, "rviz.log"), "w"),
-                                stderr=subprocess.STDOUT)
-        self.procs.append(rviz)
 
         # Expected picture, from the YAML geometry.
         e_f, e_r, b, l_c, l_2 = (float(vehicle[k]) for k in ("e_f", "e_r", "b", "l_c", "l_2"))
@@ -141,19 +107,21 @@ class ScreenshotTest(unittest.TestCase):
         # rviz needs a few seconds under software GL; wait until both bodies are drawn and the
         # picture has settled (two equal analyses in a row).
         shot = os.path.join(self.tmp, "shot.png")
-        deadline = time.time() + ARGS.timeout
         previous, result = None, None
-        while time.time() < deadline:
-            time.sleep(1.0)
-            self.assertIsNone(rviz.poll(), "rviz exited early, see its log")
-            img = self.grab(display, shot)
-            car = blob(img, car_rgb)
-            trailer = blob(img, trailer_rgb)
-            current = (car[0], trailer[0])
-            if car[1] is not None and trailer[1] is not None and current == previous:
-                result = (img, car, trailer)
-                break
-            previous = current
+        with VirtualRviz(ARGS.rviz_config, log_dir=self.tmp) as v:
+            deadline = time.time() + ARGS.timeout
+            while time.time() < deadline:
+                time.sleep(1.0)
+                self.assertTrue(v.alive(), "rviz exited early, see its log")
+                v.grab(shot)
+                img = numpy.asarray(Image.open(shot).convert("RGB"))
+                car = blob(img, car_rgb)
+                trailer = blob(img, trailer_rgb)
+                current = (car[0], trailer[0])
+                if car[1] is not None and trailer[1] is not None and current == previous:
+                    result = (img, car, trailer)
+                    break
+                previous = current
         if ARGS.out:
             os.makedirs(os.path.dirname(os.path.abspath(ARGS.out)), exist_ok=True)
             shutil.copyfile(shot, ARGS.out)

@@ -28,13 +28,13 @@ class ParamsTest(unittest.TestCase):
         self.assertEqual(p["max_path_points"], 20000)
         self.assertIsInstance(p["max_path_points"], int)
         self.assertEqual(p["frame_id"], "odom")
-        self.assertEqual(p["hitch_frame"], "hitch_link")
+        self.assertEqual(p["text_frame"], "base_link")
 
     def test_bad_values_name_the_key(self):
         bad = [("lane_width", -1.0), ("lane_width", 0.0), ("lane_length", float("nan")),
                ("Y_ref", float("inf")), ("path_spacing", -0.1), ("max_path_points", 1),
                ("max_path_points", 2.5), ("text_height", "big"), ("publish_period", True),
-               ("frame_id", ""), ("hitch_frame", 3)]
+               ("frame_id", ""), ("text_frame", 3), ("text_y", float("nan"))]
         for key, value in bad:
             with self.assertRaises(vm.ParamError, msg="%s=%r" % (key, value)) as ctx:
                 vm.validate_params({key: value})

@@ -78,9 +78,10 @@ class VizMarkersTest(unittest.TestCase):
             self.assertAlmostEqual(x1 - x0, 40.0)
             self.assertTrue(x0 + 10.0 <= -1.0 <= x1 - 10.0, (x0, x1))
         text = markers[("hitch_angle", 0)]
-        self.assertEqual(text.header.frame_id, "hitch_link")
+        self.assertEqual(text.header.frame_id, "base_link")
         self.assertEqual(text.text, "hitch %+.1f deg" % math.degrees(0.2))
         self.assertAlmostEqual(text.pose.position.z, 1.5)
+        self.assertAlmostEqual(text.pose.position.y, -0.75)
 
         # Non-finite states are dropped; the node lives on.
         n_arrays = len(self.arrays)
