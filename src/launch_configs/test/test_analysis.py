@@ -80,6 +80,56 @@ class DecayRateTest(unittest.TestCase):
             analysis.fit_decay_rate(t[:5], np.ones(5))
 
 
+class ModalFitTest(unittest.TestCase):
+    """Matrix pencil on three signals sharing the poles of one linear system."""
+
+    POLES = (complex(-0.3255, 0.2054), -0.737, -29.2)
+
+    def response(self, t, coefs):
+        s1, s2, s3 = self.POLES
+        c1, c2, c3 = coefs
+        return 2 * (c1 * np.exp(s1 * t)).real + c2 * np.exp(s2 * t) + c3 * np.exp(s3 * t)
+
+    def signals(self, t):
+        return [self.response(t, c) for c in ((0.02 + 0.01j, 0.01, 0.03),
+                                              (-0.01 + 0.02j, -0.02, 0.01),
+                                              (0.05j, 0.03, -0.05))]
+
+    def test_poles_recovered(self):
+        t = np.arange(0.0, 60.0, 0.001)
+        m = analysis.modal_fit(t, self.signals(t))
+        self.assertAlmostEqual(m["rate"], 0.3255, delta=1e-6)
+        self.assertAlmostEqual(m["omega"], 0.2054, delta=1e-6)
+        reals = sorted(p[0] for p in m["poles"])
+        self.assertTrue(any(abs(r + 0.737) < 1e-5 for r in reals), m["poles"])
+        self.assertLess(m["residual"], 1e-6)
+
+    def test_dominant_is_rightmost_significant(self):
+        # a tiny (1e-6 share) slower mode must not be taken for the dominant one
+        t = np.arange(0.0, 60.0, 0.001)
+        sig = [x + 1e-8 * np.exp(-0.01 * t) * np.cos(3 * t) for x in self.signals(t)]
+        m = analysis.modal_fit(t, sig)
+        self.assertAlmostEqual(m["rate"], 0.3255, delta=1e-4)
+
+    def test_noisy_and_auto_window(self):
+        t = np.arange(0.0, 60.0, 0.01)
+        rng = np.random.default_rng(3)
+        sig = [x + rng.normal(0.0, 1e-4, t.size) for x in self.signals(t)]
+        m = analysis.modal_fit_auto(t, sig)
+        self.assertAlmostEqual(m["rate"], 0.3255, delta=0.02 * 0.3255)
+        self.assertAlmostEqual(m["omega"], 0.2054, delta=0.02 * 0.2054)
+
+    def test_growing(self):
+        t = np.arange(0.0, 20.0, 0.001)
+        m = analysis.modal_fit(t, [1e-3 * np.exp(0.2 * t) * np.sin(2.0 * t)])
+        self.assertAlmostEqual(m["rate"], -0.2, delta=1e-6)
+        self.assertAlmostEqual(m["omega"], 2.0, delta=1e-6)
+
+    def test_zero(self):
+        t = np.arange(0.0, 1.0, 0.01)
+        self.assertIsNone(analysis.modal_fit(t, [0 * t])["rate"])
+
+
 class OtherMetricsTest(unittest.TestCase):
     def test_settling_time_of_an_exponential(self):
         # |x| = e^{-zeta t} enters the 2 % band at ln(50) / zeta
@@ -118,7 +168,8 @@ class OtherMetricsTest(unittest.TestCase):
         self.assertAlmostEqual(hx[0], 3.2)
         self.assertAlmostEqual(tx[0], 5.0 - 1.8 - 2.0)
         self.assertAlmostEqual(ty[0], 1.0)
-        # trailer folded by +90 deg: its axle lies to the right of the hitch... heading psi1+psi2
+        # trailer at +90 deg to the car: heading psi1 + psi2 = 90 deg, so the axle lies l_c + l_2
+        # in -y from the hitch
         (hx, hy), (tx, ty) = analysis.trailer_path([0.0], [0.0], [0.0], [math.pi / 2], 1.0, 0.5,
                                                    0.5)
         self.assertAlmostEqual(tx[0], -1.0)

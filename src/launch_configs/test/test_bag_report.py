@@ -40,8 +40,10 @@ def run_info_msg(gains=(-0.6566, 6.182, 10.0), V=-1.0, tau=0.0, T_f=0.0, referen
     m.scenario = "synthetic"
     m.vehicle_file = "/nowhere/car_trailer_full.yaml"
     m.git_revision = "test"
+    # stamps of these bags start at 1 s: as on the rig (wall time), reference times count from
+    # the first state
     m.parameters_yaml = yaml.safe_dump({"/trailer_plant": plant, "/trailer_controller": ctrl,
-                                        "/use_sim_time": True})
+                                        "/use_sim_time": False})
     return m
 
 
@@ -113,7 +115,7 @@ class BagReportTest(unittest.TestCase):
         self.assertEqual(rc, 0, err)
         j = json.loads(out)
         self.assertEqual(out.count("\n"), 1)  # exactly one JSON object on stdout
-        self.assertAlmostEqual(j["decay_rate"], zeta, delta=1e-3 * zeta)
+        self.assertAlmostEqual(j["decay_rate"], zeta, delta=1e-5 * zeta)
         self.assertEqual(j["verdict"], "stable")
         self.assertEqual(j["jackknife_events"], 0)
         # settling of psi2 and Y: the envelope e^{-zeta t} enters the 2 % band near ln 50/zeta

@@ -352,3 +352,93 @@ def lane_change_metrics(t, Y, width, t_start, t_end=None):
         "settling_time": settling_time(ts, ys, target=width, t_start=t_start,
                                        scale=abs(width)),
     }
+
+
+def modal_fit(t, signals, t_start=None, t_end=None, samples=600, rel_tol=1e-7, max_order=12,
+              min_share=1e-2):
+    """Poles of a free response by the (multi-signal) matrix pencil method.
+
+    The free response of a linear(ised) system is sum_i c_i exp(s_i t) in every state component,
+    with the same poles s_i. The signals are resampled uniformly (h = window / samples), each
+    normalised by its largest |value|, stacked as Hankel matrices; the SVD keeps the components
+    above max(rel_tol * s_0, 4 x noise) (at most max_order); the eigenvalues z_i of the reduced
+    pencil give s_i = log(z_i) / h. Amplitudes follow by least squares; the dominant pole is the
+    rightmost one whose contribution is at least min_share of the largest.
+    Poles faster than the sampling resolves (|z| tiny) are dropped.
+    Returns dict: rate (-Re of the dominant pole), omega (|Im|), poles (list of (re, im, share)),
+    order, h, t_from, t_to, residual (relative RMS), message.
+    """
+    t = np.asarray(t, dtype=float)
+    out = {"rate": None, "omega": None, "poles": [], "order": 0, "h": None, "t_from": None,
+           "t_to": None, "residual": None, "message": ""}
+    t0 = t[0] if t_start is None else max(t_start, t[0])
+    t1 = t[-1] if t_end is None else min(t_end, t[-1])
+    if not t1 > t0:
+        out["message"] = "empty window"
+        return out
+    n = int(samples)
+    h = (t1 - t0) / (n - 1)
+    tu = t0 + h * np.arange(n)
+    rows = []
+    noise = 0.0
+    for x in signals:
+        x = np.asarray(x, dtype=float)
+        xu = np.interp(tu, t, x)
+        s = float(np.max(np.abs(xu)))
+        if s <= 0:
+            continue
+        xu = xu / s
+        noise = max(noise, noise_level(x) / s)
+        rows.append(xu)
+    if not rows:
+        out["message"] = "all signals are zero in the window"
+        return out
+    L = n // 2  # pencil parameter
+    Hfull = np.vstack([np.array([r[i:i + L + 1] for i in range(n - L)]) for r in rows])
+    U, S, Vt = np.linalg.svd(Hfull, full_matrices=False)
+    thr = max(rel_tol * S[0], 4.0 * noise * math.sqrt(Hfull.shape[0]))
+    M = int(min(max_order, np.sum(S > thr)))
+    if M < 1:
+        out["message"] = "no component above the noise"
+        return out
+    V = Vt[:M, :].T  # (L+1) x M
+    V0, V1 = V[:-1, :], V[1:, :]
+    z = np.linalg.eigvals(np.linalg.pinv(V0) @ V1)
+    z = z[np.abs(z) > 1e-12]
+    s_poles = np.log(z.astype(complex)) / h
+    # amplitudes on every signal
+    E = np.exp(np.outer(tu - t0, s_poles))
+    share = np.zeros(len(s_poles))
+    res_num, res_den = 0.0, 0.0
+    for r in rows:
+        c, _, _, _ = np.linalg.lstsq(E, r.astype(complex), rcond=None)
+        share = np.maximum(share, np.abs(c) * np.max(np.abs(E), axis=0))
+        res_num += float(np.sum(np.abs(E @ c - r) ** 2))
+        res_den += float(np.sum(r ** 2))
+    share = share / max(float(np.max(share)), 1e-300)
+    order = np.argsort(-s_poles.real)
+    poles = [(float(s_poles[i].real), float(s_poles[i].imag), float(share[i])) for i in order]
+    dom = next(p for p in poles if p[2] >= min_share)
+    out.update(rate=-dom[0], omega=abs(dom[1]), poles=poles, order=M, h=h, t_from=float(t0),
+               t_to=float(t1), residual=math.sqrt(res_num / res_den) if res_den > 0 else None)
+    return out
+
+
+def modal_fit_auto(t, signals, t_start=None, t_end=None, starts=(0.0, 0.1, 0.2, 0.3), **kw):
+    """modal_fit over windows starting at these fractions of [t_start, t_end] (the first part of
+    a response to a large perturbation is not linear: steering near its limit); the fit with
+    the smallest relative residual wins. Adds window_start to the result."""
+    t = np.asarray(t, dtype=float)
+    a = t[0] if t_start is None else t_start
+    b = t[-1] if t_end is None else t_end
+    best = None
+    for f in starts:
+        m = modal_fit(t, signals, a + f * (b - a), b, **kw)
+        if m["rate"] is None or m["residual"] is None:
+            continue
+        if best is None or m["residual"] < best["residual"]:
+            best = m
+    if best is None:
+        return modal_fit(t, signals, a, b, **kw)
+    best["window_start"] = best["t_from"]
+    return best

@@ -206,13 +206,15 @@ def run_parameters(run):
     initial (dict), sources (where each value came from)."""
     out = {"vehicle": None, "V": None, "P_Y": None, "P_psi1": None, "P_psi2": None,
            "tau": 0.0, "T_f": 0.0, "T_s": 0.0, "jackknife_limit": 1.2, "scenario": "",
-           "vehicle_file": "", "lane_change": None, "initial": {}, "sources": {}}
+           "vehicle_file": "", "lane_change": None, "initial": {}, "sources": {},
+           "sim_time": False}
     info = run.get("run_info")
     if not info:
         return out
     out["scenario"] = info.get("scenario", "")
     out["vehicle_file"] = info.get("vehicle_file", "")
     params = info.get("parameters") or {}
+    out["sim_time"] = bool(params.get("/use_sim_time", False))
     for path, d in _walk(params):
         if all(k in d for k in VEHICLE_KEYS) and out["vehicle"] is None:
             veh = {k: _num(d[k]) for k in VEHICLE_KEYS}

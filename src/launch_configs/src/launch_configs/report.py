@@ -53,7 +53,9 @@ def analyse(run, params):
     if lane:
         # the controller counts reference times from the first state it received, which is the
         # first state of the bag (run_info starts the plant once controller and recorder listen)
-        lane = dict(lane, start=t0 + lane["start"])
+        # (in sim time that is t = 0 even if the recorder missed the very first states)
+        origin = 0.0 if params.get("sim_time") else t0
+        lane = dict(lane, start=origin + lane["start"])
     t_pert_end = t1
     if lane and t0 < lane["start"] < t1:
         t_pert_end = lane["start"]
@@ -79,8 +81,23 @@ def analyse(run, params):
             h2 = next((s for s in ("psi2", "Y", "psi1") if post[s]["rate"] is not None), None)
             if h2:
                 fits, head, window = post, h2, "after the lane change"
+    # the headline rate: poles of the free response by the matrix pencil (all three signals),
+    # cross-checked by the peak fits; the peak fit stands in when the pencil finds nothing
+    if window == "perturbation":
+        mw = (t0, t_fit_end)
+        sig = [run[s] for s in ("psi2", "psi1", "Y")]
+    else:
+        mw = (lane["start"] + lane["duration"], t1 if not events else min(t1, events[0]["t"]))
+        sig = [run["psi2"], run["psi1"], run["Y"] - lane["width"]]
+    modal = analysis.modal_fit_auto(t, sig, mw[0], mw[1])
+    use_modal = modal["rate"] is not None and modal["residual"] is not None and \
+        modal["residual"] < 0.05
+    head_fit = fits[head]
+    if use_modal:
+        head_fit = {"rate": modal["rate"], "r2": 1.0 - modal["residual"] ** 2,
+                    "points": modal["order"], "message": ""}
     a0, a1 = analysis.edge_amplitudes(t, run[head], t0, t_fit_end)
-    verdict, reason = analysis.classify(fits[head], events, a0, a1)
+    verdict, reason = analysis.classify(head_fit, events, a0, a1)
     i_pk = int(np.argmax(np.abs(run["psi2"])))
     summary = {
         "bag": os.path.abspath(run["path"]),
@@ -95,9 +112,11 @@ def analyse(run, params):
         "vehicle_file": params.get("vehicle_file", ""),
         "git_revision": (run.get("run_info") or {}).get("git_revision", ""),
         "fit_window": window,
-        "fit_signal": head,
+        "fit_signal": "psi2, psi1, Y (matrix pencil)" if use_modal else head,
         "fits": fits,
-        "decay_rate": fits[head]["rate"],
+        "modal": modal,
+        "decay_rate": modal["rate"] if use_modal else fits[head]["rate"],
+        "oscillation": (modal["omega"] if use_modal else fits[head]["omega"]),
         "settling_time": {
             s: analysis.settling_time(t, run[s], 0.0, t0, t_pert_end) for s in ("psi2", "Y")},
         "verdict": verdict,
@@ -322,6 +341,14 @@ def write_markdown(summary, path, figures):
                      lc["width"], lc["start"], lc["final_error"], lc["overshoot"],
                      "%.3f s" % lc["settling_time"] if lc["settling_time"] is not None
                      else "not settled"))
+    m = summary.get("modal") or {}
+    if m.get("rate") is not None:
+        L.append("- poles of the free response (matrix pencil on psi2, psi1, Y over %.2f ... "
+                 "%.2f s, order %d, relative residual %.2g): %s" % (
+                     m["t_from"], m["t_to"], m["order"], m["residual"] or 0.0,
+                     ", ".join("%.5g%+.5gi (share %.2g)" % p for p in m["poles"]
+                               if p[2] >= 1e-2)))
+    L.append("\nPeak fits (log of the |x| peaks, one per half-cycle), per signal:")
     L.append("\n| signal | rate [1/s] | method | points | r^2 | window [s] | omega [rad/s] |")
     L.append("|---|---|---|---|---|---|---|")
     for s, f in summary["fits"].items():
