@@ -142,17 +142,32 @@ class TfChainTest(unittest.TestCase):
             self.assertAlmostEqual(ra.translation.x, -p["e_r"], places=9)
             checked += 1
         self.assertEqual(checked, 10)
-        # The car moves at V along its own heading: summing the displacement of C1 projected
-        # on the heading over consecutive states gives V times the elapsed time.
+        # The car moves at V along its own heading: over consecutive published states
+        # (10 ms apart: publish_every 10, dt 1 ms; states this test missed are skipped) the
+        # displacement of C1 projected on the mean heading is V times the time step. Steps
+        # where the car yaws by more than 0.01 rad are left out: uncontrolled, the rig
+        # jackknifes within seconds and then spins too fast for the midpoint rule.
         with self.lock:
             seq = [self.states[k] for k in sorted(self.states)]
-        along = 0.0
+        along, elapsed, worst = 0.0, 0.0, (0.0, None)
         for a, c in zip(seq, seq[1:]):
+            h = (c.header.stamp - a.header.stamp).to_sec()
+            if abs(h - 0.01) > 1e-6 or abs(c.psi1 - a.psi1) > 0.01:
+                continue
             mid = 0.5 * (a.psi1 + c.psi1)
-            along += (c.X - a.X) * math.cos(mid) + (c.Y - a.Y) * math.sin(mid)
-        elapsed = (seq[-1].header.stamp - seq[0].header.stamp).to_sec()
-        self.assertGreater(elapsed, 1.5)
-        self.assertAlmostEqual(along / elapsed, ARGS.speed, delta=0.02 * abs(ARGS.speed))
+            step = (c.X - a.X) * math.cos(mid) + (c.Y - a.Y) * math.sin(mid)
+            along += step
+            elapsed += h
+            if abs(step / h - ARGS.speed) > worst[0]:
+                worst = (abs(step / h - ARGS.speed), (a, c))
+        if worst[1] is not None and worst[0] > 0.001 * abs(ARGS.speed):
+            a, c = worst[1]
+            sys.stderr.write("tf_chain: worst step %.3f -> %.3f s: X %.6f -> %.6f, Y %.6f -> %.6f, "
+                             "psi1 %.5f -> %.5f (seq %d -> %d)\n"
+                             % (a.header.stamp.to_sec(), c.header.stamp.to_sec(), a.X, c.X, a.Y,
+                                c.Y, a.psi1, c.psi1, a.header.seq, c.header.seq))
+        self.assertGreater(elapsed, 0.5)
+        self.assertAlmostEqual(along / elapsed, ARGS.speed, delta=0.001 * abs(ARGS.speed))
         self.assertEqual(seq[-1].V, ARGS.speed)
 
     def test_driven_path_follows_the_state(self):
