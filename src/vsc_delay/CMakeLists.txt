@@ -4,20 +4,35 @@ project(vsc_delay)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS trailer_dynamics trailer_control)
+find_package(catkin REQUIRED COMPONENTS
+  dynamic_reconfigure
+  geometry_msgs
+  nav_msgs
+  roscpp
+  std_msgs
+  tf2_ros
+  trailer_control
+  trailer_dynamics
+  trailer_msgs
+)
 find_package(Eigen3 REQUIRED)
+find_package(Threads REQUIRED)
+
+generate_dynamic_reconfigure_options(cfg/VscPlant.cfg cfg/VscController.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES vsc_delay_core
-  CATKIN_DEPENDS trailer_dynamics trailer_control
+  LIBRARIES vsc_delay_core vsc_delay_cli
+  CATKIN_DEPENDS dynamic_reconfigure geometry_msgs nav_msgs roscpp std_msgs tf2_ros trailer_control
+                 trailer_dynamics trailer_msgs
   DEPENDS EIGEN3
 )
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
-# Core: tyres, bicycle model, equilibria, closed forms, D-subdivision, delayed simulation.
-# Eigen and the standard library only (no ROS).
+# Core: tyres, bicycle model, equilibria, closed forms, D-subdivision, delayed simulation, decay
+# optimum, charts, the delayed controller and the plant model. Eigen and the standard library only
+# (no ROS); the shared root engine and delay buffer of trailer_control.
 add_library(vsc_delay_core
   src/tyre.cpp
   src/vsc_params.cpp
@@ -27,10 +42,11 @@ add_library(vsc_delay_core
   src/delayed_simulation.cpp
   src/decay_optimum.cpp
   src/gain_chart.cpp
+  src/yaw_moment_controller.cpp
+  src/vsc_plant.cpp
 )
-find_package(Threads REQUIRED)
-target_link_libraries(vsc_delay_core trailer_control_stability trailer_dynamics_core
-  Threads::Threads)
+target_link_libraries(vsc_delay_core trailer_control_stability trailer_control_core
+  trailer_dynamics_core Threads::Threads)
 
 # The vsc_stability tool as a library function (tested in-process) and its executable.
 add_library(vsc_delay_cli src/vsc_stability_cli.cpp)
@@ -39,13 +55,37 @@ target_link_libraries(vsc_delay_cli vsc_delay_core trailer_dynamics_params)
 add_executable(vsc_stability nodes/vsc_stability.cpp)
 target_link_libraries(vsc_stability vsc_delay_cli)
 
-install(TARGETS vsc_delay_core vsc_delay_cli vsc_stability
+# Nodes (thin: parameters, topics, dynamic_reconfigure; the work is in the core).
+add_executable(vsc_plant nodes/vsc_plant.cpp)
+add_dependencies(vsc_plant ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+target_link_libraries(vsc_plant vsc_delay_core ${catkin_LIBRARIES})
+add_executable(vsc_controller nodes/vsc_controller.cpp)
+add_dependencies(vsc_controller ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+target_link_libraries(vsc_controller vsc_delay_core ${catkin_LIBRARIES})
+
+install(TARGETS vsc_delay_core vsc_delay_cli
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
+install(TARGETS vsc_stability vsc_plant vsc_controller
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS scripts/plot_vsc.py scripts/make_figures.sh
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# Benchmarks (Google Benchmark): plain executables bench_*.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(bench_vsc_chart benchmark/bench_vsc_chart.cpp)
+  target_compile_definitions(bench_vsc_chart PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  target_link_libraries(bench_vsc_chart vsc_delay_core trailer_dynamics_params benchmark::benchmark)
+  add_executable(bench_vsc_phase_plane benchmark/bench_vsc_phase_plane.cpp)
+  target_compile_definitions(bench_vsc_phase_plane PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  target_link_libraries(bench_vsc_phase_plane vsc_delay_core trailer_dynamics_params benchmark::benchmark)
+endif()
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_vsc_model test/test_vsc_model.cpp)
@@ -54,7 +94,15 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_vsc_analysis test/test_vsc_analysis.cpp)
   target_compile_definitions(test_vsc_analysis PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   target_link_libraries(test_vsc_analysis vsc_delay_core trailer_dynamics_params gtest_main)
+  catkin_add_gtest(test_vsc_controller test/test_vsc_controller.cpp)
+  target_link_libraries(test_vsc_controller vsc_delay_core trailer_dynamics_params gtest_main)
+  target_compile_definitions(test_vsc_controller PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   catkin_add_gtest(test_vsc_cli test/test_vsc_cli.cpp)
   target_compile_definitions(test_vsc_cli PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   target_link_libraries(test_vsc_cli vsc_delay_cli gtest_main)
+
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_vsc_closed_loop test/vsc_closed_loop_decay.test test/test_vsc_closed_loop.cpp)
+  target_link_libraries(test_vsc_closed_loop vsc_delay_core trailer_dynamics_params ${catkin_LIBRARIES})
+  add_dependencies(test_vsc_closed_loop vsc_plant vsc_controller)
 endif()

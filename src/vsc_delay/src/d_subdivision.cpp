@@ -71,7 +71,9 @@ int stepanCount(const PlantMatrix& M, double kv, double kr, double tau, double z
   // every zero of R satisfies omega^2 <= |C| + |qh| + |krh| omega
   const double wb =
       0.5 * (std::abs(krh) + std::sqrt(krh * krh + 4.0 * (std::abs(C) + std::abs(qh)))) + 1e-9;
-  double h = wb / 200.0;
+  // Sampling step: a pair of zeros of R closer than h can be missed, but such a pair (between
+  // which S keeps its sign) contributes nothing to (27); sign changes of S need R's zeros apart.
+  double h = wb / 48.0;
   if (tau > 0.0) h = std::min(h, M_PI / (12.0 * tau));
   const int n = static_cast<int>(std::ceil(wb / h)) + 1;
   auto R = [&](double w) { return funcR(M, kv, kr, tau, w, zeta); };
@@ -87,7 +89,7 @@ int stepanCount(const PlantMatrix& M, double kv, double kr, double tau, double z
     const double r1 = R(w1);
     if ((r0 > 0) != (r1 > 0)) {
       double lo = w0, hi = w1, flo = r0;
-      for (int it = 0; it < 60 && hi - lo > 1e-14 * (1.0 + hi); ++it) {
+      for (int it = 0; it < 48 && hi - lo > 1e-13 * (1.0 + hi); ++it) {
         const double mid = 0.5 * (lo + hi);
         const double fm = R(mid);
         if ((fm > 0) == (flo > 0)) {

@@ -95,7 +95,8 @@ std::vector<ChartPoint> computeChart(const PlantMatrix& M, double tau, const Gri
       p.kv = kv.at(i);
       p.kr = kr.at(j);
       p.max_re = rs.solve(p.kv, p.kr);
-      p.unstable = stepanCount(M, p.kv, p.kr, tau, 0.0);
+      // the verified max_re < 0 already proves that no root is unstable
+      p.unstable = p.max_re < -1e-9 ? 0 : stepanCount(M, p.kv, p.kr, tau, 0.0);
       if (p.unstable < 0)
         p.unstable = trailer_control::unstableRootCount(rankOne(M, p.kv, p.kr, tau));
     }

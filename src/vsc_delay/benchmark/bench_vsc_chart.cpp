@@ -1,0 +1,48 @@
+// 400 x 400 gain chart with decay-rate levels (max Re of the rightmost root and Stepan's count per
+// point) for the 2-state delayed model, 2 threads. Target: <= 2 s.
+#include <benchmark/benchmark.h>
+
+#include "trailer_dynamics/param_file.h"
+#include "vsc_delay/bicycle_model.h"
+#include "vsc_delay/gain_chart.h"
+#include "vsc_delay/linear_analysis.h"
+
+using namespace vsc_delay;
+
+namespace {
+PlantMatrix plant(const char* file, bool linear) {
+  const VscParams p =
+      VscParams::fromParams(trailer_dynamics::loadParamFile(std::string(CONFIG_DIR) + "/" + file));
+  if (linear) return linearMatrix(p, 35.0);
+  const BicycleModel m(p, TyreKind::kPac2002);
+  PlantMatrix M;
+  M.A = principalEquilibrium(EquilibriumFinder(m, 0.2, 15.0).find()).J;
+  return M;
+}
+
+void run(benchmark::State& st, const PlantMatrix& M, double tau, GridSpec kv, GridSpec kr) {
+  ChartStats s;
+  for (auto _ : st) {
+    auto c = computeChart(M, tau, kv, kr, 2, nullptr, &s);
+    benchmark::DoNotOptimize(c.data());
+  }
+  st.counters["points"] = static_cast<double>(s.points);
+  st.counters["engine_calls"] = static_cast<double>(s.engine_calls);
+}
+}  // namespace
+
+static void BM_Chart400_OversteerLinear_tau02(benchmark::State& st) {
+  run(st, plant("vsc_oversteer.yaml", true), 0.2, {-1.0, 3.0, 400}, {-10.0, 30.0, 400});
+}
+static void BM_Chart400_UndersteerPac2002_tau02(benchmark::State& st) {
+  run(st, plant("vsc_understeer.yaml", false), 0.2, {-1.5, 1.0, 400}, {-3.0, 8.0, 400});
+}
+BENCHMARK(BM_Chart400_OversteerLinear_tau02)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK(BM_Chart400_UndersteerPac2002_tau02)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK_MAIN();
