@@ -363,7 +363,8 @@ def modal_fit(t, signals, t_start=None, t_end=None, samples=600, rel_tol=1e-7, m
     normalised by its largest |value|, stacked as Hankel matrices; the SVD keeps the components
     above max(rel_tol * s_0, 4 x noise) (at most max_order); the eigenvalues z_i of the reduced
     pencil give s_i = log(z_i) / h. Amplitudes follow by least squares; the dominant pole is the
-    rightmost one whose contribution is at least min_share of the largest.
+    one (of those contributing at least min_share of the largest) that carries the response in
+    the middle of the window.
     Poles faster than the sampling resolves (|z| tiny) are dropped.
     Returns dict: rate (-Re of the dominant pole), omega (|Im|), poles (list of (re, im, share)),
     order, h, t_from, t_to, residual (relative RMS), message.
@@ -418,7 +419,12 @@ def modal_fit(t, signals, t_start=None, t_end=None, samples=600, rel_tol=1e-7, m
     share = share / max(float(np.max(share)), 1e-300)
     order = np.argsort(-s_poles.real)
     poles = [(float(s_poles[i].real), float(s_poles[i].imag), float(share[i])) for i in order]
-    dom = next(p for p in poles if p[2] >= min_share)
+    # dominant: the mode that carries the response in the middle of the window (share times
+    # its decay over half the window); a weak slow pole fitted to the numerical floor or to a
+    # nonlinear remainder does not take over, a real slow mode does
+    half = 0.5 * (t1 - t0)
+    cand = [p for p in poles if p[2] >= min_share] or poles
+    dom = max(cand, key=lambda p: p[2] * math.exp(min(p[0] * half, 700.0)))
     out.update(rate=-dom[0], omega=abs(dom[1]), poles=poles, order=M, h=h, t_from=float(t0),
                t_to=float(t1), residual=math.sqrt(res_num / res_den) if res_den > 0 else None)
     return out
