@@ -6,6 +6,7 @@ Private parameters:
   ~until (float)         sim time [s, relative to the first state] the run must reach (default 5)
   ~timeout (float)       wall seconds allowed for that (default 40)
   ~state_type (str)      car_trailer (CarTrailerState, default) | vehicle (VehicleState)
+  ~state_topic (str)     default "state"
   ~psi2_below (float)    if > 0: |psi2| must fall below it before ~until (perturbation decays)
   ~Y_above (float)       if set: Y must exceed it before ~until (lane change under way)
   ~params_contain (str)  space-separated parameter names that run_info must carry, e.g.
@@ -52,7 +53,8 @@ class CheckRun(unittest.TestCase):
             with lock:
                 states.append(m)
 
-        rospy.Subscriber("state", cls, on_state, queue_size=10000)
+        topic = rospy.get_param("~state_topic", "state")
+        rospy.Subscriber(topic, cls, on_state, queue_size=10000)
         rospy.Subscriber("run_info", RunInfo, lambda m: infos.append(m), queue_size=10)
         deadline = time.time() + timeout
         reached = False
@@ -64,7 +66,7 @@ class CheckRun(unittest.TestCase):
             time.sleep(0.05)
         with lock:
             got = list(states)
-        self.assertTrue(got, "no message on %s within %.0f s" % (rospy.resolve_name("state"),
+        self.assertTrue(got, "no message on %s within %.0f s" % (rospy.resolve_name(topic),
                                                                  timeout))
         span = (got[-1].header.stamp - got[0].header.stamp).to_sec()
         self.assertTrue(reached, "state reached only %.3f s of sim time in %.0f s wall (%d msgs)"
