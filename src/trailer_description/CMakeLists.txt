@@ -14,7 +14,8 @@ endif()
 # (run by hand, the output is committed; test_generate_urdf checks that it is up to date).
 catkin_package()
 
-catkin_install_python(PROGRAMS scripts/generate_urdf.py scripts/rviz_screenshot.py scripts/viz_markers.py
+catkin_install_python(PROGRAMS scripts/generate_urdf.py scripts/joint_sliders.py
+  scripts/rviz_screenshot.py scripts/viz_markers.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config launch rviz urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
@@ -49,6 +50,8 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/screenshot.test ARGS vehicle:=${vehicle}
       results_dir:=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME})
   endforeach()
+  # display.launch's joint sliders (Debian's joint_state_publisher_gui with the float fix).
+  add_rostest(test/joint_sliders.test)
   # rviz on the running plant: model, driven path, reference lane, hitch-angle text.
   add_rostest(test/screenshot_sim.test ARGS results_dir:=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME})
 endif()

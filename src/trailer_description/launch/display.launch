@@ -1,6 +1,7 @@
 <?xml version="1.0"?>
 <!-- The car-trailer model alone in rviz, its joints driven by sliders
-     (joint_state_publisher_gui) or held at fixed angles (gui:=false, joint_state_publisher).
+     (joint_state_publisher_gui through scripts/joint_sliders.py, which works around Debian's
+     Python 3.11 crash of it) or held at fixed angles (gui:=false, joint_state_publisher).
        roslaunch trailer_description display.launch vehicle:=rig_1to10 hitch_angle:=0.4
      vehicle: car_trailer_full (paper 000, Table 1) or rig_1to10 (Table 2). -->
 <launch>
@@ -11,6 +12,8 @@
   <arg name="hitch_angle" default="0.0" doc="initial hitch angle psi2 [rad]"/>
   <arg name="steer_angle" default="0.0" doc="initial steering angle delta [rad]"/>
 
+  <!-- The model alone: wall-clock time (no plant owns /clock). -->
+  <param name="/use_sim_time" value="false"/>
   <param name="robot_description"
          textfile="$(find trailer_description)/urdf/$(arg vehicle).urdf"/>
 
@@ -18,7 +21,7 @@
   <node pkg="tf2_ros" type="static_transform_publisher" name="odom_to_base_link"
         args="0 0 0 0 0 0 odom base_link"/>
 
-  <node if="$(arg gui)" pkg="joint_state_publisher_gui" type="joint_state_publisher_gui"
+  <node if="$(arg gui)" pkg="trailer_description" type="joint_sliders.py"
         name="joint_state_publisher">
     <param name="zeros/hitch_joint" value="$(arg hitch_angle)"/>
     <param name="zeros/front_left_steer_joint" value="$(arg steer_angle)"/>
