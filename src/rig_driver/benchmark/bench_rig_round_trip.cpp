@@ -1,0 +1,85 @@
+// Round trip on loopback: the emulator core produces a measurement and sends it over UDP; a
+// driver thread (blocking on its socket, as the node's I/O loop) decodes it, takes a steering
+// command, runs the watchdogs and limiter and sends the command back; the emulator side receives
+// and feeds it to the emulator core. Reported: median and p99 of the wall time from the
+// measurement's send to the command's arrival (counters median_us, p99_us), one sample per
+// iteration.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "rig_driver/rig_driver_core.h"
+#include "rig_driver/rig_emulator.h"
+#include "rig_driver/udp_socket.h"
+
+using namespace rig_driver;
+using Clock = std::chrono::steady_clock;
+
+static void BM_LoopbackRoundTrip(benchmark::State& state) {
+  const sockaddr_in any = makeAddress("127.0.0.1", 0, "local");
+  UdpSocket emu_sock(any, any), drv_sock(any, any);
+  emu_sock.setPeer(drv_sock.localAddress());
+  drv_sock.setPeer(emu_sock.localAddress());
+
+  std::atomic<bool> stop{false};
+  std::thread driver([&] {
+    RigDriverCore core{DriverConfig{}};
+    std::uint8_t buf[kMaxDatagram], cmd[kCommandSize];
+    bool armed = false;
+    while (!stop) {
+      const UdpSocket::Datagram d = drv_sock.receive(buf, sizeof buf, 50);
+      if (d.size == 0 || !d.from_peer) continue;
+      const double t = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+      RigSample s;
+      if (core.onDatagram(t, buf, d.size, &s) != RigDriverCore::Input::kMeasurement) continue;
+      if (!armed) armed = core.arm(t);
+      core.onSteering(t, -(8.0 * s.psi1 + 10.0 * s.psi2 - 10.0 * s.Y));
+      core.makeCommand(t, cmd);
+      drv_sock.send(cmd, sizeof cmd);
+    }
+  });
+
+  EmulatorConfig ec;
+  ec.measurement_every = 1;
+  RigEmulator emu(ec);
+  std::vector<double> samples;
+  samples.reserve(1 << 20);
+  std::uint8_t out[FaultInjector::kMaxBytes], in[kMaxDatagram];
+  for (auto _ : state) {
+    emu.step();
+    const std::size_t n = emu.popOutgoing(emu.time(), out);
+    const auto t0 = Clock::now();
+    emu_sock.send(out, n);
+    UdpSocket::Datagram d;
+    do {
+      d = emu_sock.receive(in, sizeof in, 100);
+    } while (d.size == 0 && Clock::now() - t0 < std::chrono::milliseconds(500));
+    const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (d.size == 0) {
+      state.SkipWithError("no command within 500 ms");
+      break;
+    }
+    emu.onDatagram(emu.time(), in, d.size);
+    state.SetIterationTime(dt);
+    samples.push_back(dt);
+  }
+  stop = true;
+  driver.join();
+  if (!samples.empty()) {
+    std::sort(samples.begin(), samples.end());
+    const auto q = [&](double f) {
+      return samples[std::min(samples.size() - 1, static_cast<std::size_t>(f * samples.size()))];
+    };
+    state.counters["median_us"] = 1e6 * q(0.5);
+    state.counters["p99_us"] = 1e6 * q(0.99);
+    state.counters["max_us"] = 1e6 * samples.back();
+    state.counters["accepted_cmds"] = static_cast<double>(emu.commandsAccepted());
+  }
+}
+BENCHMARK(BM_LoopbackRoundTrip)->UseManualTime()->Iterations(20000)->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();

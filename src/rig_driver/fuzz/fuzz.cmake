@@ -1,0 +1,54 @@
+# Builds fuzz_decoder with clang (libFuzzer + AddressSanitizer + UBSan) from the codec and
+# driver-core sources, and registers test_rig_fuzz_decoder: a gtest that runs it for a bounded
+# time (RIG_FUZZ_SECONDS, default 20) on a copy of the seed corpus. Skipped with a warning when
+# clang or its fuzzer runtime is missing (scripts/deb-packages.txt lists clang and
+# libclang-rt-14-dev).
+find_program(RIG_CLANGXX NAMES clang++ clang++-14)
+set(RIG_FUZZ_SECONDS 20 CACHE STRING "run time of the decoder fuzzer in the tests [s]")
+if(RIG_CLANGXX)
+  execute_process(COMMAND ${RIG_CLANGXX} --print-file-name=libclang_rt.fuzzer-x86_64.a
+    OUTPUT_VARIABLE RIG_FUZZ_RT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(NOT EXISTS "${RIG_FUZZ_RT}")
+    execute_process(COMMAND ${RIG_CLANGXX} -print-resource-dir
+      OUTPUT_VARIABLE RIG_CLANG_RES OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    set(RIG_FUZZ_RT "${RIG_CLANG_RES}/lib/linux/libclang_rt.fuzzer-x86_64.a")
+  endif()
+endif()
+
+# trailer_dynamics' param_map.cpp is compiled in from its source tree (same workspace).
+if(RIG_CLANGXX AND EXISTS "${RIG_FUZZ_RT}" AND EXISTS "${trailer_dynamics_SOURCE_PREFIX}/src/param_map.cpp")
+  set(RIG_FUZZ_BIN ${CMAKE_CURRENT_BINARY_DIR}/fuzz_decoder)
+  set(RIG_FUZZ_SOURCES
+    ${PROJECT_SOURCE_DIR}/fuzz/fuzz_decoder.cpp
+    ${PROJECT_SOURCE_DIR}/src/protocol.cpp
+    ${PROJECT_SOURCE_DIR}/src/sequence_tracker.cpp
+    ${PROJECT_SOURCE_DIR}/src/calibration.cpp
+    ${PROJECT_SOURCE_DIR}/src/command_limiter.cpp
+    ${PROJECT_SOURCE_DIR}/src/safety_supervisor.cpp
+    ${PROJECT_SOURCE_DIR}/src/state_estimator.cpp
+    ${PROJECT_SOURCE_DIR}/src/rig_driver_core.cpp
+    ${trailer_dynamics_SOURCE_PREFIX}/src/param_map.cpp)
+  set(RIG_FUZZ_INCLUDES)
+  foreach(dir ${PROJECT_SOURCE_DIR}/include ${trailer_dynamics_INCLUDE_DIRS})
+    list(APPEND RIG_FUZZ_INCLUDES -I${dir})
+  endforeach()
+  add_custom_command(OUTPUT ${RIG_FUZZ_BIN}
+    COMMAND ${RIG_CLANGXX} -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined
+      -fno-sanitize-recover=undefined ${RIG_FUZZ_INCLUDES} ${RIG_FUZZ_SOURCES} -o ${RIG_FUZZ_BIN}
+    DEPENDS ${RIG_FUZZ_SOURCES}
+    COMMENT "Building the decoder fuzzer with clang (libFuzzer, ASan, UBSan)"
+    VERBATIM)
+  add_custom_target(rig_fuzz_decoder DEPENDS ${RIG_FUZZ_BIN})
+
+  catkin_add_gtest(test_rig_fuzz_decoder test/test_fuzz_decoder.cpp)
+  target_link_libraries(test_rig_fuzz_decoder gtest_main)
+  add_dependencies(test_rig_fuzz_decoder rig_fuzz_decoder)
+  target_compile_definitions(test_rig_fuzz_decoder PRIVATE
+    FUZZ_BIN="${RIG_FUZZ_BIN}"
+    FUZZ_SEEDS="${PROJECT_SOURCE_DIR}/fuzz/corpus"
+    FUZZ_WORK="${CMAKE_CURRENT_BINARY_DIR}/fuzz_work"
+    FUZZ_SECONDS=${RIG_FUZZ_SECONDS})
+else()
+  message(WARNING "rig_driver: clang++, libclang_rt.fuzzer or the trailer_dynamics sources not "
+                  "found; the decoder fuzz test is not built (install clang and libclang-rt-14-dev)")
+endif()

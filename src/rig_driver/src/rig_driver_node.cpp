@@ -1,0 +1,453 @@
+// rig_driver node: the ROS side of the treadmill rig. Publishes what the simulation plant
+// publishes (state, joint_states, odom, tf) plus rig_raw, subscribes steering_cmd, and talks to
+// the rig's real-time controller over UDP (protocol v1, doc/protocol.md). All decisions are made
+// by RigDriverCore; this file wires sockets, topics, services, diagnostics and reconfigure.
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "rig_driver/DriverReconfigureConfig.h"
+#include "rig_driver/node_params.h"
+#include "rig_driver/udp_socket.h"
+#include "trailer_dynamics/ros_params.h"
+#include "trailer_msgs/CarTrailerState.h"
+#include "trailer_msgs/RigRaw.h"
+#include "trailer_msgs/SteeringCommand.h"
+
+namespace rig_driver {
+namespace {
+
+double monotonicNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+geometry_msgs::Quaternion yawQuaternion(double yaw) {
+  geometry_msgs::Quaternion q;
+  q.z = std::sin(0.5 * yaw);
+  q.w = std::cos(0.5 * yaw);
+  return q;
+}
+
+class DriverNode {
+ public:
+  DriverNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+      : nh_(nh),
+        pnh_(pnh),
+        p_(driverNodeParamsFromMap(trailer_dynamics::loadParamMap(pnh))),
+        core_(p_.core),
+        socket_(makeAddress(p_.local_host, p_.local_port, "local"),
+                makeAddress(p_.rig_host, p_.rig_port, "rig")),
+        updater_(nh, pnh, pnh.getNamespace()) {
+    state_pub_ = nh_.advertise<trailer_msgs::CarTrailerState>("state", 10);
+    joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
+    raw_pub_ = nh_.advertise<trailer_msgs::RigRaw>("rig_raw", 100);
+    cmd_sub_ = nh_.subscribe("steering_cmd", 10, &DriverNode::onSteering, this,
+                             ros::TransportHints().tcpNoDelay());
+    srv_arm_ = pnh_.advertiseService("arm", &DriverNode::onArm, this);
+    srv_disarm_ = pnh_.advertiseService("disarm", &DriverNode::onDisarm, this);
+    srv_estop_ = pnh_.advertiseService("estop", &DriverNode::onEstop, this);
+    srv_reset_ = pnh_.advertiseService("reset_estop", &DriverNode::onResetEstop, this);
+    srv_cal_ = pnh_.advertiseService("calibrate", &DriverNode::onCalibrate, this);
+
+    updater_.setHardwareID("rig " + toString(socket_.peer()));
+    updater_.add("rig link", this, &DriverNode::diagnose);
+    diag_timer_ = nh_.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) {
+      if (force_diag_.exchange(false)) updater_.force_update();
+      updater_.update();
+    });
+
+    reconfigure_ =
+        std::make_unique<dynamic_reconfigure::Server<rig_driver::DriverReconfigureConfig>>(
+            reconfigure_mutex_, pnh_);
+    rig_driver::DriverReconfigureConfig dc;
+    dc.max_steering = p_.core.limits.max_steering;
+    dc.max_rate = p_.core.limits.max_rate;
+    dc.command_timeout = p_.core.safety.command_timeout;
+    dc.link_timeout = p_.core.safety.link_timeout;
+    reconfigure_->updateConfig(dc);
+    reconfigure_->setCallback([this](rig_driver::DriverReconfigureConfig& c, uint32_t) {
+      std::lock_guard<std::mutex> lock(pending_mutex_);
+      pending_limits_ = CommandLimits{c.max_steering, c.max_rate};
+      pending_safety_ = SafetyConfig{c.command_timeout, c.link_timeout};
+    });
+
+    ROS_INFO(
+        "rig_driver: bound %s, rig %s, command_timeout %g s, link_timeout %g s, "
+        "max_steering %g rad, max_rate %g rad/s; disarmed until ~arm is called",
+        toString(socket_.localAddress()).c_str(), toString(socket_.peer()).c_str(),
+        p_.core.safety.command_timeout, p_.core.safety.link_timeout, p_.core.limits.max_steering,
+        p_.core.limits.max_rate);
+    io_ = std::thread([this] { ioLoop(); });
+  }
+
+  // Stops the I/O loop, then tells the rig: neutral steering, disarmed.
+  void shutdown() {
+    if (stop_.exchange(true)) return;
+    if (io_.joinable()) io_.join();
+    std::uint8_t b[kCommandSize];
+    for (int i = 0; i < 3; ++i) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        core_.makeNeutralDisarm(monotonicNow(), b);
+      }
+      socket_.send(b, sizeof b);
+    }
+    ROS_INFO("rig_driver: sent neutral steering and disarm to the rig");
+  }
+
+  ~DriverNode() { shutdown(); }
+
+ private:
+  void ioLoop() {
+    std::uint8_t buf[kMaxDatagram], cmd[kCommandSize];
+    double last_send = 0.0;
+    bool link_was_up = false;
+    while (!stop_) {
+      const UdpSocket::Datagram d = socket_.receive(buf, sizeof buf, 1);
+      const double t = monotonicNow();
+      const ros::Time now = ros::Time::now();
+      applyPending();
+      std::optional<RigSample> sample;
+      bool send_now = false;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (d.size > 0 && !d.from_peer) {
+          core_.onForeignDatagram();
+        } else if (d.size > 0) {
+          RigSample s;
+          if (core_.onDatagram(t, buf, d.size, &s) == RigDriverCore::Input::kMeasurement) {
+            sample = s;
+            send_now = true;  // answer every fresh measurement at once (lowest latency)
+            if (calibrating_)
+              calibrator_->add(s.raw.psi1_raw, s.raw.psi2_raw, s.raw.encoder_counts);
+          }
+        }
+        if (send_now || t - last_send >= p_.keepalive_period) {
+          const SafetySupervisor::Output o = core_.makeCommand(t, cmd);
+          last_send = t;
+          if (link_was_up && !o.link_up) {
+            force_diag_ = true;
+            ROS_ERROR("rig_driver: link lost (no measurement for %.3f s): disarmed",
+                      core_.safety().config().link_timeout);
+          }
+          link_was_up = o.link_up;
+          socket_.send(cmd, sizeof cmd);
+        }
+      }
+      if (sample) publish(*sample, now);
+    }
+  }
+
+  void applyPending() {
+    std::lock_guard<std::mutex> plock(pending_mutex_);
+    if (!pending_limits_ && !pending_safety_) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (pending_limits_) core_.setLimits(*pending_limits_);
+    if (pending_safety_) core_.setSafety(*pending_safety_);
+    pending_limits_.reset();
+    pending_safety_.reset();
+  }
+
+  void publish(const RigSample& s, const ros::Time& now) {
+    const double stamp_s = clock_.update(now.toSec(), s.t_ctrl);
+    ros::Time stamp;
+    stamp.fromSec(stamp_s > 0.0 ? stamp_s : now.toSec());
+    trailer_msgs::CarTrailerState m;
+    m.header.stamp = stamp;
+    m.header.frame_id = p_.frame_id;
+    m.X = s.est.X;
+    m.Y = s.Y;
+    m.psi1 = s.psi1;
+    m.psi2 = s.psi2;
+    m.sigma1 = s.est.sigma1;
+    m.sigma2 = s.est.sigma2;
+    m.sigma3 = s.est.sigma3;
+    m.delta = s.delta;
+    m.V = s.V;
+    m.jackknifed = s.jackknifed;
+    state_pub_.publish(m);
+
+    trailer_msgs::RigRaw r;
+    r.header.stamp = stamp;
+    r.sequence = s.raw.sequence;
+    r.controller_time_us = s.raw.controller_time_us;
+    r.encoder_counts = s.raw.encoder_counts;
+    r.psi1_raw = s.raw.psi1_raw;
+    r.psi2_raw = s.raw.psi2_raw;
+    r.belt_speed_um_s = s.raw.belt_speed_um_s;
+    r.servo_pulse = s.raw.servo_pulse;
+    r.status = s.raw.status;
+    r.last_command_sequence = s.raw.last_command_sequence;
+    r.latency = s.latency;
+    raw_pub_.publish(r);
+
+    if (joint_pub_.getNumSubscribers() > 0) {
+      sensor_msgs::JointState j;
+      j.header.stamp = stamp;
+      j.name = {"hitch_joint", "front_left_steer_joint", "front_right_steer_joint"};
+      j.position = {m.psi2, m.delta, m.delta};
+      j.velocity = {m.sigma3 - m.sigma2, 0.0, 0.0};
+      joint_pub_.publish(j);
+    }
+    if (odom_pub_.getNumSubscribers() > 0) {
+      nav_msgs::Odometry o;
+      o.header = m.header;
+      o.child_frame_id = p_.child_frame_id;
+      o.pose.pose.position.x = m.X;
+      o.pose.pose.position.y = m.Y;
+      o.pose.pose.orientation = yawQuaternion(m.psi1);
+      o.twist.twist.linear.x = m.V;
+      o.twist.twist.linear.y = m.sigma1;
+      o.twist.twist.angular.z = m.sigma2;
+      odom_pub_.publish(o);
+    }
+    if (p_.publish_tf) {
+      geometry_msgs::TransformStamped tf;
+      tf.header = m.header;
+      tf.child_frame_id = p_.child_frame_id;
+      tf.transform.translation.x = m.X;
+      tf.transform.translation.y = m.Y;
+      tf.transform.rotation = yawQuaternion(m.psi1);
+      tf_.sendTransform(tf);
+    }
+  }
+
+  void onSteering(const trailer_msgs::SteeringCommand::ConstPtr& msg) {
+    bool ok;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ok = core_.onSteering(monotonicNow(), msg->steering_angle);
+    }
+    if (!ok)
+      ROS_WARN_THROTTLE(1.0,
+                        "rig_driver: rejected a non-finite steering command (%f); "
+                        "the previous one keeps ageing towards command_timeout",
+                        msg->steering_angle);
+  }
+
+  bool onArm(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    std::string why;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (calibrating_) {
+      res.success = false;
+      res.message = "calibration in progress";
+      return true;
+    }
+    res.success = core_.arm(monotonicNow(), &why);
+    res.message = why;
+    if (res.success)
+      ROS_WARN("rig_driver: ARMED: steering commands now reach the rig");
+    else
+      ROS_WARN("rig_driver: arm refused: %s", why.c_str());
+    force_diag_ = true;
+    return true;
+  }
+
+  bool onDisarm(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    core_.disarm("disarm service");
+    res.success = true;
+    res.message = "disarmed";
+    ROS_INFO("rig_driver: disarmed by service");
+    force_diag_ = true;
+    return true;
+  }
+
+  bool onEstop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    core_.estop("estop service");
+    res.success = true;
+    res.message = "e-stop latched: disarmed, neutral steering; reset_estop, then arm to resume";
+    ROS_ERROR("rig_driver: E-STOP latched");
+    force_diag_ = true;
+    return true;
+  }
+
+  bool onResetEstop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    core_.resetEstop();
+    res.success = true;
+    res.message = "e-stop latch cleared; still disarmed";
+    ROS_WARN("rig_driver: e-stop latch cleared (still disarmed)");
+    force_diag_ = true;
+    return true;
+  }
+
+  // Zeroes the angle sensors (and the encoder with ~calibrate_y) from the readings of
+  // ~calibration_duration seconds, applies the offsets and writes them to ~calibration_file.
+  bool onCalibrate(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (core_.safety().armed()) {
+        res.success = false;
+        res.message = "refused while armed: disarm and stand the vehicle straight first";
+        return true;
+      }
+      calibrator_.emplace(core_.config().calibration.angle_counts_per_rev);
+      calibrating_ = true;
+    }
+    ros::WallDuration(p_.calibration_duration).sleep();
+    ZeroCalibrator::Result r;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      calibrating_ = false;
+      const std::size_t min_samples = 10;
+      r = calibrator_->result(min_samples, p_.calibration_max_spread);
+      if (r.ok) {
+        RigCalibration c = core_.config().calibration;
+        c.psi1_offset = r.psi1_offset;
+        c.psi2_offset = r.psi2_offset;
+        if (p_.calibrate_y) c.y_offset = r.y_offset;
+        core_.setCalibration(c);
+      }
+    }
+    if (!r.ok) {
+      res.success = false;
+      res.message = "calibration failed: " + r.message;
+      ROS_ERROR("rig_driver: %s", res.message.c_str());
+      return true;
+    }
+    pnh_.setParam("psi1_offset", r.psi1_offset);
+    pnh_.setParam("psi2_offset", r.psi2_offset);
+    if (p_.calibrate_y) pnh_.setParam("y_offset", r.y_offset);
+    std::string file;
+    pnh_.param<std::string>("calibration_file", file, "");
+    char msg[256];
+    std::snprintf(msg, sizeof msg, "psi1_offset %.3f, psi2_offset %.3f counts (spread %.2f, %.2f)",
+                  r.psi1_offset, r.psi2_offset, r.psi1_spread, r.psi2_spread);
+    res.message = msg;
+    res.success = true;
+    if (!file.empty()) {
+      std::ofstream f(file);
+      f << calibrationYaml(r, p_.calibrate_y, "vehicle straight");
+      if (!f) {
+        res.success = false;
+        res.message += "; applied, but cannot write " + file;
+      } else {
+        res.message += "; written to " + file;
+      }
+    }
+    ROS_INFO("rig_driver: calibration: %s", res.message.c_str());
+    return true;
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double t = monotonicNow();
+    const DriverStats& s = core_.stats();
+    const SequenceTracker& q = core_.sequence();
+    const SafetySupervisor& sv = core_.safety();
+    const double dt = last_diag_t_ > 0.0 ? t - last_diag_t_ : 0.0;
+    const double rate = dt > 0.0 ? (s.accepted - last_accepted_) / dt : 0.0;
+    const std::uint64_t d_lost = q.lost() - std::min(q.lost(), last_lost_);
+    const std::uint64_t d_got = s.accepted - last_accepted_;
+    const double recent_loss = d_got + d_lost > 0 ? double(d_lost) / double(d_got + d_lost) : 0.0;
+    LatencyWindow& lw = core_.latencies();
+    const double lat_med = lw.quantile(0.5), lat_p99 = lw.quantile(0.99), lat_max = lw.max();
+    lw.clear();
+    last_diag_t_ = t;
+    last_accepted_ = s.accepted;
+    last_lost_ = q.lost();
+
+    const bool link = sv.linkUp();
+    if (!link) {
+      st.summary(
+          diagnostic_msgs::DiagnosticStatus::ERROR,
+          s.accepted == 0 ? "no link: no measurement from the rig yet" : "link lost: disarmed");
+    } else if (sv.estopLatched()) {
+      st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "e-stop latched");
+    } else if (recent_loss > p_.loss_warn) {
+      st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "packet loss %.1f %%",
+                  100.0 * recent_loss);
+    } else if (lat_med > p_.latency_warn) {
+      st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "round trip %.2f ms", 1e3 * lat_med);
+    } else {
+      st.summary(diagnostic_msgs::DiagnosticStatus::OK, sv.armed() ? "armed" : "disarmed");
+    }
+    st.add("link up", link);
+    st.add("armed", sv.armed());
+    st.add("e-stop latched", sv.estopLatched());
+    st.add("last disarm reason", sv.lastDisarmReason());
+    st.addf("measurement rate [Hz]", "%.1f", rate);
+    st.addf("loss (last period)", "%.4f", recent_loss);
+    st.addf("loss (total)", "%.4f", q.lossRatio());
+    st.add("lost packets", q.lost());
+    st.add("duplicates", q.duplicates());
+    st.add("out of order", q.outOfOrder());
+    st.add("CRC errors", s.bad_crc);
+    st.add("wrong size", s.wrong_size);
+    st.add("wrong magic", s.wrong_magic);
+    st.add("wrong version", s.wrong_version);
+    st.add("foreign datagrams", s.foreign);
+    st.addf("round trip median [ms]", "%.3f", 1e3 * lat_med);
+    st.addf("round trip p99 [ms]", "%.3f", 1e3 * lat_p99);
+    st.addf("round trip max [ms]", "%.3f", 1e3 * lat_max);
+    st.add("rejected commands (non-finite)", sv.rejectedCommands());
+    st.add("stale command events", sv.staleEvents());
+    st.add("link loss events", sv.linkLossEvents());
+    st.addf("setpoint [rad]", "%.4f", core_.lastSetpoint());
+    st.add("commands sent", s.commands_sent);
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  DriverNodeParams p_;
+  std::mutex mutex_;  // guards core_, calibrator_, calibrating_
+  RigDriverCore core_;
+  UdpSocket socket_;
+  ClockMapper clock_;  // I/O thread only
+  diagnostic_updater::Updater updater_;
+  ros::Publisher state_pub_, joint_pub_, odom_pub_, raw_pub_;
+  ros::Subscriber cmd_sub_;
+  ros::ServiceServer srv_arm_, srv_disarm_, srv_estop_, srv_reset_, srv_cal_;
+  ros::WallTimer diag_timer_;
+  tf2_ros::TransformBroadcaster tf_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<rig_driver::DriverReconfigureConfig>> reconfigure_;
+  std::mutex pending_mutex_;
+  std::optional<CommandLimits> pending_limits_;
+  std::optional<SafetyConfig> pending_safety_;
+  std::optional<ZeroCalibrator> calibrator_;
+  bool calibrating_ = false;
+  std::atomic<bool> stop_{false}, force_diag_{false};
+  double last_diag_t_ = 0.0;
+  std::uint64_t last_accepted_ = 0, last_lost_ = 0;
+  std::thread io_;
+};
+
+}  // namespace
+}  // namespace rig_driver
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "rig_driver");
+  ros::NodeHandle nh, pnh("~");
+  std::unique_ptr<rig_driver::DriverNode> node;
+  try {
+    node = std::make_unique<rig_driver::DriverNode>(nh, pnh);
+  } catch (const trailer_dynamics::ParamError& e) {
+    ROS_FATAL("rig_driver: bad parameter: %s", e.what());
+    return 2;
+  } catch (const rig_driver::UdpError& e) {
+    ROS_FATAL("rig_driver: %s", e.what());
+    return 2;
+  }
+  ros::MultiThreadedSpinner spinner(2);  // ~calibrate waits while topics keep flowing
+  spinner.spin();
+  node->shutdown();
+  return 0;
+}

@@ -1,0 +1,110 @@
+"""Helpers shared by the rig rostests: topic monitors, service calls, UDP garbage."""
+import math
+import threading
+import time
+
+import rospy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from std_msgs.msg import Float64
+from std_srvs.srv import SetBool, Trigger
+from trailer_msgs.msg import CarTrailerState, RigRaw
+from trailer_msgs.srv import SetState
+
+DRIVER = "/rig_driver"
+EMULATOR = "/rig_emulator"
+
+
+class Monitor(object):
+    """Keeps the latest messages and a time-stamped history of the ones the tests look at."""
+
+    def __init__(self):
+        self.lock = threading.RLock()
+        self.state = None
+        self.truth = None
+        self.raw = None
+        self.target = None
+        self.diag = None
+        self.truth_hist = []   # (wall time, truth msg)
+        self.target_hist = []  # (wall time, servo target)
+        self.raw_hist = []
+        self.diag_hist = []    # (wall time, DiagnosticStatus of the rig link)
+        self.states = 0
+        rospy.Subscriber("/state", CarTrailerState, self._on_state, queue_size=100)
+        rospy.Subscriber(EMULATOR + "/truth", CarTrailerState, self._on_truth, queue_size=1000)
+        rospy.Subscriber(EMULATOR + "/servo_target", Float64, self._on_target, queue_size=1000)
+        rospy.Subscriber("/rig_raw", RigRaw, self._on_raw, queue_size=1000)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, self._on_diag, queue_size=100)
+
+    def _on_state(self, m):
+        with self.lock:
+            self.state = m
+            self.states += 1
+
+    def _on_truth(self, m):
+        with self.lock:
+            self.truth = m
+            self.truth_hist.append((time.time(), m))
+            del self.truth_hist[:-20000]
+
+    def _on_target(self, m):
+        with self.lock:
+            self.target = m.data
+            self.target_hist.append((time.time(), m.data))
+            del self.target_hist[:-20000]
+
+    def _on_raw(self, m):
+        with self.lock:
+            self.raw = m
+            self.raw_hist.append((time.time(), m))
+            del self.raw_hist[:-20000]
+
+    def _on_diag(self, m):
+        for s in m.status:
+            if "rig link" in s.name:
+                with self.lock:
+                    self.diag = s
+                    self.diag_hist.append((time.time(), s))
+
+    def wait(self, pred, timeout, what):
+        end = time.time() + timeout
+        while time.time() < end and not rospy.is_shutdown():
+            with self.lock:
+                if pred(self):
+                    return True
+            time.sleep(0.01)
+        raise AssertionError("timed out after %g s waiting for %s" % (timeout, what))
+
+    def diag_value(self, key):
+        with self.lock:
+            if self.diag is None:
+                return None
+            for kv in self.diag.values:
+                if kv.key == key:
+                    return kv.value
+        return None
+
+
+def call_trigger(name):
+    rospy.wait_for_service(name, timeout=10.0)
+    return rospy.ServiceProxy(name, Trigger)()
+
+
+def call_setbool(name, value):
+    rospy.wait_for_service(name, timeout=10.0)
+    return rospy.ServiceProxy(name, SetBool)(value)
+
+
+def set_emulator_state(Y=0.0, psi1=0.0, psi2=0.0):
+    rospy.wait_for_service(EMULATOR + "/reset", timeout=10.0)
+    s = CarTrailerState()
+    s.Y, s.psi1, s.psi2 = Y, psi1, psi2
+    return rospy.ServiceProxy(EMULATOR + "/reset", SetState)(s)
+
+
+def window_max(hist, t0, t1, f):
+    vals = [f(m) for (t, m) in hist if t0 <= t <= t1]
+    return max(vals) if vals else float("nan")
+
+
+def finite(x):
+    return not (math.isnan(x) or math.isinf(x))

@@ -1,0 +1,34 @@
+// Runs the libFuzzer decoder target (built with clang by fuzz/fuzz.cmake) for FUZZ_SECONDS on a
+// fresh copy of the seed corpus. Any crash, sanitizer report, leak or abort() of a codec property
+// makes the fuzzer exit non-zero and this test fail; its log is printed.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+TEST(FuzzDecoder, BoundedRunFindsNothing) {
+  const std::string work = FUZZ_WORK;
+  const std::string corpus = work + "/corpus", log = work + "/fuzz.log";
+  ASSERT_EQ(std::system(("rm -rf '" + work + "' && mkdir -p '" + corpus + "' && cp '" + FUZZ_SEEDS +
+                         "'/* '" + corpus + "'/")
+                            .c_str()),
+            0);
+  std::ostringstream cmd;
+  cmd << "'" << FUZZ_BIN << "' -max_total_time=" << FUZZ_SECONDS
+      << " -seed=1 -max_len=128 -print_final_stats=1 -artifact_prefix='" << work << "/' '" << corpus
+      << "' '" << FUZZ_SEEDS << "' > '" << log << "' 2>&1";
+  const int status = std::system(cmd.str().c_str());
+  std::ifstream f(log);
+  std::stringstream text;
+  text << f.rdbuf();
+  const std::string out = text.str();
+  ASSERT_TRUE(WIFEXITED(status)) << out;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << out.substr(out.size() > 6000 ? out.size() - 6000 : 0);
+  // It really ran: libFuzzer prints the number of executions.
+  EXPECT_NE(out.find("stat::number_of_executed_units"), std::string::npos) << out;
+  std::cout << out.substr(out.rfind("stat::") == std::string::npos ? 0 : out.find("stat::"))
+            << std::endl;
+}
