@@ -14,6 +14,7 @@
   <exec_depend>joint_state_publisher</exec_depend>
   <exec_depend>joint_state_publisher_gui</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rospy</exec_depend>
@@ -23,11 +24,16 @@
   <exec_depend>visualization_msgs</exec_depend>
 
   <test_depend>imagemagick</test_depend>
+  <test_depend>python3-numpy</test_depend>
+  <test_depend>python3-pil</test_depend>
+  <test_depend>rosgraph</test_depend>
   <test_depend>liburdfdom-tools</test_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>sensor_msgs</test_depend>
+  <test_depend>std_srvs</test_depend>
+  <test_depend>tf2_msgs</test_depend>
   <test_depend>trailer_dynamics</test_depend>
   <test_depend>urdfdom</test_depend>
   <test_depend>xvfb</test_depend>
