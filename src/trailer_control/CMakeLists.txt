@@ -22,7 +22,7 @@ generate_dynamic_reconfigure_options(cfg/Controller.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES trailer_control_core trailer_control_stability
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_stability
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure nodelet roscpp
                  trailer_dynamics trailer_msgs
   DEPENDS EIGEN3
@@ -35,41 +35,59 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 # standard library only; it links trailer_dynamics_core (ParamMap, Range), not the ROS libraries.
 set(TRAILER_DYNAMICS_CORE_LIBS ${catkin_LIBRARIES})
 list(FILTER TRAILER_DYNAMICS_CORE_LIBS INCLUDE REGEX "trailer_dynamics_core")
-add_library(trailer_control_core src/delay_buffer.cpp src/control_law.cpp
-  src/controller_params.cpp)
-target_link_libraries(trailer_control_core ${TRAILER_DYNAMICS_CORE_LIBS})
+add_library(${PROJECT_NAME}_core src/control_law.cpp src/controller_params.cpp
+  src/delay_buffer.cpp)
+target_link_libraries(${PROJECT_NAME}_core ${TRAILER_DYNAMICS_CORE_LIBS})
 
 # ROS side: the controller (node and nodelet share ControllerNode).
-add_library(trailer_control_ros src/controller_node.cpp)
-add_dependencies(trailer_control_ros ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
-target_link_libraries(trailer_control_ros trailer_control_core ${catkin_LIBRARIES})
+add_library(${PROJECT_NAME}_ros src/controller_node.cpp)
+add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
-add_executable(trailer_controller nodes/trailer_controller.cpp)
-target_link_libraries(trailer_controller trailer_control_ros ${catkin_LIBRARIES})
+add_executable(${PROJECT_NAME}_controller_node nodes/trailer_controller.cpp)
+target_link_libraries(${PROJECT_NAME}_controller_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+# The executable is `trailer_controller` (= ${PROJECT_NAME}ler, spelt so for catkin_lint).
+set_target_properties(${PROJECT_NAME}_controller_node PROPERTIES OUTPUT_NAME ${PROJECT_NAME}ler)
 
-add_library(trailer_control_nodelet src/controller_nodelet.cpp)
-target_link_libraries(trailer_control_nodelet trailer_control_ros ${catkin_LIBRARIES})
+add_library(${PROJECT_NAME}_nodelet src/controller_nodelet.cpp)
+target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 
-install(TARGETS trailer_control_core trailer_control_ros trailer_control_nodelet
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
-install(TARGETS trailer_controller RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS ${PROJECT_NAME}_controller_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS scripts/start_plant DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_delay_buffer test/test_delay_buffer.cpp)
-  target_link_libraries(test_delay_buffer trailer_control_core gtest_main)
+  target_link_libraries(test_delay_buffer ${PROJECT_NAME}_core gtest_main)
   catkin_add_gtest(test_control_law test/test_control_law.cpp)
-  target_link_libraries(test_control_law trailer_control_core gtest_main)
+  target_link_libraries(test_control_law ${PROJECT_NAME}_core gtest_main)
   catkin_add_gtest(test_controller_params test/test_controller_params.cpp)
-  target_link_libraries(test_controller_params trailer_control_core gtest_main)
+  target_link_libraries(test_controller_params ${PROJECT_NAME}_core gtest_main)
   # Closed loop around the simulator; the delayed case uses the stability engine.
   catkin_add_gtest(test_closed_loop test/test_closed_loop.cpp)
-  target_link_libraries(test_closed_loop trailer_control_core trailer_control_stability gtest_main)
+  target_link_libraries(test_closed_loop ${PROJECT_NAME}_core ${PROJECT_NAME}_stability gtest_main)
+
+  # Closed loop under ROS (plant + controller, sim time, lockstep): one test program, one .test
+  # file per case.
+  find_package(rostest REQUIRED)
+  add_executable(test_closed_loop_node EXCLUDE_FROM_ALL test/test_closed_loop_node.cpp)
+  add_dependencies(tests test_closed_loop_node)
+  target_link_libraries(test_closed_loop_node ${PROJECT_NAME}_stability ${catkin_LIBRARIES}
+    ${GTEST_LIBRARIES})
+  add_rostest_gtest(test_controller_contract test/controller_contract.test
+    test/test_controller_contract.cpp)
+  target_link_libraries(test_controller_contract ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+  foreach(case table1_stable table1_stable_nodelets table1_unstable decay_no_delay decay_delay
+          rig_table2 reconfigure lane_change)
+    add_rostest(test/closed_loop_${case}.test DEPENDENCIES test_closed_loop_node)
+  endforeach()
 endif()
 
 include(${PROJECT_SOURCE_DIR}/stability.cmake)

@@ -1,0 +1,298 @@
+// Closed-loop rostests: plant (trailer_dynamics) + controller (this package) in sim time and
+// lockstep, started by launch/closed_loop.launch with autostart:=false; this node unpauses the
+// plant once it is subscribed, records every state and command, and checks (~check):
+//   converge     no jackknife, |psi2|, |psi1|, |Y| below ~tol at the end
+//   jackknife    the plant raises the jackknife event before ~end_time
+//   decay        decay rate (Prony fit over [~fit_from, ~end_time]) equals the real part of the
+//                rightmost root of the linearised loop within 5 %: eigenvalues of A + b k^T for
+//                tau = 0, the rank-one DDE engine for tau > 0. Model, speed, gains and tau are
+//                read from the plant's and the controller's parameters.
+//   lane_change  |Y - target| < ~tol at the end, max(Y) - target <= ~overshoot
+//   reconfigure  at ~switch_time the loop is paused, P_psi1 set to ~new_P_psi1 through the
+//                dynamic_reconfigure service (and an out-of-range tau refused), then resumed:
+//                every command after the switch follows the new gains, and the response changes
+//                (the unstable new gains jackknife a run that converged so far).
+// Always: every state is answered by exactly one command with state_stamp = its stamp, and with
+// tau = T_f = T_s = 0 each command equals eq. (15) on that state.
+#include <dynamic_reconfigure/Reconfigure.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <std_srvs/SetBool.h>
+#include <trailer_msgs/CarTrailerState.h>
+#include <trailer_msgs/SteeringCommand.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <vector>
+
+#include "decay_fit.h"
+#include "trailer_control/dde_roots.h"
+#include "trailer_dynamics/car_trailer_model.h"
+#include "trailer_dynamics/ros_params.h"
+
+namespace trailer_control {
+namespace {
+
+struct Recorder {
+  std::mutex m;
+  std::vector<trailer_msgs::CarTrailerState> states;
+  std::map<ros::Time, std::vector<double>> commands;  // state_stamp -> steering angles
+  bool jackknifed = false;
+  double newest = -1.0;
+  void onState(const trailer_msgs::CarTrailerState::ConstPtr& s) {
+    std::lock_guard<std::mutex> l(m);
+    states.push_back(*s);
+    newest = s->header.stamp.toSec();
+    if (s->jackknifed) jackknifed = true;
+  }
+  void onCommand(const trailer_msgs::SteeringCommand::ConstPtr& c) {
+    std::lock_guard<std::mutex> l(m);
+    commands[c->state_stamp].push_back(c->steering_angle);
+  }
+};
+
+double param(const std::string& key, double fallback) {
+  double v = fallback;
+  ros::param::get(key, v);
+  return v;
+}
+
+bool setPaused(bool p) {
+  std_srvs::SetBool srv;
+  srv.request.data = p;
+  return ros::service::call("trailer_plant/pause", srv) && srv.response.success;
+}
+
+bool setDouble(const std::string& name, double value, dynamic_reconfigure::Config* result) {
+  dynamic_reconfigure::Reconfigure srv;
+  dynamic_reconfigure::DoubleParameter d;
+  d.name = name;
+  d.value = value;
+  srv.request.config.doubles.push_back(d);
+  if (!ros::service::call("trailer_controller/set_parameters", srv)) return false;
+  *result = srv.response.config;
+  return true;
+}
+
+double configDouble(const dynamic_reconfigure::Config& c, const std::string& name) {
+  for (const auto& d : c.doubles) {
+    if (d.name == name) return d.value;
+  }
+  return NAN;
+}
+
+class ClosedLoop : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    pnh_ = ros::NodeHandle("~");
+    state_sub_ = nh_.subscribe("state", 100000, &Recorder::onState, &rec_,
+                               ros::TransportHints().tcpNoDelay());
+    cmd_sub_ = nh_.subscribe("steering_cmd", 100000, &Recorder::onCommand, &rec_,
+                             ros::TransportHints().tcpNoDelay());
+    ASSERT_TRUE(ros::service::waitForService("trailer_plant/pause", ros::Duration(20.0)));
+    ASSERT_TRUE(
+        ros::service::waitForService("trailer_controller/set_parameters", ros::Duration(20.0)));
+    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(20.0);
+    while ((state_sub_.getNumPublishers() == 0 || cmd_sub_.getNumPublishers() == 0) &&
+           ros::WallTime::now() < until) {
+      ros::WallDuration(0.01).sleep();
+    }
+    ASSERT_GT(state_sub_.getNumPublishers(), 0u);
+    ASSERT_GT(cmd_sub_.getNumPublishers(), 0u);
+    ros::WallDuration(0.5).sleep();  // the controller's own connections
+  }
+
+  // Runs the loop until plant time `end` (or a jackknife, or wall timeout).
+  void runUntil(double end, double wall_timeout = 50.0) {
+    ASSERT_TRUE(setPaused(false));
+    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(wall_timeout);
+    while (ros::WallTime::now() < until) {
+      {
+        std::lock_guard<std::mutex> l(rec_.m);
+        if (rec_.newest >= end - 1e-9 || rec_.jackknifed) break;
+      }
+      ros::WallDuration(0.002).sleep();
+    }
+    ASSERT_TRUE(setPaused(true));
+    ros::WallDuration(0.3).sleep();  // the last commands arrive
+  }
+
+  // Every state answered exactly once; with tau = T_f = T_s = 0 the answer is eq. (15).
+  void checkAnswers(double P_Y, double P_psi1, double P_psi2, bool check_law, double from = -1) {
+    std::lock_guard<std::mutex> l(rec_.m);
+    ASSERT_FALSE(rec_.states.empty());
+    const double limit = param("trailer_controller/steering_limit", 0.6);
+    const double Y_ref = 0.0;
+    std::size_t missing = 0, multiple = 0, wrong = 0;
+    for (std::size_t i = 0; i + 1 < rec_.states.size(); ++i) {  // the last may be in flight
+      const auto& s = rec_.states[i];
+      const auto it = rec_.commands.find(s.header.stamp);
+      if (it == rec_.commands.end()) {
+        ++missing;
+        continue;
+      }
+      if (it->second.size() != 1) ++multiple;
+      if (check_law && s.header.stamp.toSec() > from) {
+        double d = -(P_psi1 * s.psi1 + P_psi2 * s.psi2 + P_Y * (s.Y - Y_ref));
+        d = std::max(-limit, std::min(limit, d));
+        if (std::fabs(it->second.front() - d) > 1e-9 * (1.0 + std::fabs(d))) ++wrong;
+      }
+    }
+    EXPECT_EQ(missing, 0u) << "states without a command, of " << rec_.states.size();
+    EXPECT_EQ(multiple, 0u) << "states answered more than once";
+    EXPECT_EQ(wrong, 0u) << "commands that differ from eq. (15)";
+    // Consecutive states are one publish period apart (nothing lost in lockstep).
+    const double period = param("trailer_plant/dt", 1e-3) * param("trailer_plant/publish_every", 1);
+    std::size_t gaps = 0;
+    for (std::size_t i = 1; i < rec_.states.size(); ++i) {
+      const double d = (rec_.states[i].header.stamp - rec_.states[i - 1].header.stamp).toSec();
+      if (std::fabs(d - period) > 1e-6) ++gaps;
+    }
+    EXPECT_EQ(gaps, 0u) << "irregular state stamps";
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  Recorder rec_;
+  ros::Subscriber state_sub_, cmd_sub_;
+};
+
+// Rightmost root of the linearised closed loop, from the parameters the nodes run with.
+double expectedRightmost() {
+  const trailer_dynamics::ParamMap plant =
+      trailer_dynamics::loadParamMap(ros::NodeHandle("trailer_plant"));
+  const trailer_dynamics::CarTrailerModel model(trailer_dynamics::carTrailerParamsFromMap(plant));
+  const double V = param("trailer_plant/V", -1.0);
+  const double PY = param("trailer_controller/P_Y", NAN),
+               P1 = param("trailer_controller/P_psi1", NAN),
+               P2 = param("trailer_controller/P_psi2", NAN),
+               tau = param("trailer_controller/tau", 0.0);
+  const auto lin = model.linearise(V, PY, P1, P2);
+  const auto k = trailer_dynamics::feedbackRow(PY, P1, P2);
+  if (tau == 0.0) {
+    Eigen::EigenSolver<trailer_dynamics::LinearMatrix> es(lin.A + lin.b * k.transpose());
+    double re = -1e300;
+    for (int i = 0; i < 6; ++i) re = std::max(re, es.eigenvalues()[i].real());
+    return re;
+  }
+  RankOneDde dde;
+  dde.A = lin.A;
+  dde.b = lin.b;
+  dde.k = k;
+  dde.tau = tau;
+  const RootResult r = rightmostRoots(dde);
+  EXPECT_TRUE(r.converged);
+  return r.max_re;
+}
+
+TEST_F(ClosedLoop, Contract) {
+  std::string check;
+  pnh_.param<std::string>("check", check, "converge");
+  const double end = param("~end_time", 20.0);
+  const double P_Y = param("trailer_controller/P_Y", NAN),
+               P_psi1 = param("trailer_controller/P_psi1", NAN),
+               P_psi2 = param("trailer_controller/P_psi2", NAN);
+  const bool plain = param("trailer_controller/tau", 0.0) == 0.0 &&
+                     param("trailer_controller/T_f", 0.0) == 0.0 &&
+                     param("trailer_controller/T_s", 0.0) == 0.0;
+  std::string ref_type;
+  ros::param::param<std::string>("trailer_controller/reference/type", ref_type, "straight");
+  const bool straight = ref_type == "straight";
+
+  if (check == "reconfigure") {
+    const double t_switch = param("~switch_time", 5.0), new_P1 = param("~new_P_psi1", 20.0);
+    runUntil(t_switch);
+    ASSERT_FALSE(rec_.jackknifed);
+    double amp_before;
+    {
+      std::lock_guard<std::mutex> l(rec_.m);
+      amp_before = std::fabs(rec_.states.back().psi2);
+    }
+    dynamic_reconfigure::Config c;
+    ASSERT_TRUE(setDouble("tau", 50.0, &c));  // > tau_max: refused, the old value stays
+    EXPECT_DOUBLE_EQ(configDouble(c, "tau"), 0.0);
+    ASSERT_TRUE(setDouble("P_psi1", new_P1, &c));
+    EXPECT_DOUBLE_EQ(configDouble(c, "P_psi1"), new_P1);
+    double t_changed;
+    {
+      std::lock_guard<std::mutex> l(rec_.m);
+      t_changed = rec_.newest;
+    }
+    runUntil(end);
+    checkAnswers(P_Y, P_psi1, P_psi2, false);
+    // Commands after the switch follow the new gains (applied before the next state).
+    std::lock_guard<std::mutex> l(rec_.m);
+    std::size_t after = 0, wrong = 0;
+    for (const auto& s : rec_.states) {
+      if (s.header.stamp.toSec() <= t_changed + 1e-9) continue;
+      const auto it = rec_.commands.find(s.header.stamp);
+      if (it == rec_.commands.end()) continue;
+      double d = -(new_P1 * s.psi1 + P_psi2 * s.psi2 + P_Y * s.Y);
+      d = std::max(-0.6, std::min(0.6, d));
+      ++after;
+      if (std::fabs(it->second.front() - d) > 1e-9) ++wrong;
+    }
+    EXPECT_GT(after, 100u);
+    EXPECT_EQ(wrong, 0u);
+    EXPECT_TRUE(rec_.jackknifed) << "the unstable gains did not change the response; |psi2| was "
+                                 << amp_before << " rad at the switch";
+    return;
+  }
+
+  runUntil(end);
+  checkAnswers(P_Y, P_psi1, P_psi2, plain && straight);
+  std::lock_guard<std::mutex> l(rec_.m);
+  const auto& last = rec_.states.back();
+  if (check == "converge") {
+    const double tol = param("~tol", 1e-3);
+    EXPECT_FALSE(rec_.jackknifed);
+    EXPECT_GE(last.header.stamp.toSec(), end - 1e-9);
+    EXPECT_LT(std::fabs(last.psi2), tol);
+    EXPECT_LT(std::fabs(last.psi1), tol);
+    EXPECT_LT(std::fabs(last.Y), tol);
+  } else if (check == "jackknife") {
+    EXPECT_TRUE(rec_.jackknifed) << "no jackknife by t = " << last.header.stamp.toSec();
+    EXPECT_GT(std::fabs(last.psi2), param("trailer_plant/jackknife_limit", 1.2));
+  } else if (check == "decay") {
+    EXPECT_FALSE(rec_.jackknifed);
+    std::vector<double> t, psi2, Y, psi1;
+    for (const auto& s : rec_.states) {
+      t.push_back(s.header.stamp.toSec());
+      psi2.push_back(s.psi2);
+      Y.push_back(s.Y);
+      psi1.push_back(s.psi1);
+    }
+    const test::DecayFit f = test::fitDecay(t, {psi2, Y, psi1}, param("~fit_from", 10.0), end, 0.5);
+    const double re = expectedRightmost();
+    ASSERT_LT(re, 0.0);
+    std::printf("decay: fitted %.5f 1/s, rightmost root %.5f 1/s (tau = %g s)\n", f.sigma, re,
+                param("trailer_controller/tau", 0.0));
+    EXPECT_NEAR(f.sigma, re, 0.05 * std::fabs(re));
+  } else if (check == "lane_change") {
+    const double target = param("trailer_controller/reference/Y0", 0.0) +
+                          param("trailer_controller/reference/width", NAN);
+    double y_max = -1e300;
+    for (const auto& s : rec_.states) y_max = std::max(y_max, s.Y);
+    EXPECT_FALSE(rec_.jackknifed);
+    std::printf("lane change: final Y = %.4f m (target %.3f), max Y = %.4f m\n", last.Y, target,
+                y_max);
+    EXPECT_LT(std::fabs(last.Y - target), param("~tol", 0.02));
+    EXPECT_LE(y_max - target, param("~overshoot", 0.07));
+  } else {
+    FAIL() << "unknown ~check '" << check << "'";
+  }
+}
+
+}  // namespace
+}  // namespace trailer_control
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_closed_loop_node");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int r = RUN_ALL_TESTS();
+  spinner.stop();
+  return r;
+}
