@@ -16,6 +16,7 @@
   <exec_depend>vsc_delay</exec_depend>
   <exec_depend>rig_driver</exec_depend>
   <exec_depend>trailer_description</exec_depend>
+  <exec_depend>nodelet</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rosgraph</exec_depend>

@@ -34,6 +34,7 @@
   <arg name="description" default="$(eval vehicle.split('/')[-1].rsplit('.', 1)[0])"
        doc="trailer_description model: car_trailer_full | rig_1to10"/>
   <arg name="required" default="true" doc="end the launch when the plant ends"/>
+  <arg name="nodelets" default="false" doc="plant and controller as nodelets in one manager"/>
   <arg name="ns" default="/" doc="namespace of the whole setup"/>
 
   <group ns="$(arg ns)">
@@ -61,6 +62,7 @@
       <arg name="rviz" value="$(arg rviz)"/>
       <arg name="description" value="$(arg description)"/>
       <arg name="required" value="$(arg required)"/>
+      <arg name="nodelets" value="$(arg nodelets)"/>
     </include>
   </group>
 </launch>

@@ -29,14 +29,20 @@
   <arg name="rviz"/>
   <arg name="description"/>
   <arg name="required"/>
+  <arg name="nodelets"/>
 
   <param name="/use_sim_time" value="true"/>
 
   <!-- scenario blocks trailer_plant: / trailer_controller: land in the nodes' private ns -->
   <rosparam command="load" file="$(arg scenario_file)"/>
 
-  <node pkg="trailer_dynamics" type="trailer_plant" name="trailer_plant" output="screen"
-        required="$(arg required)">
+  <node if="$(arg nodelets)" pkg="nodelet" type="nodelet" name="sim_manager" args="manager"
+        output="screen" required="$(arg required)"/>
+
+  <node pkg="$(eval 'nodelet' if nodelets else 'trailer_dynamics')"
+        type="$(eval 'nodelet' if nodelets else 'trailer_plant')" name="trailer_plant"
+        args="$(eval 'load trailer_dynamics/PlantNodelet sim_manager' if nodelets else '')"
+        output="screen" required="$(arg required)">
     <rosparam command="load" file="$(arg vehicle)"/>
     <param name="dt" value="$(arg dt)"/>
     <param name="publish_every" value="$(arg publish_every)"/>
@@ -48,7 +54,9 @@
     <param if="$(eval psi2_0 != '')" name="initial/psi2" value="$(arg psi2_0)"/>
   </node>
 
-  <node pkg="trailer_control" type="trailer_controller" name="trailer_controller"
+  <node pkg="$(eval 'nodelet' if nodelets else 'trailer_control')"
+        type="$(eval 'nodelet' if nodelets else 'trailer_controller')" name="trailer_controller"
+        args="$(eval 'load trailer_control/ControllerNodelet sim_manager' if nodelets else '')"
         output="screen">
     <param name="mode" value="event"/>
     <param if="$(eval speed != '')" name="V" value="$(arg speed)"/>
