@@ -4,15 +4,20 @@ project(trailer_description)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS dynamic_reconfigure)
 if(CATKIN_ENABLE_TESTING)
-  find_package(catkin REQUIRED COMPONENTS roslaunch rostest trailer_dynamics)
+  find_package(roslaunch REQUIRED)
+  find_package(rostest REQUIRED)
+  find_package(trailer_dynamics REQUIRED)
   find_package(urdfdom REQUIRED)
 endif()
 
-# Data-only package: the URDF is generated from the vehicle YAML by scripts/generate_urdf.py
+# Live parameters of scripts/viz_markers.py.
+generate_dynamic_reconfigure_options(cfg/VizMarkers.cfg)
+
+# Data and Python only: the URDF is generated from the vehicle YAML by scripts/generate_urdf.py
 # (run by hand, the output is committed; test_generate_urdf checks that it is up to date).
-catkin_package()
+catkin_package(CATKIN_DEPENDS dynamic_reconfigure)
 
 catkin_install_python(PROGRAMS scripts/generate_urdf.py scripts/joint_sliders.py
   scripts/rviz_screenshot.py scripts/viz_markers.py
@@ -40,9 +45,10 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_urdf_model PRIVATE
     URDF_DIR="${PROJECT_SOURCE_DIR}/urdf"
     DYNAMICS_CONFIG_DIR="${trailer_dynamics_SOURCE_PREFIX}/config")
-  target_include_directories(test_urdf_model SYSTEM PRIVATE ${catkin_INCLUDE_DIRS}
+  target_include_directories(test_urdf_model SYSTEM PRIVATE ${trailer_dynamics_INCLUDE_DIRS}
     ${urdfdom_INCLUDE_DIRS})
-  target_link_libraries(test_urdf_model ${catkin_LIBRARIES} ${urdfdom_LIBRARIES} gtest_main)
+  target_link_libraries(test_urdf_model ${trailer_dynamics_LIBRARIES} ${urdfdom_LIBRARIES}
+    gtest_main)
 
   # rviz under Xvfb with rviz/<vehicle>.rviz draws the model to scale at the held hitch angle;
   # the PNG stays in the test results (test_results/trailer_description/screenshot_*.png).

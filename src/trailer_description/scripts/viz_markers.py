@@ -33,6 +33,10 @@ Private parameters (validated at start; a bad value stops the node with a messag
   ~text_frame    base_link
   ~reference_from ""    node whose reference/... parameters define the lane (empty: ~Y_ref)
 
+dynamic_reconfigure (cfg/VizMarkers.cfg): Y_ref, lane_width, text_height, path_spacing and
+clear_path (clears the driven path and resets itself); seeded with the loaded values, checked
+like the parameters, applied at the next state message.
+
 Times are the state's stamps (sim time under the plant), so output is deterministic. A state
 with a non-finite field is dropped with a throttled warning; a stamp that goes backwards (a
 reset or a restarted plant) clears the path.
@@ -148,6 +152,19 @@ def validate_params(raw):
 STATE_FIELDS = ("X", "Y", "psi1", "psi2", "sigma1", "sigma2", "sigma3", "delta", "V")
 
 
+RECONFIGURABLE = ("Y_ref", "lane_width", "text_height", "path_spacing")
+
+
+def apply_reconfigure(params, config):
+    """New parameter dict with the reconfigurable keys of `config` (validated like the start
+    parameters; raises ParamError and leaves `params` unchanged on a bad value)."""
+    merged = dict(params)
+    for key in RECONFIGURABLE:
+        if key in config:
+            merged[key] = config[key]
+    return validate_params(merged)
+
+
 def state_is_finite(state):
     return all(math.isfinite(getattr(state, f)) for f in STATE_FIELDS)
 
@@ -219,6 +236,28 @@ def main():
         rospy.logfatal("viz_markers: %s", e)
         raise SystemExit(2)
 
+    import threading
+    from dynamic_reconfigure.server import Server
+    from trailer_description.cfg import VizMarkersConfig
+
+    pending = {"params": None, "clear": False}
+    lock = threading.Lock()
+
+    def on_reconfigure(config, _level):
+        try:
+            new = apply_reconfigure(p, config)
+        except ParamError as e:
+            rospy.logwarn("viz_markers: reconfigure rejected: %s", e)
+            for key in RECONFIGURABLE:
+                config[key] = p[key]
+            config["clear_path"] = False
+            return config
+        with lock:
+            pending["params"] = new
+            pending["clear"] = pending["clear"] or bool(config["clear_path"])
+        config["clear_path"] = False
+        return config
+
     path_pub = rospy.Publisher("driven_path", Path, queue_size=1, latch=True)
     marker_pub = rospy.Publisher("viz_markers", MarkerArray, queue_size=1, latch=True)
     acc = PathAccumulator(p["path_spacing"], p["max_path_points"])
@@ -266,7 +305,22 @@ def main():
         m.text = hitch_text(state.psi2, state.jackknifed)
         return m
 
+    def apply_pending():
+        """At a message boundary: the reconfigured values and a path clear."""
+        nonlocal ref
+        with lock:
+            new, clear = pending["params"], pending["clear"]
+            pending["params"], pending["clear"] = None, False
+        if new is not None:
+            p.update(new)
+            acc.spacing = p["path_spacing"]
+            if not source:
+                ref = Reference("straight", p["Y_ref"])
+        if clear:
+            acc.points = []
+
     def on_state(state):
+        apply_pending()
         if not state_is_finite(state):
             rospy.logwarn_throttle(5.0, "viz_markers: dropping a state with a non-finite field")
             return
@@ -300,6 +354,10 @@ def main():
         array.markers.append(text_marker(state))
         marker_pub.publish(array)
 
+    # Seed the server with the loaded values (it reads them from the parameter server).
+    for key in RECONFIGURABLE:
+        rospy.set_param("~" + key, p[key])
+    Server(VizMarkersConfig, on_reconfigure)
     rospy.Subscriber("state", CarTrailerState, on_state, queue_size=10)
     rospy.spin()
 

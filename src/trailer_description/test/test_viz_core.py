@@ -46,6 +46,26 @@ class ParamsTest(unittest.TestCase):
         self.assertEqual(p["max_path_points"], 100)
 
 
+class ReconfigureTest(unittest.TestCase):
+
+    def test_applies_only_the_reconfigurable_keys(self):
+        p = vm.validate_params({"lane_width": 2.0})
+        new = vm.apply_reconfigure(p, {"lane_width": 4.0, "Y_ref": -1.0, "text_height": 0.2,
+                                       "path_spacing": 0.5, "clear_path": True, "groups": {}})
+        self.assertEqual((new["lane_width"], new["Y_ref"], new["text_height"],
+                          new["path_spacing"]), (4.0, -1.0, 0.2, 0.5))
+        self.assertEqual(new["lane_length"], p["lane_length"])
+        self.assertNotIn("clear_path", new)
+
+    def test_rejects_bad_values_and_keeps_the_old(self):
+        p = vm.validate_params({})
+        for key, bad in (("lane_width", float("nan")), ("lane_width", 0.0),
+                         ("text_height", float("inf")), ("path_spacing", -1.0)):
+            with self.assertRaises(vm.ParamError):
+                vm.apply_reconfigure(p, {key: bad})
+        self.assertEqual(p, vm.validate_params({}))
+
+
 class StateTest(unittest.TestCase):
 
     def test_finite(self):

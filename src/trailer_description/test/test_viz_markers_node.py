@@ -149,6 +149,53 @@ class VizMarkersTest(unittest.TestCase):
         self.assertAlmostEqual(max(ys), 2.5, places=9)
         sub.unregister()
 
+    def test_reconfigure(self):
+        import dynamic_reconfigure.client
+        # Its own node (rc namespace in the launch file) so the other tests are not disturbed.
+        arrays, paths = [], []
+        subs = [rospy.Subscriber("rc/viz_markers", MarkerArray, lambda m: arrays.append(m)),
+                rospy.Subscriber("rc/driven_path", Path, lambda m: paths.append(m))]
+        pub = rospy.Publisher("rc/state", CarTrailerState, queue_size=10)
+        client = dynamic_reconfigure.client.Client("rc/viz_markers", timeout=20.0)
+        # Seeded with the loaded values (launch file: Y_ref 0.5, lane_width 2, spacing 0).
+        cfg = client.get_configuration(timeout=10.0)
+        self.assertEqual(cfg["Y_ref"], 0.5)
+        self.assertEqual(cfg["lane_width"], 2.0)
+        self.assertEqual(cfg["path_spacing"], 0.0)
+        deadline = time.time() + 20.0
+        while pub.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.05)
+
+        def send(t, x):
+            s = CarTrailerState()
+            s.header.stamp = rospy.Time.from_sec(t)
+            s.X, s.V = x, -1.0
+            pub.publish(s)
+
+        for i in range(5):
+            send(1.0 + 0.1 * i, -0.1 * i)
+            time.sleep(0.02)
+        self.assertTrue(self.wait_for(lambda: paths and len(paths[-1].poses) == 5))
+        out = client.update_configuration({"Y_ref": -1.0, "lane_width": 4.0})
+        self.assertEqual(out["lane_width"], 4.0)
+        send(2.0, -1.0)
+        self.assertTrue(self.wait_for(lambda: arrays and [p.y for p in [
+            m for m in arrays[-1].markers if m.ns == "lane" and m.id == 0][0].points][:1] == [1.0]))
+        lane = {m.id: m for m in arrays[-1].markers if m.ns == "lane"}
+        self.assertEqual(lane[1].points[0].y, -1.0)
+        self.assertEqual(lane[2].points[0].y, -3.0)
+        # A non-finite width is refused; the old one stays.
+        out = client.update_configuration({"lane_width": float("nan")})
+        self.assertEqual(out["lane_width"], 4.0)
+        # clear_path clears at the next state and resets itself.
+        out = client.update_configuration({"clear_path": True})
+        self.assertFalse(out["clear_path"])
+        send(2.1, -1.1)
+        self.assertTrue(self.wait_for(lambda: len(paths[-1].poses) == 1))
+        self.assertAlmostEqual(paths[-1].poses[0].pose.position.x, -1.1)
+        for sub in subs:
+            sub.unregister()
+
     def test_bad_parameter_exits_2_naming_it(self):
         cases = (("_lane_width:=-1.0", "~lane_width"), ("_Y_ref:=.nan", "~Y_ref"),
                  ("_max_path_points:=1", "~max_path_points"), ("_text_height:=big", "~text_height"))
