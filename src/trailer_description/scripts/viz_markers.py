@@ -5,6 +5,9 @@ Subscribes
   state         trailer_msgs/CarTrailerState  (plant or rig driver)
 Publishes
   driven_path   nav_msgs/Path                  C1 of the car in ~frame_id (odom)
+  trailer_path  nav_msgs/Path                  the trailer axle T in ~frame_id, with b, l_c,
+                l_2 read from robot_description (the hitch_joint, trailer_joint and
+                trailer_axle_joint origins); not published without robot_description
   viz_markers   visualization_msgs/MarkerArray ns "lane" (ids 0 left edge, 1 centre line at
                 Y_ref, 2 right edge) in ~frame_id; ns "hitch_angle" (id 0, text beside the
                 car at (~text_x, ~text_y, ~text_z) in ~text_frame, red once jackknifed)
@@ -149,6 +152,41 @@ def validate_params(raw):
     return out
 
 
+def urdf_trailer_geometry(xml_text):
+    """(b, l_c, l_2) [m] from the URDF's joint origins (doc/architecture.md, "URDF
+    structure"); raises ParamError naming a missing joint or a bad origin."""
+    import xml.etree.ElementTree as ET
+    try:
+        robot = ET.fromstring(xml_text)
+    except ET.ParseError as e:
+        raise ParamError("robot_description is not valid XML: %s" % e)
+    origins = {}
+    for j in robot.findall("joint"):
+        o = j.find("origin")
+        origins[j.get("name")] = o.get("xyz", "0 0 0") if o is not None else "0 0 0"
+    out = []
+    for name in ("hitch_joint", "trailer_joint", "trailer_axle_joint"):
+        if name not in origins:
+            raise ParamError("robot_description has no joint '%s'" % name)
+        try:
+            x = float(origins[name].split()[0])
+        except (ValueError, IndexError):
+            raise ParamError("joint '%s': bad origin xyz=%r" % (name, origins[name]))
+        if not math.isfinite(x) or x >= 0.0:
+            raise ParamError("joint '%s': origin x = %r, expected < 0 (behind its parent)"
+                             % (name, x))
+        out.append(-x)
+    return tuple(out)
+
+
+def trailer_axle_position(X, Y, psi1, psi2, b, l_c, l_2):
+    """Ground position of the trailer axle T: hitch b behind C1 along the car, T l_c + l_2
+    behind the hitch along the trailer (yaw psi1 + psi2)."""
+    psi_t = psi1 + psi2
+    return (X - b * math.cos(psi1) - (l_c + l_2) * math.cos(psi_t),
+            Y - b * math.sin(psi1) - (l_c + l_2) * math.sin(psi_t))
+
+
 STATE_FIELDS = ("X", "Y", "psi1", "psi2", "sigma1", "sigma2", "sigma3", "delta", "V")
 
 
@@ -259,6 +297,16 @@ def main():
         return config
 
     path_pub = rospy.Publisher("driven_path", Path, queue_size=1, latch=True)
+    trailer_geometry = None
+    if rospy.has_param("robot_description"):
+        try:
+            trailer_geometry = urdf_trailer_geometry(rospy.get_param("robot_description"))
+        except ParamError as e:
+            rospy.logwarn("viz_markers: no trailer_path: %s", e)
+    else:
+        rospy.logwarn("viz_markers: no robot_description, so no trailer_path")
+    trailer_pub = rospy.Publisher("trailer_path", Path, queue_size=1, latch=True)
+    trailer_acc = PathAccumulator(p["path_spacing"], p["max_path_points"])
     marker_pub = rospy.Publisher("viz_markers", MarkerArray, queue_size=1, latch=True)
     acc = PathAccumulator(p["path_spacing"], p["max_path_points"])
     last = {"t": None}
@@ -314,10 +362,27 @@ def main():
         if new is not None:
             p.update(new)
             acc.spacing = p["path_spacing"]
+            trailer_acc.spacing = p["path_spacing"]
             if not source:
                 ref = Reference("straight", p["Y_ref"])
         if clear:
             acc.points = []
+            trailer_acc.points = []
+
+    def path_msg(points, stamp):
+        msg = Path()
+        msg.header.frame_id = p["frame_id"]
+        msg.header.stamp = stamp
+        for (pt, x, y, yaw) in points:
+            ps = PoseStamped()
+            ps.header.frame_id = p["frame_id"]
+            ps.header.stamp = rospy.Time.from_sec(pt)
+            ps.pose.position.x = x
+            ps.pose.position.y = y
+            ps.pose.orientation.z = math.sin(yaw / 2.0)
+            ps.pose.orientation.w = math.cos(yaw / 2.0)
+            msg.poses.append(ps)
+        return msg
 
     def on_state(state):
         apply_pending()
@@ -331,23 +396,18 @@ def main():
         if first["t"] is None:
             first["t"], first["X"] = t, state.X
         changed = acc.add(t, state.X, state.Y, state.psi1)
+        trailer_changed = False
+        if trailer_geometry is not None:
+            tx, ty = trailer_axle_position(state.X, state.Y, state.psi1, state.psi2,
+                                           *trailer_geometry)
+            trailer_changed = trailer_acc.add(t, tx, ty, state.psi1 + state.psi2)
         if last["t"] is not None and t - last["t"] < p["publish_period"]:
             return
         last["t"] = t
         if changed or len(acc.points) <= 1:
-            msg = Path()
-            msg.header.frame_id = p["frame_id"]
-            msg.header.stamp = state.header.stamp
-            for (pt, x, y, yaw) in acc.points:
-                ps = PoseStamped()
-                ps.header.frame_id = p["frame_id"]
-                ps.header.stamp = rospy.Time.from_sec(pt)
-                ps.pose.position.x = x
-                ps.pose.position.y = y
-                ps.pose.orientation.z = math.sin(yaw / 2.0)
-                ps.pose.orientation.w = math.cos(yaw / 2.0)
-                msg.poses.append(ps)
-            path_pub.publish(msg)
+            path_pub.publish(path_msg(acc.points, state.header.stamp))
+        if trailer_geometry is not None and (trailer_changed or len(trailer_acc.points) <= 1):
+            trailer_pub.publish(path_msg(trailer_acc.points, state.header.stamp))
         # Lane and text together in every (latched) array, so a late rviz gets both.
         array = MarkerArray()
         array.markers.extend(lane_markers(state, *lane_span(state.X, p["lane_length"])))

@@ -50,12 +50,15 @@ class TfChainTest(unittest.TestCase):
         cls.hitch_tf = {}      # stamp (ns) -> base_link -> hitch_link transform (robot_state_publisher)
         cls.joint_names = set()
         cls.paths = []
+        cls.trailer_paths = []
         cls.buffer = tf2_ros.Buffer(rospy.Duration(60.0))
         cls.listener = tf2_ros.TransformListener(cls.buffer)
         rospy.Subscriber("state", CarTrailerState, cls.on_state, queue_size=1000)
         rospy.Subscriber("/tf", TFMessage, cls.on_tf, queue_size=1000)
         rospy.Subscriber("joint_states", JointState, cls.on_joints, queue_size=100)
         rospy.Subscriber("driven_path", Path, cls.on_path, queue_size=10)
+        rospy.Subscriber("trailer_path", Path,
+                         lambda m: cls.store(cls.trailer_paths, m), queue_size=10)
 
     @classmethod
     def on_state(cls, msg):
@@ -73,6 +76,11 @@ class TfChainTest(unittest.TestCase):
     def on_joints(cls, msg):
         with cls.lock:
             cls.joint_names.update(msg.name)
+
+    @classmethod
+    def store(cls, where, msg):
+        with cls.lock:
+            where.append(msg)
 
     @classmethod
     def on_path(cls, msg):
@@ -178,8 +186,23 @@ class TfChainTest(unittest.TestCase):
             s = self.states.get(path.header.stamp.to_nsec())
         self.assertIsNotNone(s, "driven_path stamp is not a state stamp")
         last = path.poses[-1].pose
-        self.assertLess(math.hypot(last.position.x - s.X, last.position.y - s.Y), 0.05 + 1e-9)
+        spacing = rospy.get_param("viz_markers/path_spacing")
+        self.assertLess(math.hypot(last.position.x - s.X, last.position.y - s.Y),
+                        spacing + 1e-9)
         self.assertEqual(path.header.frame_id, "odom")
+        # The trailer axle's path: T from the state and the YAML geometry.
+        self.assertTrue(self.wait_for(lambda: self.trailer_paths and
+                                      len(self.trailer_paths[-1].poses) > 10), "no trailer_path")
+        with self.lock:
+            tpath = self.trailer_paths[-1]
+            s = self.states.get(tpath.header.stamp.to_nsec())
+        self.assertIsNotNone(s)
+        p = self.p
+        psi_t = s.psi1 + s.psi2
+        tx = s.X - p["b"] * math.cos(s.psi1) - (p["l_c"] + p["l_2"]) * math.cos(psi_t)
+        ty = s.Y - p["b"] * math.sin(s.psi1) - (p["l_c"] + p["l_2"]) * math.sin(psi_t)
+        last = tpath.poses[-1].pose
+        self.assertLess(math.hypot(last.position.x - tx, last.position.y - ty), spacing + 1e-9)
 
 
 def main():

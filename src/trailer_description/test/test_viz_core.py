@@ -46,6 +46,43 @@ class ParamsTest(unittest.TestCase):
         self.assertEqual(p["max_path_points"], 100)
 
 
+PKG = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+class TrailerGeometryTest(unittest.TestCase):
+
+    def test_from_the_committed_urdf(self):
+        # Paper 000, Table 1 and Table 2: (b, l_c, l_2).
+        for urdf, expected in (("car_trailer_full.urdf", (1.8, 0.7, 1.3)),
+                               ("rig_1to10.urdf", (0.19, 0.2, 0.02))):
+            with open(os.path.join(PKG, "urdf", urdf)) as f:
+                self.assertEqual(vm.urdf_trailer_geometry(f.read()), expected)
+
+    def test_errors_name_the_joint(self):
+        with open(os.path.join(PKG, "urdf", "rig_1to10.urdf")) as f:
+            xml = f.read()
+        for joint in ("hitch_joint", "trailer_joint", "trailer_axle_joint"):
+            with self.assertRaises(vm.ParamError) as ctx:
+                vm.urdf_trailer_geometry(xml.replace('"%s"' % joint, '"other"'))
+            self.assertIn(joint, str(ctx.exception))
+        with self.assertRaises(vm.ParamError) as ctx:
+            vm.urdf_trailer_geometry(xml.replace('xyz="-0.19 0.0 0.0"', 'xyz="0.19 0.0 0.0"'))
+        self.assertIn("hitch_joint", str(ctx.exception))
+        with self.assertRaises(vm.ParamError):
+            vm.urdf_trailer_geometry("<robot><joint")
+
+    def test_trailer_axle_position(self):
+        b, l_c, l_2 = 1.8, 0.7, 1.3
+        x, y = vm.trailer_axle_position(10.0, 2.0, 0.0, 0.0, b, l_c, l_2)
+        self.assertAlmostEqual(x, 10.0 - 3.8)
+        self.assertAlmostEqual(y, 2.0)
+        # Trailer folded 90 degrees to the left of a car heading +y: T lies 2 m along +x
+        # from the hitch, which is b behind C1 (at -y).
+        x, y = vm.trailer_axle_position(0.0, 0.0, math.pi / 2, math.pi / 2, b, l_c, l_2)
+        self.assertAlmostEqual(x, 2.0)
+        self.assertAlmostEqual(y, -1.8)
+
+
 class ReconfigureTest(unittest.TestCase):
 
     def test_applies_only_the_reconfigurable_keys(self):
