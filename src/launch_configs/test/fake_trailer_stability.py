@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Stand-in for `trailer_stability` in the bag_report tests: checks the command line of
+"""Stand-in for `trailer_stability` (and, with --steer, `vsc_stability`) in the bag_report tests: checks the command line of
 interfaces.md (subcommand, --params file with every vehicle key, --speed, gains, ranges) and
 answers with fixed, known results: roots -0.4 +- 1i and -1.2; chart max_re = 0.5 P_Y - 0.01
 (stable iff P_Y < 0.02). Every call is appended to $FAKE_LOG as a JSON list of its arguments."""
@@ -11,6 +11,7 @@ import numpy as np
 import yaml
 
 KEYS = ("m1", "m2", "J1", "J2", "e_f", "e_r", "b", "l_c", "l_2", "C_F", "C_R", "C_T")
+VSC_KEYS = ("m", "I_z", "a", "b", "C_f", "C_r", "mu_f", "mu_r")  # as vsc_stability (--steer)
 
 
 def flag(args, name, required=True):
@@ -30,7 +31,8 @@ def main(args):
         sys.exit(2)
     with open(flag(args, "--params")) as f:
         veh = yaml.safe_load(f)
-    missing = [k for k in KEYS if k not in veh]
+    vsc = "--steer" in args
+    missing = [k for k in (VSC_KEYS if vsc else KEYS) if k not in veh]
     if missing:
         sys.stderr.write("fake_trailer_stability: --params lacks %s\n" % missing)
         sys.exit(2)
@@ -38,7 +40,7 @@ def main(args):
     float(flag(args, "--delay", required=False) or 0.0)
     if args[0] == "roots":
         g = [float(x) for x in flag(args, "--gains").split(",")]
-        assert len(g) == 3 and "--json" in args
+        assert len(g) == (2 if vsc else 3) and "--json" in args
         print(json.dumps({"roots": [{"re": -0.4, "im": 1.0}, {"re": -0.4, "im": -1.0},
                                     {"re": -1.2, "im": 0.0}], "max_re": -0.4, "stable": True}))
         return 0

@@ -20,7 +20,7 @@ import rosbag
 import rospy
 import yaml
 from std_msgs.msg import Float64
-from trailer_msgs.msg import CarTrailerState, RunInfo, SteeringCommand
+from trailer_msgs.msg import CarTrailerState, RunInfo, SteeringCommand, VehicleState
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PKG = os.path.dirname(HERE)
@@ -320,6 +320,44 @@ class BagReportTest(unittest.TestCase):
         self.assertIn("broken.bag", md)
         self.assert_bad(["--batch", self.p("bags"), "--out", self.p("batch"), "--no-theory"],
                         "exists")
+
+    # ------------------------------------------------------------- paper 003 vehicle runs
+    def test_vehicle_run(self):
+        # equilibrium (v0, r0) = (-0.3, 0.4), perturbation at t = 1 s decaying at 1.7 1/s
+        zeta, omega, tp = 1.7, 4.0, 1.0
+        t = np.arange(0.0, 8.0, 0.001)
+        e = np.where(t >= tp, np.exp(-zeta * (t - tp)), 0.0)
+        v = -0.3 + 0.05 * e * np.cos(omega * (t - tp) + 0.5)
+        r = 0.4 - 0.168 * e * np.cos(omega * (t - tp))
+        veh = {"m": 1475.0, "I_z": 2400.0, "a": 1.206, "b": 1.434, "C_f": 121778.0,
+               "C_r": 105810.0, "mu_f": 0.9, "mu_r": 1.0, "g": 9.81, "u": 15.0, "delta": 0.2,
+               "tyre_model": "linear", "perturb": {"time": tp, "dr": -0.168}}
+        info = RunInfo(scenario="vsc_understeer_linear", vehicle_file="/x/understeer.yaml",
+                       git_revision="test", parameters_yaml=yaml.safe_dump({
+                           "/vsc_plant": veh,
+                           "/vsc_controller": {"k_v": -0.27, "k_r": 1.29, "tau": 0.2}}))
+        with rosbag.Bag(self.p("vsc.bag"), "w") as bag:
+            bag.write("/run_info", info, rospy.Time(1e-3))
+            for k in range(t.size):
+                m = VehicleState(v=v[k], r=r[k], beta=math.atan(v[k] / 15.0), u=15.0,
+                                 delta=0.2, M_z=100.0 * (r[k] - 0.4))
+                m.header.stamp = rospy.Time.from_sec(t[k])
+                bag.write("/vsc/state", m, m.header.stamp)
+        rc, out, err = bag_report(self.p("vsc.bag"), "--json", "--tool", self.fake,
+                                  env={"FAKE_LOG": self.log})
+        self.assertEqual(rc, 0, err)
+        j = json.loads(out)
+        self.assertEqual(j["kind"], "vehicle")
+        self.assertEqual(j["verdict"], "stable")
+        self.assertAlmostEqual(j["decay_rate"], zeta, delta=1e-3 * zeta)
+        self.assertAlmostEqual(j["theory_max_re"], -0.4)
+        call = json.loads(open(self.log).readline())
+        self.assertEqual(call[:1], ["roots"])
+        self.assertIn("--linear", call)
+        self.assertEqual(call[call.index("--gains") + 1], "-0.27,1.29")
+        self.assertEqual(float(call[call.index("--delay") + 1]), 0.2)
+        self.assertEqual(float(call[call.index("--steer") + 1]), 0.2)
+        self.assertTrue(os.path.isfile(self.p("vsc_report/time_histories.png")))
 
     # --------------------------------------------------------------- the real stability tool
     def test_real_trailer_stability_when_built(self):

@@ -14,6 +14,8 @@ import yaml
 STATE_TYPE = "trailer_msgs/CarTrailerState"
 COMMAND_TYPE = "trailer_msgs/SteeringCommand"
 RUN_INFO_TYPE = "trailer_msgs/RunInfo"
+VEHICLE_TYPE = "trailer_msgs/VehicleState"  # paper 003's single vehicle (vsc_delay)
+VEHICLE_FIELDS = ("v", "r", "beta", "a_y", "delta", "u", "M_z")
 STATE_FIELDS = ("X", "Y", "psi1", "psi2", "sigma1", "sigma2", "sigma3", "delta", "V")
 VEHICLE_KEYS = ("m1", "m2", "J1", "J2", "e_f", "e_r", "b", "l_c", "l_2", "C_F", "C_R", "C_T")
 GAIN_KEYS = ("P_Y", "P_psi1", "P_psi2")
@@ -95,7 +97,16 @@ def read_run(path, state_topic=None, run_info_topic=None, min_states=MIN_STATES)
             topics = bag.get_type_and_topic_info().topics
         except Exception as e:
             raise BagError("%s: cannot read the topic index (%s)" % (path, e))
-        st = _pick_topic(path, topics, STATE_TYPE, state_topic, "state", True)
+        kind = "car_trailer"
+        n_ct = sum(1 for i in topics.values() if i.msg_type == STATE_TYPE)
+        n_v = sum(1 for i in topics.values() if i.msg_type == VEHICLE_TYPE)
+        if (state_topic and state_topic in topics and
+                topics[state_topic].msg_type == VEHICLE_TYPE) or (not state_topic and n_ct == 0
+                                                                   and n_v > 0):
+            kind = "vehicle"
+        st = _pick_topic(path, topics, VEHICLE_TYPE if kind == "vehicle" else STATE_TYPE,
+                         state_topic, "state", True)
+        fields = VEHICLE_FIELDS if kind == "vehicle" else STATE_FIELDS
         ri = _pick_topic(path, topics, RUN_INFO_TYPE, run_info_topic, "run_info", False)
         cmd = _pick_topic(path, topics, COMMAND_TYPE, None, "steering_cmd", False) \
             if sum(1 for i in topics.values() if i.msg_type == COMMAND_TYPE) == 1 else None
@@ -109,9 +120,8 @@ def read_run(path, state_topic=None, run_info_topic=None, min_states=MIN_STATES)
                 if topic == st:
                     if msg.header.stamp.to_sec() <= 0:
                         zero_stamps += 1
-                    rows.append([msg.header.stamp.to_sec()] +
-                                [getattr(msg, f) for f in STATE_FIELDS])
-                    flags.append(bool(msg.jackknifed))
+                    rows.append([msg.header.stamp.to_sec()] + [getattr(msg, f) for f in fields])
+                    flags.append(bool(getattr(msg, "jackknifed", False)))
                     bag_stamps.append(bt.to_sec())
                 elif topic == cmd:
                     cmds.append((msg.header.stamp.to_sec(), msg.steering_angle,
@@ -153,8 +163,9 @@ def read_run(path, state_topic=None, run_info_topic=None, min_states=MIN_STATES)
                        % (path, data.shape[0], st, min_states))
     run = {"path": path, "state_topic": st, "topics": {n: (i.msg_type, i.message_count)
                                                        for n, i in topics.items()}}
+    run["kind"] = kind
     run["t"] = data[:, 0]
-    for k, f in enumerate(STATE_FIELDS):
+    for k, f in enumerate(fields):
         run[f] = data[:, k + 1]
     run["jackknifed"] = jk
     run["command"] = None
