@@ -14,13 +14,37 @@ add_dependencies(trailer_control_stability ${catkin_EXPORTED_TARGETS})
 find_package(Threads REQUIRED)
 target_link_libraries(trailer_control_stability Threads::Threads)
 
-install(TARGETS trailer_control_stability
+# The command-line tool as a library function (tested in-process) and its main.
+add_library(trailer_control_stability_cli src/trailer_stability_cli.cpp)
+target_link_libraries(trailer_control_stability_cli trailer_control_stability)
+target_compile_definitions(trailer_control_stability_cli PRIVATE
+  TRAILER_CONTROL_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+add_executable(trailer_stability tools/trailer_stability.cpp)
+target_link_libraries(trailer_stability trailer_control_stability_cli)
+
+install(TARGETS trailer_control_stability trailer_control_stability_cli
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
+install(TARGETS trailer_stability RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/plot_chart.py scripts/stability_figures.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# Benchmarks (Google Benchmark), printed figures; built when the library is found.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(bench_dde_roots benchmark/bench_dde_roots.cpp)
+  target_link_libraries(bench_dde_roots trailer_control_stability benchmark::benchmark)
+  add_executable(bench_stability_chart benchmark/bench_stability_chart.cpp)
+  target_link_libraries(bench_stability_chart trailer_control_stability benchmark::benchmark)
+endif()
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_dde_roots test/test_dde_roots.cpp)
   target_link_libraries(test_dde_roots trailer_control_stability gtest_main)
+  catkin_add_gtest(test_trailer_stability test/test_trailer_stability.cpp)
+  target_compile_definitions(test_trailer_stability PRIVATE
+    VEHICLE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config")
+  target_link_libraries(test_trailer_stability trailer_control_stability_cli gtest_main)
 endif()

@@ -1,0 +1,384 @@
+// trailer_stability command-line tool (see trailer_stability_cli.h).
+#include "trailer_control/trailer_stability_cli.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "trailer_control/trailer_stability.h"
+#include "trailer_dynamics/car_trailer_params.h"
+#include "trailer_dynamics/param_file.h"
+
+#ifndef TRAILER_CONTROL_SCRIPTS_DIR
+#define TRAILER_CONTROL_SCRIPTS_DIR ""
+#endif
+
+namespace trailer_control {
+
+namespace {
+
+using trailer_dynamics::ParamError;
+
+// Bad command line: exit status 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+const char* kUsage =
+    "usage:\n"
+    "  trailer_stability roots    --params F --speed V --gains PY,Ppsi1,Ppsi2 [--delay TAU]\n"
+    "                             [--filter T_f] [--sample T_s] [--count K] [--json]\n"
+    "  trailer_stability optimize --params F --speed V --ppsi2 P [--delay TAU] [--filter T_f]\n"
+    "                             [--sample T_s] [--py A:B[:N]] [--ppsi1 A:B[:N]] [--json]\n"
+    "  trailer_stability chart    --params F --speed V --ppsi2 P --py A:B:N --ppsi1 A:B:N\n"
+    "                             [--delay TAU] [--filter T_f] [--sample T_s] --out chart.csv\n"
+    "                             [--png chart.png] [--threads T] [--json]\n"
+    "V < 0 is reversing; delay, filter time constant and sampling period in s (default 0).\n";
+
+struct Args {
+  std::string command;
+  std::map<std::string, std::string> values;
+  bool json = false;
+
+  bool has(const std::string& f) const { return values.count(f) > 0; }
+  const std::string& get(const std::string& f) const {
+    auto it = values.find(f);
+    if (it == values.end()) throw UsageError("missing required flag --" + f);
+    return it->second;
+  }
+};
+
+Args parse(int argc, char** argv) {
+  static const std::map<std::string, std::set<std::string>> allowed = {
+      {"roots", {"params", "speed", "gains", "delay", "filter", "sample", "count"}},
+      {"optimize", {"params", "speed", "ppsi2", "delay", "filter", "sample", "py", "ppsi1"}},
+      {"chart",
+       {"params", "speed", "ppsi2", "py", "ppsi1", "delay", "filter", "sample", "out", "png",
+        "threads"}}};
+  Args a;
+  if (argc < 2) throw UsageError("missing command (roots, optimize or chart)");
+  a.command = argv[1];
+  if (a.command == "optimise") a.command = "optimize";
+  auto cmd = allowed.find(a.command);
+  if (cmd == allowed.end())
+    throw UsageError("unknown command '" + a.command + "'; allowed: roots, optimize, chart");
+  for (int i = 2; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + arg + "'");
+    std::string name = arg.substr(2), value;
+    bool attached = false;
+    const auto eq = name.find('=');
+    if (eq != std::string::npos) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+      attached = true;
+    }
+    if (name == "json") {
+      if (attached) throw UsageError("flag --json takes no value");
+      a.json = true;
+      continue;
+    }
+    if (!cmd->second.count(name)) {
+      std::string list;
+      for (const auto& f : cmd->second) list += " --" + f;
+      throw UsageError("unknown flag --" + name + " for '" + a.command + "'; allowed:" + list +
+                       " --json");
+    }
+    if (!attached) {
+      if (i + 1 >= argc) throw UsageError("flag --" + name + " needs a value");
+      value = argv[++i];  // may start with '-' (negative numbers)
+    }
+    if (a.values.count(name)) throw UsageError("flag --" + name + " given twice");
+    a.values[name] = value;
+  }
+  return a;
+}
+
+double number(const Args& a, const std::string& flag) {
+  const std::string& s = a.get(flag);
+  std::size_t pos = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(s, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (pos == 0 || pos != s.size() || !std::isfinite(v))
+    throw UsageError("flag --" + flag + " = '" + s + "' is not a finite number");
+  return v;
+}
+
+double numberOr(const Args& a, const std::string& flag, double fallback) {
+  return a.has(flag) ? number(a, flag) : fallback;
+}
+
+std::vector<double> numberList(const Args& a, const std::string& flag, std::size_t n) {
+  std::vector<double> v;
+  std::stringstream ss(a.get(flag));
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::size_t pos = 0;
+    double x = 0;
+    try {
+      x = std::stod(item, &pos);
+    } catch (const std::exception&) {
+      pos = 0;
+    }
+    if (pos == 0 || pos != item.size() || !std::isfinite(x))
+      throw UsageError("flag --" + flag + " = '" + a.get(flag) + "': '" + item +
+                       "' is not a finite number");
+    v.push_back(x);
+  }
+  if (v.size() != n) {
+    std::ostringstream m;
+    m << "flag --" << flag << " = '" << a.get(flag) << "' needs " << n
+      << " comma-separated values (PY,Ppsi1,Ppsi2)";
+    throw UsageError(m.str());
+  }
+  return v;
+}
+
+// Flag values validated by the core are re-labelled with the flag's name.
+LoopOptions loopOptions(const Args& a) {
+  LoopOptions o;
+  o.tau = numberOr(a, "delay", 0.0);
+  o.T_f = numberOr(a, "filter", 0.0);
+  o.T_s = numberOr(a, "sample", 0.0);
+  try {
+    validate(o);
+  } catch (const ParamError& e) {
+    throw UsageError(std::string("flag --") + e.key() + ": " + e.what());
+  }
+  return o;
+}
+
+TrailerStability model(const Args& a) {
+  const std::string file = a.get("params");
+  const double V = number(a, "speed");
+  try {
+    trailer_dynamics::checkSpeed(V, "speed");
+  } catch (const ParamError& e) {
+    throw UsageError(std::string("flag --speed: ") + e.what());
+  }
+  const trailer_dynamics::ParamMap map = trailer_dynamics::loadParamFile(file);
+  const trailer_dynamics::CarTrailerParams p = trailer_dynamics::carTrailerParamsFromMap(map);
+  return TrailerStability(p, V);
+}
+
+std::string jnum(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream s;
+  s << std::setprecision(15) << v;
+  return s.str();
+}
+
+std::string jstr(const std::string& v) {
+  std::string o = "\"";
+  for (char c : v) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    o += c;
+  }
+  return o + "\"";
+}
+
+std::string loopJson(double V, const LoopOptions& o) {
+  return "\"speed\": " + jnum(V) + ", \"delay\": " + jnum(o.tau) + ", \"filter\": " + jnum(o.T_f) +
+         ", \"sample\": " + jnum(o.T_s);
+}
+
+int cmdRoots(const Args& a, std::ostream& out) {
+  const LoopOptions o = loopOptions(a);
+  const std::vector<double> g = numberList(a, "gains", 3);
+  int count = 6;
+  if (a.has("count")) {
+    const double c = number(a, "count");
+    if (c != std::floor(c) || c < 1 || c > 1000)
+      throw UsageError("flag --count = '" + a.get("count") +
+                       "' must be a whole number in [1, 1000]");
+    count = static_cast<int>(c);
+  }
+  const TrailerStability m = model(a);
+  const Spectrum s = m.spectrum({g[0], g[1], g[2]}, o, count);
+  const bool stable = s.max_re < 0.0 && s.unstable == 0;
+  if (a.json) {
+    out << "{\"roots\": [";
+    for (std::size_t i = 0; i < s.roots.size(); ++i)
+      out << (i ? ", " : "") << "{\"re\": " << jnum(s.roots[i].real())
+          << ", \"im\": " << jnum(s.roots[i].imag()) << "}";
+    out << "], \"max_re\": " << jnum(s.max_re) << ", \"stable\": " << (stable ? "true" : "false")
+        << ", \"unstable_roots\": " << s.unstable
+        << ", \"converged\": " << (s.converged ? "true" : "false")
+        << ", \"nodes\": " << s.nodes_used << ", \"PY\": " << jnum(g[0])
+        << ", \"Ppsi1\": " << jnum(g[1]) << ", \"Ppsi2\": " << jnum(g[2]) << ", "
+        << loopJson(m.speed(), o) << "}\n";
+  } else {
+    out << std::setprecision(12);
+    for (const auto& z : s.roots)
+      out << z.real() << (z.imag() < 0 ? " - " : " + ") << std::abs(z.imag()) << "i\n";
+    out << "max_re " << s.max_re << " (" << (stable ? "stable" : "unstable") << ", " << s.unstable
+        << " unstable roots)\n";
+  }
+  return 0;
+}
+
+// "A:B" or "A:B:N" for the optimiser's box.
+void boxAxis(const Args& a, const std::string& flag, double& lo, double& hi, int& n) {
+  if (!a.has(flag)) return;
+  std::string t = a.get(flag);
+  if (std::count(t.begin(), t.end(), ':') == 1) t += ":" + std::to_string(n);
+  GridAxis ax;
+  try {
+    ax = parseAxis(t, flag);
+  } catch (const ParamError& e) {
+    throw UsageError(std::string("flag --") + flag + ": " + e.what());
+  }
+  if (!(ax.hi > ax.lo)) throw UsageError("flag --" + flag + ": the search range needs A < B");
+  lo = ax.lo;
+  hi = ax.hi;
+  n = std::max(3, ax.n);
+}
+
+int cmdOptimize(const Args& a, std::ostream& out, std::ostream& err) {
+  const LoopOptions o = loopOptions(a);
+  const double P2 = number(a, "ppsi2");
+  Box2 box = defaultGainBox();
+  OptimiseOptions opt;
+  boxAxis(a, "py", box.x_lo, box.x_hi, opt.grid);
+  boxAxis(a, "ppsi1", box.y_lo, box.y_hi, opt.grid);
+  const TrailerStability m = model(a);
+  err << "optimize: multi-start Nelder-Mead on a " << opt.grid << "x" << opt.grid
+      << " grid, then tie/triple-root refinement\n";
+  const OptimumResult r = optimiseGains(m, P2, o, box, opt);
+  if (a.json) {
+    out << "{\"PY\": " << jnum(r.x) << ", \"Ppsi1\": " << jnum(r.y) << ", \"max_re\": " << jnum(r.f)
+        << ", \"max_re_engine\": " << jnum(r.f_engine)
+        << ", \"triple_root\": " << jnum(r.triple_root)
+        << ", \"refinement\": " << jstr(r.refinement) << ", \"evaluations\": " << r.evaluations
+        << ", \"active_roots\": [";
+    for (std::size_t i = 0; i < r.active.size(); ++i)
+      out << (i ? ", " : "") << "{\"re\": " << jnum(r.active[i].real())
+          << ", \"im\": " << jnum(r.active[i].imag()) << "}";
+    out << "], \"Ppsi2\": " << jnum(P2) << ", " << loopJson(m.speed(), o) << "}\n";
+  } else {
+    out << std::setprecision(12) << "PY " << r.x << " Ppsi1 " << r.y << " max_re " << r.f << " ("
+        << r.refinement << ")\n";
+  }
+  return 0;
+}
+
+int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
+  const LoopOptions o = loopOptions(a);
+  const double P2 = number(a, "ppsi2");
+  GridAxis py, p1;
+  try {
+    py = parseAxis(a.get("py"), "py");
+    p1 = parseAxis(a.get("ppsi1"), "ppsi1");
+  } catch (const ParamError& e) {
+    throw UsageError(std::string("flag --") + e.key() + ": " + e.what());
+  }
+  const std::string outFile = a.get("out");
+  int threads = 2;
+  if (a.has("threads")) {
+    const double t = number(a, "threads");
+    if (t != std::floor(t) || t < 1 || t > 64)
+      throw UsageError("flag --threads = '" + a.get("threads") +
+                       "' must be a whole number in [1, 64]");
+    threads = static_cast<int>(t);
+  }
+  const TrailerStability m = model(a);
+  std::ofstream csv(outFile);
+  if (!csv) throw UsageError("flag --out: cannot write '" + outFile + "'");
+
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last = t0;
+  ChartOptions co;
+  co.threads = threads;
+  co.progress = [&](long done, long total) {
+    const auto now = std::chrono::steady_clock::now();
+    if (done < total && now - last < std::chrono::milliseconds(1000)) return;
+    last = now;
+    const double el = std::chrono::duration<double>(now - t0).count();
+    const double eta = done > 0 ? el * (total - done) / done : 0.0;
+    err << "chart: " << done << "/" << total << " points (" << std::fixed << std::setprecision(1)
+        << 100.0 * done / total << "%), elapsed " << el << " s, ETA " << eta << " s\n"
+        << std::defaultfloat;
+  };
+  const std::vector<ChartPoint> pts = stabilityChart(m, P2, py, p1, o, co);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  csv << "PY,Ppsi1,max_re,unstable_roots\n" << std::setprecision(12);
+  long stable = 0, unconverged = 0;
+  for (const ChartPoint& p : pts) {
+    csv << p.P_Y << "," << p.P_psi1 << "," << p.max_re << "," << p.unstable << "\n";
+    if (p.unstable == 0 && p.max_re < 0) ++stable;
+    if (!p.converged) ++unconverged;
+  }
+  csv.close();
+  if (!csv) {
+    err << "trailer_stability: writing '" << outFile << "' failed\n";
+    return 1;
+  }
+  if (unconverged)
+    err << "chart: warning: " << unconverged << " points did not pass the self-check\n";
+  int rc = 0;
+  if (a.has("png")) {
+    std::string script = TRAILER_CONTROL_SCRIPTS_DIR;
+    if (const char* env = std::getenv("TRAILER_STABILITY_PLOT"))
+      script = env;
+    else
+      script += "/plot_chart.py";
+    auto q = [](const std::string& s) {
+      std::string r = "'";
+      for (char c : s) r += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+      return r + "'";
+    };
+    std::ostringstream title;
+    title << "V = " << m.speed() << " m/s, P_psi2 = " << P2 << ", tau = " << o.tau
+          << " s, T_f = " << o.T_f << " s, T_s = " << o.T_s << " s";
+    const std::string cmd = "/usr/bin/python3 " + q(script) + " --csv " + q(outFile) + " --png " +
+                            q(a.get("png")) + " --title " + q(title.str()) + " 1>&2";
+    if (std::system(cmd.c_str()) != 0) {
+      err << "trailer_stability: plotting failed: " << cmd << "\n";
+      rc = 1;
+    }
+  }
+  if (a.json) {
+    out << "{\"points\": " << pts.size() << ", \"stable_points\": " << stable
+        << ", \"unconverged_points\": " << unconverged << ", \"seconds\": " << jnum(secs)
+        << ", \"threads\": " << threads << ", \"out\": " << jstr(outFile)
+        << ", \"Ppsi2\": " << jnum(P2) << ", " << loopJson(m.speed(), o) << "}\n";
+  } else {
+    err << "chart: " << pts.size() << " points in " << secs << " s -> " << outFile << "\n";
+  }
+  return rc;
+}
+
+}  // namespace
+
+int runTrailerStability(int argc, char** argv, std::ostream& out, std::ostream& err) {
+  try {
+    const Args a = parse(argc, argv);
+    if (a.command == "roots") return cmdRoots(a, out);
+    if (a.command == "optimize") return cmdOptimize(a, out, err);
+    return cmdChart(a, out, err);
+  } catch (const UsageError& e) {
+    err << "trailer_stability: " << e.what() << "\n" << kUsage;
+    return 2;
+  } catch (const ParamError& e) {
+    err << "trailer_stability: bad parameter '" << e.key() << "': " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    err << "trailer_stability: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace trailer_control
