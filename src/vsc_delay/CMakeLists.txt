@@ -22,7 +22,7 @@ generate_dynamic_reconfigure_options(cfg/VscPlant.cfg cfg/VscController.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES vsc_delay_core vsc_delay_cli
+  LIBRARIES ${PROJECT_NAME}_cli ${PROJECT_NAME}_core
   CATKIN_DEPENDS dynamic_reconfigure geometry_msgs nav_msgs roscpp std_msgs tf2_ros trailer_control
                  trailer_dynamics trailer_msgs
   DEPENDS EIGEN3
@@ -33,76 +33,77 @@ include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 # Core: tyres, bicycle model, equilibria, closed forms, D-subdivision, delayed simulation, decay
 # optimum, charts, the delayed controller and the plant model. Eigen and the standard library only
 # (no ROS); the shared root engine and delay buffer of trailer_control.
-add_library(vsc_delay_core
+add_library(${PROJECT_NAME}_core
+  src/bicycle_model.cpp
+  src/d_subdivision.cpp
+  src/decay_optimum.cpp
+  src/delayed_simulation.cpp
+  src/gain_chart.cpp
+  src/linear_analysis.cpp
   src/tyre.cpp
   src/vsc_params.cpp
-  src/bicycle_model.cpp
-  src/linear_analysis.cpp
-  src/d_subdivision.cpp
-  src/delayed_simulation.cpp
-  src/decay_optimum.cpp
-  src/gain_chart.cpp
-  src/yaw_moment_controller.cpp
   src/vsc_plant.cpp
+  src/yaw_moment_controller.cpp
 )
-target_link_libraries(vsc_delay_core trailer_control_stability trailer_control_core
+target_link_libraries(${PROJECT_NAME}_core trailer_control_stability trailer_control_core
   trailer_dynamics_core Threads::Threads)
 
 # The vsc_stability tool as a library function (tested in-process) and its executable.
-add_library(vsc_delay_cli src/vsc_stability_cli.cpp)
-target_compile_definitions(vsc_delay_cli PRIVATE VSC_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
-target_link_libraries(vsc_delay_cli vsc_delay_core trailer_dynamics_params)
+add_library(${PROJECT_NAME}_cli src/vsc_stability_cli.cpp)
+target_compile_definitions(${PROJECT_NAME}_cli PRIVATE VSC_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+target_link_libraries(${PROJECT_NAME}_cli ${PROJECT_NAME}_core trailer_dynamics_params)
 add_executable(vsc_stability nodes/vsc_stability.cpp)
-target_link_libraries(vsc_stability vsc_delay_cli)
+target_link_libraries(vsc_stability ${PROJECT_NAME}_cli)
 
 # Nodes (thin: parameters, topics, dynamic_reconfigure; the work is in the core).
 add_executable(vsc_plant nodes/vsc_plant.cpp)
 add_dependencies(vsc_plant ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
-target_link_libraries(vsc_plant vsc_delay_core ${catkin_LIBRARIES})
+target_link_libraries(vsc_plant ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_executable(vsc_controller nodes/vsc_controller.cpp)
 add_dependencies(vsc_controller ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
-target_link_libraries(vsc_controller vsc_delay_core ${catkin_LIBRARIES})
+target_link_libraries(vsc_controller ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
-install(TARGETS vsc_delay_core vsc_delay_cli
+install(TARGETS ${PROJECT_NAME}_cli ${PROJECT_NAME}_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
-install(TARGETS vsc_stability vsc_plant vsc_controller
+install(TARGETS vsc_controller vsc_plant vsc_stability
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-catkin_install_python(PROGRAMS scripts/plot_vsc.py scripts/make_figures.sh
-  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/plot_vsc.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/make_figures.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Benchmarks (Google Benchmark): plain executables bench_*.
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(bench_vsc_chart benchmark/bench_vsc_chart.cpp)
   target_compile_definitions(bench_vsc_chart PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  target_link_libraries(bench_vsc_chart vsc_delay_core trailer_dynamics_params benchmark::benchmark)
+  target_link_libraries(bench_vsc_chart ${PROJECT_NAME}_core trailer_dynamics_params benchmark::benchmark)
   add_executable(bench_vsc_phase_plane benchmark/bench_vsc_phase_plane.cpp)
   target_compile_definitions(bench_vsc_phase_plane PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  target_link_libraries(bench_vsc_phase_plane vsc_delay_core trailer_dynamics_params benchmark::benchmark)
+  target_link_libraries(bench_vsc_phase_plane ${PROJECT_NAME}_core trailer_dynamics_params benchmark::benchmark)
+  install(TARGETS bench_vsc_chart bench_vsc_phase_plane RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_vsc_model test/test_vsc_model.cpp)
   target_compile_definitions(test_vsc_model PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  target_link_libraries(test_vsc_model vsc_delay_core trailer_dynamics_params gtest_main)
+  target_link_libraries(test_vsc_model ${PROJECT_NAME}_core trailer_dynamics_params gtest_main)
   catkin_add_gtest(test_vsc_analysis test/test_vsc_analysis.cpp)
   target_compile_definitions(test_vsc_analysis PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  target_link_libraries(test_vsc_analysis vsc_delay_core trailer_dynamics_params gtest_main)
+  target_link_libraries(test_vsc_analysis ${PROJECT_NAME}_core trailer_dynamics_params gtest_main)
   catkin_add_gtest(test_vsc_controller test/test_vsc_controller.cpp)
-  target_link_libraries(test_vsc_controller vsc_delay_core trailer_dynamics_params gtest_main)
+  target_link_libraries(test_vsc_controller ${PROJECT_NAME}_core trailer_dynamics_params gtest_main)
   target_compile_definitions(test_vsc_controller PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   catkin_add_gtest(test_vsc_cli test/test_vsc_cli.cpp)
   target_compile_definitions(test_vsc_cli PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  target_link_libraries(test_vsc_cli vsc_delay_cli gtest_main)
+  target_link_libraries(test_vsc_cli ${PROJECT_NAME}_cli gtest_main)
 
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_vsc_closed_loop test/vsc_closed_loop_decay.test test/test_vsc_closed_loop.cpp)
-  target_link_libraries(test_vsc_closed_loop vsc_delay_core trailer_dynamics_params ${catkin_LIBRARIES})
+  target_link_libraries(test_vsc_closed_loop ${PROJECT_NAME}_core trailer_dynamics_params ${catkin_LIBRARIES})
   add_dependencies(test_vsc_closed_loop vsc_plant vsc_controller)
 endif()

@@ -10,7 +10,8 @@ US="$HERE/config/vsc_understeer.yaml"
 OS="$HERE/config/vsc_oversteer.yaml"
 # Figs. 2, 3: completely linearised model, u = 35 m/s
 $VS chart --params "$US" --speed 35 --linear --delay 0.2 --kv -3:3:300 --kr -10:30:300 --out "$OUT/fig2c_us_linear_tau0.2.csv" --png "$OUT/fig2c_us_linear_tau0.2.png"
-$VS chart --params "$OS" --speed 35 --linear --delay 0.5 --kv -1:4:300 --kr -6:10:300 --out "$OUT/fig3e_os_linear_tau0.5.csv" --png "$OUT/fig3e_os_linear_tau0.5.png"
+$VS chart --params "$OS" --speed 35 --linear --delay 0.2 --kv -1.5:2:300 --kr -4:18:300 --out "$OUT/fig3c_os_linear_tau0.2.csv" --png "$OUT/fig3c_os_linear_tau0.2.png"
+$VS chart --params "$OS" --speed 35 --linear --delay 0.5 --kv -1:0.3:300 --kr 5:14:300 --out "$OUT/fig3e_os_linear_tau0.5.csv" --png "$OUT/fig3e_os_linear_tau0.5.png"
 # Figs. 5, 6: non-linear model with decay-rate levels
 $VS chart --params "$US" --speed 15 --steer 0.2 --delay 0.2 --kv -1.5:1:300 --kr -3:8:300 --zeta 1,2,3,4 --out "$OUT/fig5b_us_tau0.2.csv" --png "$OUT/fig5b_us_tau0.2.png"
 $VS chart --params "$OS" --speed 15 --steer 0.07 --delay 0.2 --kv -1:2:300 --kr -3:8:300 --zeta 2,4,6 --out "$OUT/fig6b_os_tau0.2.csv" --png "$OUT/fig6b_os_tau0.2.png"

@@ -94,6 +94,10 @@ def zeta_curve(csvp, png):
     ax.plot(tau, col(rows, "zeta_num"), "k-", lw=1.5, label="numerical optimum of the rightmost root")
     ax.plot(tau, col(rows, "zeta_41"), "b--", lw=1.0, label="eq. (41)")
     ax.plot(tau, col(rows, "zeta_44"), "g:", lw=1.5, label="eq. (44)")
+    zn = col(rows, "zeta_num")
+    ref = zn[tau >= 0.1]
+    if len(ref):
+        ax.set_ylim(0, 1.3 * np.nanmax(ref))
     mp = side(csvp, "_marks.csv")
     if os.path.exists(mp):
         for r in read(mp):

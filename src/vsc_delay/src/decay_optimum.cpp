@@ -246,22 +246,24 @@ DecayOptimum optimiseDecay(const PlantMatrix& M, double tau) {
       r.engine_max_re = chk;
     }
   }
-  // polish 2: double complex pair (eq. 43-44)
+  // polish 2: double complex pair (eq. 43-44). formula44 is the largest zeta of (44) whose pair is
+  // the rightmost root (checked with the engine); other solutions of (44) are not an optimum.
   const auto pairs = solveDoublePair(M, tau);
-  if (!pairs.empty()) r.formula44 = pairs.front().zeta;
+  int checked = 0;
   for (const auto& p : pairs) {
-    if (p.zeta < r.zeta - 1e-3 * (1.0 + r.zeta)) break;  // sorted: none better
+    if (p.zeta < r.zeta - 0.5 * (1.0 + r.zeta) || ++checked > 8) break;  // sorted by zeta
     const double chk = rightmostRe(M, p.kv, p.kr, tau);
-    if (chk < -p.zeta + tol && p.zeta > r.zeta + 1e-12) {
+    if (!(chk < -p.zeta + tol)) continue;
+    r.formula44 = p.zeta;
+    if (p.zeta > r.zeta - 1e-9 * (1.0 + r.zeta)) {  // polished value of the same optimum or better
       r.zeta = p.zeta;
       r.kv = p.kv;
       r.kr = p.kr;
       r.omega = p.omega;
       r.method = "double complex pair";
       r.engine_max_re = chk;
-      r.formula44 = p.zeta;
-      break;
     }
+    break;
   }
   return r;
 }

@@ -397,3 +397,45 @@ TEST(DecayRate, TripleRootOfEquation41) {
   }
   EXPECT_FALSE(zetaMaxTripleRoot(M.b0(), M.c0(), 1.01 * *ts).has_value());
 }
+
+TEST(DecayRate, PaperNumbersOfFigs5To7AreConsistentWithEquations41And42) {
+  // The paper's Jacobians are not printed, but tau_star (Fig. 7) and zeta_max at tau = 0.1 s
+  // (Figs. 5(a), 6(a)) fix b0 and c0 through (42) and (41); the other printed values must follow.
+  struct Case {
+    double tau_star, z01, z02, z03;
+  };
+  for (const Case c : {Case{0.3169, 7.934, 5.869, 6.502}, Case{1.1373, 6.977, 4.103, 3.184}}) {
+    const double K = 16.0 / (c.tau_star * c.tau_star);  // 8 c0 - 2 b0^2, eq. (42)
+    auto c0of = [&](double b0) { return (K + 2.0 * b0 * b0) / 8.0; };
+    double lo = -30.0, hi = -1e-3;  // zeta(0.1) decreases with b0 on this bracket
+    for (int i = 0; i < 200; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      if (*zetaMaxTripleRoot(mid, c0of(mid), 0.1) > c.z01)
+        lo = mid;
+      else
+        hi = mid;
+    }
+    const double b0 = 0.5 * (lo + hi), c0 = c0of(b0);
+    EXPECT_NEAR(*tauStar(b0, c0), c.tau_star, 1e-9);
+    EXPECT_NEAR(*zetaMaxTripleRoot(b0, c0, 0.2), c.z02, 2e-3);
+    EXPECT_NEAR(*zetaMaxTripleRoot(b0, c0, 0.3), c.z03, 2e-3);
+  }
+  // tau_bar of the understeer case (Fig. 7: 0.224 s)
+  const double K = 16.0 / (0.3169 * 0.3169);
+  double lo = -30.0, hi = -1e-3;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (*zetaMaxTripleRoot(mid, (K + 2 * mid * mid) / 8, 0.1) > 7.934)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  const double b0 = 0.5 * (lo + hi);
+  // tauBar() lives with the optimiser; here the minimum of (41) by a plain scan
+  double best = 1e9, tbest = 0;
+  for (double t = 0.01; t < 0.3169; t += 1e-5) {
+    const double z = *zetaMaxTripleRoot(b0, (K + 2 * b0 * b0) / 8, t);
+    if (z < best) best = z, tbest = t;
+  }
+  EXPECT_NEAR(tbest, 0.224, 1e-3);
+}
