@@ -24,7 +24,7 @@ generate_dynamic_reconfigure_options(cfg/DriverReconfigure.cfg cfg/EmulatorRecon
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES rig_driver_core rig_driver_udp
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_udp
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure geometry_msgs nav_msgs
     roscpp sensor_msgs std_msgs std_srvs tf2_ros trailer_dynamics trailer_msgs
   DEPENDS EIGEN3
@@ -33,81 +33,90 @@ catkin_package(
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 # The core links trailer_dynamics' core only (no ROS library), whichever way it was found.
-set(TD_CORE "")
-set(TD_PARAMS "")
+set(RIG_DRIVER_TD_CORE "")
+set(RIG_DRIVER_TD_PARAMS "")
 foreach(lib ${trailer_dynamics_LIBRARIES})
   if(lib MATCHES "trailer_dynamics_core")
-    set(TD_CORE ${lib})
+    set(RIG_DRIVER_TD_CORE ${lib})
   elseif(lib MATCHES "trailer_dynamics_params")
-    set(TD_PARAMS ${lib})
+    set(RIG_DRIVER_TD_PARAMS ${lib})
   endif()
 endforeach()
 
 # Core: protocol codec, calibration, limits, watchdogs, estimator, emulator, node parameter
 # structs. Eigen and std only.
-set(RIG_CODEC_SOURCES src/protocol.cpp src/sequence_tracker.cpp)
-add_library(rig_driver_core
-  ${RIG_CODEC_SOURCES}
+add_library(${PROJECT_NAME}_core
   src/calibration.cpp
   src/command_limiter.cpp
-  src/safety_supervisor.cpp
-  src/state_estimator.cpp
-  src/rig_driver_core.cpp
   src/fault_injector.cpp
-  src/rig_emulator.cpp
   src/node_params.cpp
+  src/protocol.cpp
+  src/rig_driver_core.cpp
+  src/rig_emulator.cpp
+  src/safety_supervisor.cpp
+  src/sequence_tracker.cpp
+  src/state_estimator.cpp
 )
-target_link_libraries(rig_driver_core ${TD_CORE})
+target_link_libraries(${PROJECT_NAME}_core ${RIG_DRIVER_TD_CORE})
 
 # POSIX UDP socket (no ROS).
-add_library(rig_driver_udp src/udp_socket.cpp)
+add_library(${PROJECT_NAME}_udp src/udp_socket.cpp)
 
-add_executable(rig_driver_node src/rig_driver_node.cpp)
-set_target_properties(rig_driver_node PROPERTIES OUTPUT_NAME rig_driver PREFIX "")
-target_link_libraries(rig_driver_node rig_driver_core rig_driver_udp ${catkin_LIBRARIES})
-add_dependencies(rig_driver_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+# Nodes (executables rig_driver and rig_emulator).
+add_executable(${PROJECT_NAME}_node src/rig_driver_node.cpp)
+set_target_properties(${PROJECT_NAME}_node PROPERTIES OUTPUT_NAME ${PROJECT_NAME} PREFIX "")
+target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_core ${PROJECT_NAME}_udp
+  ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
-add_executable(rig_emulator_node src/rig_emulator_node.cpp)
-set_target_properties(rig_emulator_node PROPERTIES OUTPUT_NAME rig_emulator PREFIX "")
-target_link_libraries(rig_emulator_node rig_driver_core rig_driver_udp ${catkin_LIBRARIES})
-add_dependencies(rig_emulator_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+add_executable(${PROJECT_NAME}_emulator_node src/rig_emulator_node.cpp)
+set_target_properties(${PROJECT_NAME}_emulator_node PROPERTIES OUTPUT_NAME rig_emulator PREFIX "")
+target_link_libraries(${PROJECT_NAME}_emulator_node ${PROJECT_NAME}_core ${PROJECT_NAME}_udp
+  ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_emulator_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
 catkin_install_python(PROGRAMS scripts/rig_calibrate
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS rig_driver_core rig_driver_udp rig_driver_node rig_emulator_node
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_emulator_node ${PROJECT_NAME}_node
+  ${PROJECT_NAME}_udp
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config launch doc DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config doc launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
-# Benchmarks (Google Benchmark): decoder throughput; loopback round trip.
+# Benchmarks (Google Benchmark): decoder throughput; loopback round trip. Installed with the
+# package; scripts/run_benchmarks.sh runs them.
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(bench_rig_codec benchmark/bench_rig_codec.cpp)
-  target_link_libraries(bench_rig_codec rig_driver_core benchmark::benchmark)
+  target_link_libraries(bench_rig_codec ${PROJECT_NAME}_core benchmark::benchmark)
   add_executable(bench_rig_round_trip benchmark/bench_rig_round_trip.cpp)
-  target_link_libraries(bench_rig_round_trip rig_driver_core rig_driver_udp benchmark::benchmark
-    pthread)
+  target_link_libraries(bench_rig_round_trip ${PROJECT_NAME}_core ${PROJECT_NAME}_udp
+    benchmark::benchmark pthread)
+  install(TARGETS bench_rig_codec bench_rig_round_trip
+    RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
 if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
   find_package(rostest REQUIRED)
-  foreach(t protocol sequence_tracker calibration safety emulator closed_loop rig_gains)
+  foreach(t calibration closed_loop emulator protocol rig_gains safety sequence_tracker)
     catkin_add_gtest(test_rig_${t} test/test_${t}.cpp)
-    target_link_libraries(test_rig_${t} rig_driver_core gtest_main)
+    target_link_libraries(test_rig_${t} ${PROJECT_NAME}_core gtest_main)
   endforeach()
   target_compile_definitions(test_rig_rig_gains PRIVATE
     GAINS_FILE="${PROJECT_SOURCE_DIR}/config/rig_gains.yaml")
-  target_link_libraries(test_rig_rig_gains ${TD_PARAMS})
+  target_link_libraries(test_rig_rig_gains ${RIG_DRIVER_TD_PARAMS})
 
   # libFuzzer target for the decoder, built with clang and run for a bounded time by a gtest.
   include(${PROJECT_SOURCE_DIR}/fuzz/fuzz.cmake)
 
+  roslaunch_add_file_check(launch)
+  add_rostest(test/rig_calibrate.test)
   add_rostest(test/rig_closed_loop.test)
-  add_rostest(test/rig_loss.test)
   add_rostest(test/rig_link_drop.test)
-  #RT add_rostest(test/rig_calibrate.test)
+  add_rostest(test/rig_loss.test)
 endif()

@@ -25,6 +25,7 @@
   <depend>trailer_dynamics</depend>
   <depend>trailer_msgs</depend>
   <exec_depend>rospy</exec_depend>
+  <test_depend>roslaunch</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
 </package>

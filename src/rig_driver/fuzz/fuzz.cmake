@@ -1,10 +1,10 @@
 # Builds fuzz_decoder with clang (libFuzzer + AddressSanitizer + UBSan) from the codec and
 # driver-core sources, and registers test_rig_fuzz_decoder: a gtest that runs it for a bounded
-# time (RIG_FUZZ_SECONDS, default 20) on a copy of the seed corpus. Skipped with a warning when
+# time (cache variable rig_driver_FUZZ_SECONDS, default 20) on a copy of the seed corpus. Skipped with a warning when
 # clang or its fuzzer runtime is missing (scripts/deb-packages.txt lists clang and
 # libclang-rt-14-dev).
 find_program(RIG_CLANGXX NAMES clang++ clang++-14)
-set(RIG_FUZZ_SECONDS 20 CACHE STRING "run time of the decoder fuzzer in the tests [s]")
+set(${PROJECT_NAME}_FUZZ_SECONDS 20 CACHE STRING "run time of the decoder fuzzer in the tests [s]")
 if(RIG_CLANGXX)
   execute_process(COMMAND ${RIG_CLANGXX} --print-file-name=libclang_rt.fuzzer-x86_64.a
     OUTPUT_VARIABLE RIG_FUZZ_RT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
@@ -26,7 +26,7 @@ if(RIG_CLANGXX AND EXISTS "${RIG_FUZZ_RT}" AND EXISTS "${trailer_dynamics_SOURCE
     ${PROJECT_SOURCE_DIR}/src/command_limiter.cpp
     ${PROJECT_SOURCE_DIR}/src/safety_supervisor.cpp
     ${PROJECT_SOURCE_DIR}/src/state_estimator.cpp
-    ${PROJECT_SOURCE_DIR}/src/rig_driver_core.cpp
+    ${PROJECT_SOURCE_DIR}/src/${PROJECT_NAME}_core.cpp
     ${trailer_dynamics_SOURCE_PREFIX}/src/param_map.cpp)
   set(RIG_FUZZ_INCLUDES)
   foreach(dir ${PROJECT_SOURCE_DIR}/include ${trailer_dynamics_INCLUDE_DIRS})
@@ -47,8 +47,8 @@ if(RIG_CLANGXX AND EXISTS "${RIG_FUZZ_RT}" AND EXISTS "${trailer_dynamics_SOURCE
     FUZZ_BIN="${RIG_FUZZ_BIN}"
     FUZZ_SEEDS="${PROJECT_SOURCE_DIR}/fuzz/corpus"
     FUZZ_WORK="${CMAKE_CURRENT_BINARY_DIR}/fuzz_work"
-    FUZZ_SECONDS=${RIG_FUZZ_SECONDS})
+    FUZZ_SECONDS=${${PROJECT_NAME}_FUZZ_SECONDS})
 else()
-  message(WARNING "rig_driver: clang++, libclang_rt.fuzzer or the trailer_dynamics sources not "
+  message(WARNING "${PROJECT_NAME}: clang++, libclang_rt.fuzzer or the trailer_dynamics sources not "
                   "found; the decoder fuzz test is not built (install clang and libclang-rt-14-dev)")
 endif()

@@ -2,10 +2,12 @@
 // tracking, conversion, estimator, watchdogs, command encoding), plus codec properties:
 // anything that decodes re-encodes to the same bytes (the reserved fields are zero in valid
 // packets), and nothing that fails decoding touches the output.
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 
+#include "rig_driver/crc32.h"
 #include "rig_driver/protocol.h"
 #include "rig_driver/rig_driver_core.h"
 
@@ -61,6 +63,23 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!(s.psi1 > -3.15 && s.psi1 <= 3.15) || !(s.psi2 > -3.15 && s.psi2 <= 3.15)) std::abort();
     d.arm(t);
     d.onSteering(t, s.psi1);
+  }
+  // Random payloads rarely carry a valid CRC: stamp one on a measurement-sized input so that
+  // arbitrary field values reach conversion, estimator, watchdogs and limiter.
+  if (size == kMeasurementSize) {
+    std::uint8_t fixed[kMeasurementSize];
+    std::memcpy(fixed, data, size);
+    wire::put32(fixed, kMeasurementMagic);
+    wire::put16(fixed + 4, kProtocolVersion);
+    wire::put32(fixed + 48, crc32(fixed, 48));
+    t += 0.001;
+    RigSample f;
+    if (d.onDatagram(t, fixed, size, &f) == RigDriverCore::Input::kMeasurement) {
+      if (!(f.psi1 > -3.15 && f.psi1 <= 3.15) || !std::isfinite(f.Y) || !std::isfinite(f.V) ||
+          !std::isfinite(f.delta) || !std::isfinite(f.est.sigma1) || !std::isfinite(f.est.X))
+        std::abort();
+      d.onSteering(t, f.delta);
+    }
   }
   std::uint8_t cmd[kCommandSize];
   d.makeCommand(t, cmd);

@@ -34,6 +34,9 @@ std::string toString(const sockaddr_in& a) {
 UdpSocket::UdpSocket(const sockaddr_in& local, const sockaddr_in& peer) : peer_(peer) {
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd_ < 0) throw UdpError(std::string("socket(): ") + std::strerror(errno));
+  // Room for bursts on a busy machine (the kernel caps it at net.core.rmem_max).
+  const int rcvbuf = 1 << 20;
+  ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
     const std::string e = std::strerror(errno);
     ::close(fd_);

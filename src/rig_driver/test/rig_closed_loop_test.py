@@ -74,10 +74,12 @@ class RigClosedLoop(unittest.TestCase):
             n = rnd.choice([0, 1, 28, 51, 52, 53, 200])
             sent += 1 if n > 0 else 0  # an empty datagram is not seen as one
             s.sendto(bytes(rnd.getrandbits(8) for _ in range(n)), ("127.0.0.1", self.driver_port))
+            time.sleep(0.002)  # paced: a burst could overflow the socket buffer on a busy machine
         # Well-formed packets with valid CRC and a huge sequence number: psi2 would read ~90 deg.
         for i in range(50):
             s.sendto(measurement_packet(10 ** 9 + i, 4096), ("127.0.0.1", self.driver_port))
             s.sendto(command_packet(10 ** 9 + i, 19000), ("127.0.0.1", self.rig_port))
+            time.sleep(0.002)
         s.close()
         t0 = time.time()
         time.sleep(1.5)
