@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- Vehicle stability control with feedback delay (paper 003): vsc_delay's closed loop (plant +
      delayed yaw-moment controller, the perturbation scenarios of section 5.3) in sim time and
-     lockstep, headless and as fast as it goes by default, with run_info and optional recording.
+     lockstep, headless, with run_info and optional recording.
        roslaunch launch_configs vsc.launch                                  (understeer, PAC2002)
        roslaunch launch_configs vsc.launch scenario:=vsc_oversteer_linear tau:=0.1 record:=true
      scenario: vsc_{understeer,oversteer}_{pac2002,linear} (config/scenarios/). Empty gains and
@@ -18,7 +18,11 @@
   <arg name="speed" default="15.0" doc="longitudinal speed u [m/s]"/>
   <arg name="steer" default="" doc="steering angle delta [rad]; empty: the scenario's"/>
   <arg name="duration" default="10.0" doc="sim time [s]"/>
-  <arg name="real_time_factor" default="0" doc="0 = as fast as possible"/>
+  <arg name="perturb_time" default="3.0" doc="yaw-rate perturbation at this sim time [s]"/>
+  <!-- The vsc plant has no pause service yet, so run_info cannot hold it until the recorder
+       listens: real time by default, perturbation at 3 s, so that a bag holds the whole
+       response. With a pause service this becomes a start gate as in sim.launch. -->
+  <arg name="real_time_factor" default="1.0" doc="0 = as fast as possible"/>
   <arg name="record" default="false"/>
   <arg name="bag" default=""/>
   <arg name="bag_dir" default="$(optenv HOME /tmp)"/>
@@ -30,6 +34,7 @@
     <arg name="u" value="$(arg speed)"/>
     <arg name="duration" value="$(arg duration)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="perturb_time" value="$(arg perturb_time)"/>
     <arg name="record" value="false"/>
   </include>
   <!-- after the include: the scenario file, then the non-empty arguments, win -->

@@ -53,7 +53,8 @@ def analyse(run, params):
     tail = t >= t1 - 0.05 * (t1 - t0)
     v0, r0 = float(np.mean(run["v"][tail])), float(np.mean(run["r"][tail]))
     dv, dr = run["v"] - v0, run["r"] - r0
-    after = t > start + 1e-9
+    # the feedback acts from start + tau on; before that the response is open loop
+    after = t > start + (params.get("tau") or 0.0) + 1e-9
     fits = {"v": analysis.fit_decay_rate(t[after], dv[after], name="v"),
             "r": analysis.fit_decay_rate(t[after], dr[after], name="r")}
     modal = analysis.modal_fit_auto(t[after], [dv[after], dr[after]])
