@@ -118,4 +118,4 @@ def default_chart_ranges(P_Y, P_psi1, n=41):
     """A window around the run's gain point that includes the static boundary P_Y = 0."""
     a = abs(P_Y) if P_Y else 1.0
     c = abs(P_psi1) if P_psi1 else 1.0
-    return ((-3.0 * a - 0.1, 0.5 * a + 0.1, n), (-0.5 * c - 1.0, 2.5 * c + 1.0, n))
+    return ((-4.0 * a - 0.3, 0.5 * a + 0.1, n), (-0.5 * c - 1.0, 2.5 * c + 1.0, n))
