@@ -20,6 +20,7 @@ import tf2_ros
 import yaml
 from nav_msgs.msg import Path
 from sensor_msgs.msg import JointState
+from std_srvs.srv import SetBool
 from tf2_msgs.msg import TFMessage
 from trailer_msgs.msg import CarTrailerState
 
@@ -57,6 +58,15 @@ class TfChainTest(unittest.TestCase):
         rospy.Subscriber("/tf", TFMessage, cls.on_tf, queue_size=1000)
         rospy.Subscriber("joint_states", JointState, cls.on_joints, queue_size=100)
         rospy.Subscriber("driven_path", Path, cls.on_path, queue_size=10)
+        # The plant starts paused: run it once this test listens, so that it sees the run from
+        # its start (uncontrolled, the rig jackknifes within a few seconds).
+        state_sub = rospy.Subscriber("state", CarTrailerState, lambda m: None)
+        deadline = time.time() + 30.0
+        while state_sub.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.05)
+        state_sub.unregister()
+        rospy.wait_for_service("trailer_plant/pause", timeout=30.0)
+        rospy.ServiceProxy("trailer_plant/pause", SetBool)(False)
         rospy.Subscriber("trailer_path", Path,
                          lambda m: cls.store(cls.trailer_paths, m), queue_size=10)
 
