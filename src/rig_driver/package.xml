@@ -28,4 +28,5 @@
   <test_depend>roslaunch</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>trailer_control</test_depend>
 </package>

@@ -5,6 +5,7 @@
 // dynamic_reconfigure: fault injection.
 #include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
+#include <std_msgs/Bool.h>
 #include <std_msgs/Float64.h>
 #include <std_srvs/SetBool.h>
 #include <time.h>
@@ -39,6 +40,7 @@ class EmulatorNode {
                 loopbackOnly(p_.driver_host, p_.driver_port, "driver")) {
     truth_pub_ = pnh_.advertise<trailer_msgs::CarTrailerState>("truth", 100);
     target_pub_ = pnh_.advertise<std_msgs::Float64>("servo_target", 100);
+    armed_pub_ = pnh_.advertise<std_msgs::Bool>("armed", 100);
     srv_drop_ = pnh_.advertiseService("link_drop", &EmulatorNode::onLinkDrop, this);
     srv_estop_ = pnh_.advertiseService("estop_button", &EmulatorNode::onEstopButton, this);
     srv_reset_ = pnh_.advertiseService("reset", &EmulatorNode::onReset, this);
@@ -118,6 +120,7 @@ class EmulatorNode {
       }
       std::optional<trailer_msgs::CarTrailerState> truth;
       std_msgs::Float64 target;
+      std_msgs::Bool armed;
       {
         std::lock_guard<std::mutex> lock(mutex_);
         applyPending();
@@ -134,10 +137,12 @@ class EmulatorNode {
         if (++steps_ % p_.core.measurement_every == 0 && ++measurements % p_.truth_every == 0)
           truth = truthMessage();
         target.data = emu_.servoTarget();
+        armed.data = emu_.armed();
       }
       if (truth) {
         truth_pub_.publish(*truth);
         target_pub_.publish(target);
+        armed_pub_.publish(armed);
       }
     }
   }
@@ -209,7 +214,7 @@ class EmulatorNode {
   std::mutex mutex_;  // guards emu_
   RigEmulator emu_;
   UdpSocket socket_;
-  ros::Publisher truth_pub_, target_pub_;
+  ros::Publisher truth_pub_, target_pub_, armed_pub_;
   ros::ServiceServer srv_drop_, srv_estop_, srv_reset_;
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<rig_driver::EmulatorReconfigureConfig>> reconfigure_;
