@@ -96,6 +96,8 @@ class Reference:
 
 def reference_from_params(raw):
     """A Reference from the controller's reference/... map; ParamError names the key."""
+    if not isinstance(raw, dict):
+        raise ParamError("reference: expected a map of reference/... parameters, got %r" % (raw,))
     kind = raw.get("type", "straight")
     if kind not in ("straight", "lane_change"):
         raise ParamError("reference/type = %r (allowed: 'straight', 'lane_change')" % (kind,))

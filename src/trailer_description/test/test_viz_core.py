@@ -199,7 +199,8 @@ class ReferenceTest(unittest.TestCase):
                ({"type": "lane_change", "duration": -1.0}, "reference/duration"),
                ({"type": "lane_change", "length": float("nan")}, "reference/length"),
                ({"type": "lane_change", "duration": 1.0, "Y0": float("inf")}, "reference/Y0"),
-               ({"width": "wide"}, "reference/width")]
+               ({"width": "wide"}, "reference/width"),
+               ("lane_change", "expected a map")]
         for raw, words in bad:
             with self.assertRaises(vm.ParamError, msg=str(raw)) as ctx:
                 vm.reference_from_params(raw)
