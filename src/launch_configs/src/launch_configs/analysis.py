@@ -354,6 +354,26 @@ def lane_change_metrics(t, Y, width, t_start, t_end=None):
     }
 
 
+def _pencil(Vt, order, h, tu, t0, rows):
+    """Poles of the reduced pencil of the given order, their shares and the relative residual."""
+    V = Vt[:order, :].T  # (L+1) x order
+    z = np.linalg.eigvals(np.linalg.pinv(V[:-1, :]) @ V[1:, :])
+    z = z[np.abs(z) > 1e-12]
+    if z.size == 0:
+        return None
+    s_poles = np.log(z.astype(complex)) / h
+    E = np.exp(np.outer(tu - t0, s_poles))
+    share = np.zeros(len(s_poles))
+    num, den = 0.0, 0.0
+    for r in rows:
+        c, _, _, _ = np.linalg.lstsq(E, r.astype(complex), rcond=None)
+        share = np.maximum(share, np.abs(c) * np.max(np.abs(E), axis=0))
+        num += float(np.sum(np.abs(E @ c - r) ** 2))
+        den += float(np.sum(r ** 2))
+    share = share / max(float(np.max(share)), 1e-300)
+    return s_poles, share, (math.sqrt(num / den) if den > 0 else 0.0)
+
+
 def modal_fit(t, signals, t_start=None, t_end=None, samples=600, rel_tol=1e-7, max_order=12,
               min_share=1e-2):
     """Poles of a free response by the (multi-signal) matrix pencil method.
@@ -402,21 +422,20 @@ def modal_fit(t, signals, t_start=None, t_end=None, samples=600, rel_tol=1e-7, m
     if M < 1:
         out["message"] = "no component above the noise"
         return out
-    V = Vt[:M, :].T  # (L+1) x M
-    V0, V1 = V[:-1, :], V[1:, :]
-    z = np.linalg.eigvals(np.linalg.pinv(V0) @ V1)
-    z = z[np.abs(z) > 1e-12]
-    s_poles = np.log(z.astype(complex)) / h
-    # amplitudes on every signal
-    E = np.exp(np.outer(tu - t0, s_poles))
-    share = np.zeros(len(s_poles))
-    res_num, res_den = 0.0, 0.0
-    for r in rows:
-        c, _, _, _ = np.linalg.lstsq(E, r.astype(complex), rcond=None)
-        share = np.maximum(share, np.abs(c) * np.max(np.abs(E), axis=0))
-        res_num += float(np.sum(np.abs(E @ c - r) ** 2))
-        res_den += float(np.sum(r ** 2))
-    share = share / max(float(np.max(share)), 1e-300)
+    # parsimony: the smallest order whose residual is within a factor of the best one (extra
+    # orders fit the last bits of nonlinearity or noise with spurious, cancelling poles)
+    fits = []
+    for order in range(1, M + 1):
+        fit = _pencil(Vt, order, h, tu, t0, rows)
+        if fit is not None:
+            fits.append((order, fit))
+    if not fits:
+        out["message"] = "no pole found"
+        return out
+    best = min(f[1][2] for f in fits)
+    order, (s_poles, share, res) = next(f for f in fits if f[1][2] <= 1.1 * best + 1e-5)
+    M = order
+    res_num, res_den = res * res, 1.0
     order = np.argsort(-s_poles.real)
     poles = [(float(s_poles[i].real), float(s_poles[i].imag), float(share[i])) for i in order]
     # dominant: the mode that carries the response in the middle of the window (share times
