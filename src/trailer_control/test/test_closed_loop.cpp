@@ -126,6 +126,24 @@ TEST(ClosedLoop, StableGainsConvergeUnstableJackknife) {
   EXPECT_TRUE(bad.jackknifed);
 }
 
+TEST(ClosedLoop, RigGainsAreInTheMiddleOfTheStableRegion) {
+  // config/gains_rig_1to10.yaml: (P_Y, P_psi1) = (-10, 8) at P_psi2 = 10, V = -0.3 m/s. Every
+  // point of the box +-30 % around it is stable (a 5 x 5 grid), and the region ends on each
+  // side: P_Y = 0 (static boundary: a zero root), P_Y = -40, P_psi1 = 0 and P_psi1 = 30 are not
+  // stable.
+  const CarTrailerParams p = CarTrailerParams::table2();
+  for (int i = 0; i <= 4; ++i) {
+    for (int j = 0; j <= 4; ++j) {
+      const double PY = -10.0 * (0.7 + 0.15 * i), P1 = 8.0 * (0.7 + 0.15 * j);
+      EXPECT_LT(rightmostNoDelay(p, -0.3, PY, P1, 10.0), 0.0) << PY << " " << P1;
+    }
+  }
+  EXPECT_GE(rightmostNoDelay(p, -0.3, 0.0, 8.0, 10.0), -1e-9);
+  EXPECT_GT(rightmostNoDelay(p, -0.3, -40.0, 8.0, 10.0), 0.0);
+  EXPECT_GT(rightmostNoDelay(p, -0.3, -10.0, 0.0, 10.0), 0.0);
+  EXPECT_GT(rightmostNoDelay(p, -0.3, -10.0, 30.0, 10.0), 0.0);
+}
+
 TEST(ClosedLoop, RigGainsConverge) {
   const CarTrailerParams p = CarTrailerParams::table2();
   ASSERT_LT(rightmostNoDelay(p, -0.3, -10.0, 8.0, 10.0), 0.0);

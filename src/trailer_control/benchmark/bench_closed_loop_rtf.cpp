@@ -1,0 +1,113 @@
+// Real-time factor of the lockstep closed loop (plant + controller, sim time, 1 kHz: dt = 1 ms,
+// a state and a command every step).
+//   bench_closed_loop_rtf [--vehicle FILE] [--sim 10] [benchmark flags]
+// Starts its own ROS master on a free port. BM_ClosedLoopRtf/nodes: plant and controller as
+// separate processes (rosrun, TCPROS); /nodelets: both loaded into this process (nodelet::Loader,
+// shared-pointer messages). RTF = simulated seconds / wall seconds, timed from sim time 1 s (after
+// start-up) over --sim seconds. Vehicle: Table 1 file.
+#include <benchmark/benchmark.h>
+#include <nodelet/loader.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <std_srvs/SetBool.h>
+
+#include <atomic>
+#include <memory>
+
+#include "bench_common.h"
+
+namespace {
+
+std::string g_vehicle = VEHICLE_FILE;
+double g_sim = 10.0;
+std::atomic<double> g_clock{0.0};
+
+void onClock(const rosgraph_msgs::Clock::ConstPtr& c) { g_clock = c->clock.toSec(); }
+
+void BM_ClosedLoopRtf(benchmark::State& st, const std::string& mode) {
+  ros::NodeHandle nh;
+  trailer_control::bench::setVehicleParams(g_vehicle, "/trailer_plant");
+  ros::param::set("/trailer_plant/V", -1.0);
+  ros::param::set("/trailer_plant/dt", 0.001);
+  ros::param::set("/trailer_plant/publish_every", 1);
+  ros::param::set("/trailer_plant/lockstep", true);
+  ros::param::set("/trailer_plant/start_paused", true);
+  ros::param::set("/trailer_plant/initial/psi2", 0.05);
+  ros::param::set("/trailer_controller/mode", std::string("event"));
+  std::vector<std::unique_ptr<trailer_control::bench::Child>> children;
+  std::unique_ptr<nodelet::Loader> loader;
+  if (mode == "nodelets") {
+    loader = std::make_unique<nodelet::Loader>(false);
+    nodelet::M_string remap;
+    nodelet::V_string args;
+    if (!loader->load("/trailer_controller", "trailer_control/ControllerNodelet", remap, args) ||
+        !loader->load("/trailer_plant", "trailer_dynamics/PlantNodelet", remap, args)) {
+      st.SkipWithError("cannot load the nodelets");
+      return;
+    }
+  } else {
+    children.push_back(std::make_unique<trailer_control::bench::Child>(std::vector<std::string>{
+        "rosrun", "trailer_control", "trailer_controller", "__name:=trailer_controller"}));
+    children.push_back(std::make_unique<trailer_control::bench::Child>(std::vector<std::string>{
+        "rosrun", "trailer_dynamics", "trailer_plant", "__name:=trailer_plant"}));
+  }
+  ros::Subscriber sub = nh.subscribe("/clock", 10, &onClock, ros::TransportHints().tcpNoDelay());
+  if (!ros::service::waitForService("/trailer_plant/pause", ros::Duration(20.0)) ||
+      !ros::service::waitForService("/trailer_controller/set_parameters", ros::Duration(20.0))) {
+    st.SkipWithError("plant or controller did not come up");
+    return;
+  }
+  ros::WallDuration(1.0).sleep();  // connections
+  for (auto _ : st) {
+    std_srvs::SetBool run;
+    run.request.data = false;
+    ros::service::call("/trailer_plant/pause", run);
+    while (g_clock < 1.0) ros::WallDuration(0.0002).sleep();
+    const ros::WallTime w0 = ros::WallTime::now();
+    const double s0 = g_clock;
+    while (g_clock < s0 + g_sim) ros::WallDuration(0.0002).sleep();
+    const double wall = (ros::WallTime::now() - w0).toSec(), sim = g_clock - s0;
+    st.SetIterationTime(wall);
+    st.counters["real_time_factor"] = sim / wall;
+    st.counters["steps_per_s"] = sim / 0.001 / wall;
+    run.request.data = true;
+    ros::service::call("/trailer_plant/pause", run);
+  }
+}
+BENCHMARK_CAPTURE(BM_ClosedLoopRtf, nodes, std::string("nodes"))
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ClosedLoopRtf, nodelets, std::string("nodelets"))
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  g_vehicle = trailer_control::bench::takeFlag(&argc, argv, "vehicle", g_vehicle);
+  const std::string sim = trailer_control::bench::takeFlag(&argc, argv, "sim", "10");
+  g_sim = std::atof(sim.c_str());
+  if (!(g_sim > 0.0)) {
+    std::fprintf(stderr,
+                 "bench_closed_loop_rtf: --sim must be a positive number of seconds, got '%s'\n",
+                 sim.c_str());
+    return 2;
+  }
+  const auto master = trailer_control::bench::privateMaster();
+  ros::init(argc, argv, "bench_closed_loop_rtf", ros::init_options::AnonymousName);
+  if (!master || !trailer_control::bench::waitForMaster(20.0)) {
+    std::fprintf(stderr, "bench_closed_loop_rtf: cannot start a ROS master (rosmaster)\n");
+    return 2;
+  }
+  ros::param::set("/use_sim_time", true);  // before ros::start: in-process nodelets use sim time
+  ros::start();
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  spinner.stop();
+  ros::shutdown();
+  return 0;
+}
