@@ -13,6 +13,7 @@ import threading
 import time
 import unittest
 
+import dynamic_reconfigure.client
 import rospy
 import rostest
 
@@ -90,6 +91,16 @@ class RigLinkDrop(unittest.TestCase):
             self.assertEqual(self.m.target, 0.0)
             self.assertEqual(self.m.raw.servo_pulse, 15000)
         self.assertEqual(self.m.diag_value("armed"), "False")
+        self.steer.value = None
+
+    def test_3_reconfigured_limit_applies(self):
+        self.assertTrue(call_trigger(DRIVER + "/arm").success)
+        self.steer.value = 0.3
+        self.m.wait(lambda m: abs(m.target - 0.3) < 0.002, 2.0, "servo target 0.3 rad")
+        client = dynamic_reconfigure.client.Client(DRIVER, timeout=10.0)
+        client.update_configuration({"max_steering": 0.05})
+        self.m.wait(lambda m: abs(m.target - 0.05) < 0.002, 2.0, "servo target clamped to 0.05")
+        client.update_configuration({"max_steering": 0.4})
         self.steer.value = None
 
 
