@@ -9,6 +9,7 @@ import math
 import os
 import subprocess
 import sys
+import threading
 import time
 import unittest
 
@@ -73,10 +74,25 @@ class RigCalibrate(unittest.TestCase):
             self.assertLess(abs(self.m.state.psi2), 4 * 2 * math.pi / CPR)
 
     def test_4_fails_while_moving(self):
-        set_emulator_state(psi2=0.05)  # unstable reversing, disarmed: the trailer swings out
-        rc, out, err = self.tool()
-        self.assertEqual(rc, 1, out + err)
-        self.assertIn("spread", json.loads(out)["message"])
+        # Someone swings the trailer by hand during the calibration window.
+        stop = threading.Event()
+
+        def swing():
+            k = 0
+            while not stop.is_set():
+                set_emulator_state(psi2=0.05 if k % 2 else -0.05)
+                k += 1
+                time.sleep(0.05)
+
+        th = threading.Thread(target=swing, daemon=True)
+        th.start()
+        try:
+            r = call_trigger(DRIVER + "/calibrate")
+        finally:
+            stop.set()
+            th.join()
+        self.assertFalse(r.success, r.message)
+        self.assertIn("spread", r.message)
 
     def test_5_bad_arguments(self):
         rc, out, err = self.tool("--out", "/nonexistent_dir/x.yaml")
