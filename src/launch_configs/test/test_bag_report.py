@@ -86,12 +86,41 @@ def damped(zeta, omega, T=30.0, dt=0.01):
     return t, Y, psi1, psi2
 
 
-def bag_report(*args, env=None):
+def bag_report_subprocess(*args, env=None):
     e = dict(os.environ)
     e.update(env or {})
     r = subprocess.run([PY, BAG_REPORT] + list(args), capture_output=True, text=True, env=e,
                        timeout=300)
     return r.returncode, r.stdout, r.stderr
+
+
+_CLI = None
+
+
+def bag_report(*args, env=None):
+    """bag_report's main() in this process (the imports of rosbag and matplotlib once, not per
+    call); returns (exit status, stdout, stderr) like the command."""
+    global _CLI
+    import contextlib
+    import importlib.machinery
+    import importlib.util
+    import io
+
+    if _CLI is None:
+        loader = importlib.machinery.SourceFileLoader("bag_report_cli", BAG_REPORT)
+        spec = importlib.util.spec_from_loader("bag_report_cli", loader)
+        _CLI = importlib.util.module_from_spec(spec)
+        loader.exec_module(_CLI)
+    saved = dict(os.environ)
+    os.environ.update(env or {})
+    out, err = io.StringIO(), io.StringIO()
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            rc = _CLI.main(list(args))
+    finally:
+        os.environ.clear()
+        os.environ.update(saved)
+    return rc, out.getvalue(), err.getvalue()
 
 
 class BagReportTest(unittest.TestCase):
@@ -110,7 +139,7 @@ class BagReportTest(unittest.TestCase):
     def test_decay_rate_of_a_damped_response(self):
         zeta, omega = 0.42, 1.1
         write_bag(self.p("run.bag"), *damped(zeta, omega), info=run_info_msg())
-        rc, out, err = bag_report(self.p("run.bag"), "--out", self.p("rep"), "--json",
+        rc, out, err = bag_report_subprocess(self.p("run.bag"), "--out", self.p("rep"), "--json",
                                   "--tool", self.fake, env={"FAKE_LOG": self.log})
         self.assertEqual(rc, 0, err)
         j = json.loads(out)
@@ -213,6 +242,10 @@ class BagReportTest(unittest.TestCase):
             f.write(data[: len(data) // 2])
         self.assert_bad([self.p("cut.bag"), "--no-theory"], "cut.bag", "truncated",
                         "rosbag reindex")
+        # and through the command line: exit status 2, nothing on stdout
+        rc, out, err = bag_report_subprocess(self.p("cut.bag"), "--json")
+        self.assertEqual((rc, out), (2, ""))
+        self.assertIn("truncated", err)
         self.assertFalse(os.path.exists(self.p("cut_report")))
 
     def test_not_a_bag(self):
