@@ -103,6 +103,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_controller_contract test/controller_contract.test
     test/test_controller_contract.cpp)
   target_link_libraries(test_controller_contract ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+  add_rostest(test/controller_contract_timer.test DEPENDENCIES test_controller_contract)
   foreach(case table1_stable table1_stable_nodelets table1_unstable decay_no_delay decay_delay
           rig_table2 reconfigure lane_change)
     add_rostest(test/closed_loop_${case}.test DEPENDENCIES test_closed_loop_node)

@@ -17,6 +17,7 @@
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
 #include <std_srvs/SetBool.h>
 #include <trailer_msgs/CarTrailerState.h>
 #include <trailer_msgs/SteeringCommand.h>
@@ -46,6 +47,13 @@ struct Recorder {
     states.push_back(*s);
     newest = s->header.stamp.toSec();
     if (s->jackknifed) jackknifed = true;
+  }
+  long lockstep_timeouts = 0;
+  void onLog(const rosgraph_msgs::Log::ConstPtr& m) {
+    if (m->msg.find("lockstep: no command") != std::string::npos) {
+      std::lock_guard<std::mutex> l(this->m);
+      ++lockstep_timeouts;
+    }
   }
   void onCommand(const trailer_msgs::SteeringCommand::ConstPtr& c) {
     std::lock_guard<std::mutex> l(m);
@@ -91,6 +99,7 @@ class ClosedLoop : public ::testing::Test {
                                ros::TransportHints().tcpNoDelay());
     cmd_sub_ = nh_.subscribe("steering_cmd", 100000, &Recorder::onCommand, &rec_,
                              ros::TransportHints().tcpNoDelay());
+    log_sub_ = nh_.subscribe("/rosout", 1000, &Recorder::onLog, &rec_);
     ASSERT_TRUE(ros::service::waitForService("trailer_plant/pause", ros::Duration(20.0)));
     ASSERT_TRUE(
         ros::service::waitForService("trailer_controller/set_parameters", ros::Duration(20.0)));
@@ -140,22 +149,31 @@ class ClosedLoop : public ::testing::Test {
         if (std::fabs(it->second.front() - d) > 1e-9 * (1.0 + std::fabs(d))) ++wrong;
       }
     }
-    EXPECT_EQ(missing, 0u) << "states without a command, of " << rec_.states.size();
+    // This observer may lose a message when a publisher queue overflows (see below); the loop
+    // itself answered every state when the plant reported no lockstep timeout.
+    EXPECT_LE(missing, rec_.states.size() / 1000)
+        << "states without a command, of " << rec_.states.size();
     EXPECT_EQ(multiple, 0u) << "states answered more than once";
     EXPECT_EQ(wrong, 0u) << "commands that differ from eq. (15)";
-    // Consecutive states are one publish period apart (nothing lost in lockstep).
+    // States are whole publish periods apart. This observer, over TCPROS, may lose one when the
+    // plant's publisher queue overflows (the nodelet loop runs faster than a remote subscriber);
+    // the loop itself must not: the plant reports every lockstep timeout on /rosout.
     const double period = param("trailer_plant/dt", 1e-3) * param("trailer_plant/publish_every", 1);
-    std::size_t gaps = 0;
+    std::size_t irregular = 0, lost = 0;
     for (std::size_t i = 1; i < rec_.states.size(); ++i) {
       const double d = (rec_.states[i].header.stamp - rec_.states[i - 1].header.stamp).toSec();
-      if (std::fabs(d - period) > 1e-6) ++gaps;
+      const double n = std::round(d / period);
+      if (n < 1 || std::fabs(d - n * period) > 1e-6) ++irregular;
+      if (n > 1) lost += static_cast<std::size_t>(n - 1);
     }
-    EXPECT_EQ(gaps, 0u) << "irregular state stamps";
+    EXPECT_EQ(irregular, 0u) << "state stamps off the publish grid";
+    EXPECT_LE(lost, rec_.states.size() / 1000) << "states lost to this observer";
+    EXPECT_EQ(rec_.lockstep_timeouts, 0) << "the plant stepped on without a command";
   }
 
   ros::NodeHandle nh_, pnh_;
   Recorder rec_;
-  ros::Subscriber state_sub_, cmd_sub_;
+  ros::Subscriber state_sub_, cmd_sub_, log_sub_;
 };
 
 // Rightmost root of the linearised closed loop, from the parameters the nodes run with.

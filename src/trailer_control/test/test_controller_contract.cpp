@@ -159,6 +159,9 @@ double law(double Y, double psi1, double psi2, double PY = kPY) {
 }
 
 TEST_F(Contract, NodeContract) {
+  std::string mode;
+  ros::param::param<std::string>("trailer_controller/mode", mode, "event");
+  if (mode != "event") GTEST_SKIP() << "event mode only";
   // Answers: one per state, eq. (15), the state's stamp.
   double t = 1.0;
   for (int i = 0; i < 20; ++i, t += 0.01) {
@@ -265,6 +268,33 @@ TEST_F(Contract, NodeContract) {
     EXPECT_NE(value(d, "loop period mean [s]"), "<missing>");
     EXPECT_EQ(value(d, "time jumps back"), "1");
   }
+}
+
+// Timer mode (controller_contract_timer.test, control_rate 50 Hz): commands come at the control
+// rate from the newest state (state_stamp = its stamp), not once per state.
+TEST_F(Contract, TimerMode) {
+  std::string mode;
+  ros::param::param<std::string>("trailer_controller/mode", mode, "event");
+  if (mode != "timer") GTEST_SKIP() << "timer mode only";
+  send(1.0, 0.1, 0.0, 0.0, 0.0);
+  for (int i = 1; i <= 40; ++i) {  // 0.2 s of sim time in 5 ms steps, no new state
+    setClock(1.0 + 0.005 * i);
+    ros::WallDuration(0.01).sleep();
+  }
+  ros::WallDuration(0.2).sleep();
+  const auto a = answersFor(ros::Time(1.0), 0.0);
+  EXPECT_GE(a.size(), 7u);  // 0.2 s at 50 Hz: 10 commands
+  EXPECT_LE(a.size(), 13u);
+  for (const auto& c : a) EXPECT_NEAR(c.steering_angle, law(0.1, 0.0, 0.0), 1e-12);
+  send(1.2, 0.2, 0.0, 0.0, 0.0);
+  for (int i = 1; i <= 20; ++i) {
+    setClock(1.2 + 0.005 * i);
+    ros::WallDuration(0.01).sleep();
+  }
+  ros::WallDuration(0.2).sleep();
+  const auto b = answersFor(ros::Time(1.2), 0.0);
+  EXPECT_GE(b.size(), 3u);
+  for (const auto& c : b) EXPECT_NEAR(c.steering_angle, law(0.2, 0.0, 0.0), 1e-12);
 }
 
 }  // namespace
