@@ -2,6 +2,8 @@
 // no delay, tau = 0.1 s, and tau = 0.1 s with the measurement filter.
 #include <benchmark/benchmark.h>
 
+#include <ctime>
+
 #include "trailer_control/trailer_stability.h"
 
 using namespace trailer_control;
@@ -16,12 +18,20 @@ void chart(benchmark::State& st, double tau, double T_f, int n) {
   ChartOptions co;
   co.threads = 2;
   long stable = 0;
+  timespec c0, c1;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
   for (auto _ : st) {
     const auto pts = stabilityChart(m, 10.0, {-3.0, 0.5, n}, {-5.0, 30.0, n}, o, co);
     stable = 0;
     for (const auto& p : pts) stable += p.unstable == 0 && p.max_re < 0;
     benchmark::DoNotOptimize(stable);
   }
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+  const double cpu = (c1.tv_sec - c0.tv_sec) + 1e-9 * (c1.tv_nsec - c0.tv_nsec);
+  // Process CPU time of both threads per chart: on an otherwise idle 2-core machine the wall
+  // time is about half of it (the wall time above includes waiting for other processes).
+  st.counters["cpu_s_per_chart"] = cpu / st.iterations();
+  st.counters["idle_2core_wall_s"] = cpu / st.iterations() / 2.0;
   st.counters["points"] = static_cast<double>(n) * n;
   st.counters["stable"] = static_cast<double>(stable);
   st.counters["us_per_point_2threads"] =

@@ -340,14 +340,31 @@ RootResult adaptive(const RankOneDde& sys, const RootOptions& opt, MatrixFn matr
   validateOptions(opt);
   if (sys.tau == 0.0) return noDelayRoots(sys, opt);
   int N = opt.nodes > 0 ? opt.nodes : std::min(chooseNodes(sys), opt.max_nodes);
-  RootResult best;
+  RootResult prev;
+  bool havePrev = false;
+  int steps = 0;
   for (;;) {
     const Eigen::VectorXcd ev = eigenvaluesOf(matrixOf(N));
     std::vector<cd> est(ev.data(), ev.data() + ev.size());
     RootResult r = refineRoots(sys, est, opt, N);
-    r.newton_steps += best.newton_steps;
+    steps += r.newton_steps;
+    r.newton_steps = steps;
     if (r.converged || opt.nodes > 0 || N >= opt.max_nodes) return r;
-    best = r;
+    // Change with N: when the refined roots did not move between two node counts, the estimates
+    // that failed are spurious (e.g. the decoupled history block when the loop gain vanishes).
+    // Only when no failed estimate lies right of the returned rightmost root.
+    if (havePrev && prev.roots.size() == r.roots.size() && !r.roots.empty() &&
+        r.failed_max_re < r.max_re && prev.failed_max_re < prev.max_re) {
+      bool same = prev.unstable == r.unstable;
+      for (std::size_t i = 0; i < r.roots.size() && same; ++i)
+        same = std::abs(prev.roots[i] - r.roots[i]) <= 1e-10 * (1.0 + std::abs(r.roots[i]));
+      if (same) {
+        r.converged = true;
+        return r;
+      }
+    }
+    prev = r;
+    havePrev = true;
     N = std::min(opt.max_nodes, N + N / 2 + 4);
   }
 }
@@ -485,8 +502,15 @@ RootResult refineRoots(const RankOneDde& sys, const std::vector<std::complex<dou
     // (the unstable count). The margin beyond them may fail (spurious far estimates).
     const bool rightmostPart = total < opt.count || mu.real() > -1e-6;
     if (!o.converged) {
-      if (rightmostPart) ok = false;
-      continue;
+      // Newton stalls inside a tight cluster (near-multiple root) at the conditioning limit:
+      // a tiny residual there is a root (polished jointly below); otherwise the estimate failed.
+      if (scaledResidual(sys, lam) < 1e-9) {
+        o.converged = true;
+      } else {
+        if (rightmostPart) ok = false;
+        res.failed_max_re = std::max(res.failed_max_re, mu.real());
+        continue;
+      }
     }
     if (std::abs(lam.imag()) <= 1e-9 * (1.0 + std::abs(lam))) lam.imag(0.0);
     if (rightmostPart && std::abs(lam - mu) > agree * (1.0 + std::abs(mu))) ok = false;

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <complex>
+#include <limits>
 #include <vector>
 
 namespace trailer_control {
@@ -42,6 +43,8 @@ struct RootResult {
   bool converged = false;                   // self-check passed
   int unstable = 0;      // roots with Re > 1e-9 in the refined collocation spectrum
   int newton_steps = 0;  // total Newton steps spent (diagnostics)
+  // Real part of the rightmost estimate whose Newton solve failed (-inf: none).
+  double failed_max_re = -std::numeric_limits<double>::infinity();
 };
 
 // Rightmost roots. Throws std::invalid_argument on inconsistent sizes, tau < 0 or non-finite
