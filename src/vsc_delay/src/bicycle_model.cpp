@@ -154,15 +154,35 @@ std::vector<Equilibrium> EquilibriumFinder::find(double kv, double kr, double v0
     const bool pos = gc[0] > 0 || gc[1] > 0 || gc[2] > 0 || gc[3] > 0;
     const bool neg = gc[0] <= 0 || gc[1] <= 0 || gc[2] <= 0 || gc[3] <= 0;
     if (!(pos && neg)) continue;
-    Eigen::Vector2d x(0.25 * (v_[k] + v_[k + 1] + v_[k + n] + v_[k + n + 1]),
-                      0.25 * (r_[k] + r_[k + 1] + r_[k + n] + r_[k + n + 1]));
+    // Linearise both residuals at the cell centre (bilinear on the corners, s along alpha_r, t
+    // along alpha_f); only cells whose linearised crossing lies in or next to the cell are refined.
+    const double fc[4] = {F_[k], F_[k + 1], F_[k + n], F_[k + n + 1]};
+    const double Fm = 0.25 * (fc[0] + fc[1] + fc[2] + fc[3]),
+                 Gm = 0.25 * (gc[0] + gc[1] + gc[2] + gc[3]);
+    const double Fs = 0.5 * (fc[1] - fc[0] + fc[3] - fc[2]),
+                 Ft = 0.5 * (fc[2] - fc[0] + fc[3] - fc[1]);
+    const double Gs = 0.5 * (gc[1] - gc[0] + gc[3] - gc[2]),
+                 Gt = 0.5 * (gc[2] - gc[0] + gc[3] - gc[1]);
+    const double det = Fs * Gt - Ft * Gs;
+    double ds = 0.0, dt = 0.0;
+    if (std::abs(det) > 0.0) {
+      ds = -(Fm * Gt - Ft * Gm) / det;
+      dt = -(Fs * Gm - Fm * Gs) / det;
+      if (std::abs(ds) > 2.0 || std::abs(dt) > 2.0) continue;
+    }
+    const double sc = std::clamp(0.5 + ds, 0.0, 1.0), tc = std::clamp(0.5 + dt, 0.0, 1.0);
+    auto bil = [&](const std::vector<double>& q) {
+      return q[k] * (1 - sc) * (1 - tc) + q[k + 1] * sc * (1 - tc) + q[k + n] * (1 - sc) * tc +
+             q[k + n + 1] * sc * tc;
+    };
+    Eigen::Vector2d x(bil(v_), bil(r_));
     const double cell_v = std::max({v_[k], v_[k + 1], v_[k + n], v_[k + n + 1]}) -
                           std::min({v_[k], v_[k + 1], v_[k + n], v_[k + n + 1]});
     const double cell_r = std::max({r_[k], r_[k + 1], r_[k + n], r_[k + n + 1]}) -
                           std::min({r_[k], r_[k + 1], r_[k + n], r_[k + n + 1]});
     const Eigen::Vector2d x_start = x;
     bool ok = false;
-    for (int it = 0; it < 50; ++it) {
+    for (int it = 0; it < 30; ++it) {
       const Eigen::Vector2d f = full(x);
       Eigen::Matrix2d J = model_.jacobian(x, delta_, u_);
       J(1, 0) += kv;

@@ -129,7 +129,7 @@ TEST(Simulation, SmallPerturbationDecaysAtTheRightmostRoot) {
   const Equilibrium e = principalEquilibrium(EquilibriumFinder(model, delta, u).find());
   PlantMatrix M;
   M.A = e.J;
-  for (const Eigen::Vector2d k : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.2, 3.0)}) {
+  for (const Eigen::Vector2d& k : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.2, 3.0)}) {
     const auto roots = trailer_control::rightmostRoots(rankOne(M, k[0], k[1], tau));
     LoopSetup s;
     s.delta = delta;

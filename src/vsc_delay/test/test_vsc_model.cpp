@@ -146,7 +146,7 @@ TEST(Tyre, Pac2002StiffnessAndSignConvention) {
 TEST(Model, JacobianMatchesFiniteDifferences) {
   for (TyreKind kind : {TyreKind::kLinear, TyreKind::kPac2002}) {
     const BicycleModel model(load("vsc_oversteer.yaml"), kind);
-    for (const Eigen::Vector2d x :
+    for (const Eigen::Vector2d& x :
          {Eigen::Vector2d(-0.4, 0.3), Eigen::Vector2d(1.0, -0.2), Eigen::Vector2d(-2.0, 0.7)}) {
       const double delta = 0.15, u = 15.0;
       const Eigen::Matrix2d J = model.jacobian(x, delta, u);
