@@ -19,6 +19,8 @@
   <depend>roscpp</depend>
   <depend>trailer_dynamics</depend>
   <depend>trailer_msgs</depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rosgraph</exec_depend>

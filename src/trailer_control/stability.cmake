@@ -5,24 +5,24 @@
 # parameter-file libraries only (filtered out of catkin_LIBRARIES, which also holds roscpp).
 set(TRAILER_STABILITY_DEP_LIBS ${catkin_LIBRARIES})
 list(FILTER TRAILER_STABILITY_DEP_LIBS INCLUDE REGEX "trailer_dynamics_(core|params)")
-add_library(trailer_control_stability
+add_library(${PROJECT_NAME}_stability
   src/dde_roots.cpp
   src/trailer_stability.cpp
 )
-target_link_libraries(trailer_control_stability ${TRAILER_STABILITY_DEP_LIBS})
-add_dependencies(trailer_control_stability ${catkin_EXPORTED_TARGETS})
+target_link_libraries(${PROJECT_NAME}_stability ${TRAILER_STABILITY_DEP_LIBS})
+add_dependencies(${PROJECT_NAME}_stability ${catkin_EXPORTED_TARGETS})
 find_package(Threads REQUIRED)
-target_link_libraries(trailer_control_stability Threads::Threads)
+target_link_libraries(${PROJECT_NAME}_stability Threads::Threads)
 
 # The command-line tool as a library function (tested in-process) and its main.
-add_library(trailer_control_stability_cli src/trailer_stability_cli.cpp)
-target_link_libraries(trailer_control_stability_cli trailer_control_stability)
-target_compile_definitions(trailer_control_stability_cli PRIVATE
+add_library(${PROJECT_NAME}_stability_cli src/trailer_stability_cli.cpp)
+target_link_libraries(${PROJECT_NAME}_stability_cli ${PROJECT_NAME}_stability)
+target_compile_definitions(${PROJECT_NAME}_stability_cli PRIVATE
   TRAILER_CONTROL_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 add_executable(trailer_stability tools/trailer_stability.cpp)
-target_link_libraries(trailer_stability trailer_control_stability_cli)
+target_link_libraries(trailer_stability ${PROJECT_NAME}_stability_cli)
 
-install(TARGETS trailer_control_stability trailer_control_stability_cli
+install(TARGETS ${PROJECT_NAME}_stability ${PROJECT_NAME}_stability_cli
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
@@ -31,20 +31,22 @@ install(TARGETS trailer_stability RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTI
 catkin_install_python(PROGRAMS scripts/plot_chart.py scripts/stability_figures.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-# Benchmarks (Google Benchmark), printed figures; built when the library is found.
-find_package(benchmark QUIET)
+# Benchmarks (Google Benchmark), printed figures; built when the library is found
+# (CMakeLists.txt runs find_package(benchmark QUIET) before including this file).
 if(benchmark_FOUND)
   add_executable(bench_dde_roots benchmark/bench_dde_roots.cpp)
-  target_link_libraries(bench_dde_roots trailer_control_stability benchmark::benchmark)
+  target_link_libraries(bench_dde_roots ${PROJECT_NAME}_stability benchmark::benchmark)
   add_executable(bench_stability_chart benchmark/bench_stability_chart.cpp)
-  target_link_libraries(bench_stability_chart trailer_control_stability benchmark::benchmark)
+  target_link_libraries(bench_stability_chart ${PROJECT_NAME}_stability benchmark::benchmark)
+  install(TARGETS bench_dde_roots bench_stability_chart
+    RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_dde_roots test/test_dde_roots.cpp)
-  target_link_libraries(test_dde_roots trailer_control_stability gtest_main)
+  target_link_libraries(test_dde_roots ${PROJECT_NAME}_stability gtest_main)
   catkin_add_gtest(test_trailer_stability test/test_trailer_stability.cpp)
   target_compile_definitions(test_trailer_stability PRIVATE
     VEHICLE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config")
-  target_link_libraries(test_trailer_stability trailer_control_stability_cli gtest_main)
+  target_link_libraries(test_trailer_stability ${PROJECT_NAME}_stability_cli gtest_main)
 endif()
