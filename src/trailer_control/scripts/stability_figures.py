@@ -31,7 +31,7 @@ import plot_chart  # noqa: E402
 FULL_PY = (-3.0, 0.5)
 FULL_P1 = (-5.0, 30.0)
 RIG_PY = (-15.0, 1.0)
-RIG_P1 = (-3.0, 12.0)
+RIG_P1 = (-3.0, 25.0)
 
 
 def run(tool, args):
