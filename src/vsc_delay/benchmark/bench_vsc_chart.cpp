@@ -39,10 +39,12 @@ static void BM_Chart400_UndersteerPac2002_tau02(benchmark::State& st) {
 }
 BENCHMARK(BM_Chart400_OversteerLinear_tau02)
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Iterations(3);
 BENCHMARK(BM_Chart400_UndersteerPac2002_tau02)
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Iterations(3);
 BENCHMARK_MAIN();

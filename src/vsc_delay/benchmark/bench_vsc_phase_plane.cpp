@@ -38,5 +38,9 @@ static void BM_PhasePlane400x10s(benchmark::State& st) {
   st.counters["trajectories"] = static_cast<double>(starts.size());
   st.counters["samples"] = static_cast<double>(steps);
 }
-BENCHMARK(BM_PhasePlane400x10s)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(3);
+BENCHMARK(BM_PhasePlane400x10s)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Iterations(3);
 BENCHMARK_MAIN();
