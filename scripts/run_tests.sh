@@ -20,20 +20,24 @@ RUN_HOME="$(mktemp -d /tmp/trailer_ws_test.XXXXXX)"
 export ROS_HOME="$RUN_HOME/ros" ROS_LOG_DIR="$RUN_HOME/log"
 mkdir -p "$ROS_HOME" "$ROS_LOG_DIR"
 
-bash "$WS/scripts/build.sh" || summary_fail "build failed"
-
-results="$BUILD_DIR/test_results"
-rm -rf "$results"
-mkdir -p "$results/workspace_checks"
-python3 "$WS/scripts/workspace_checks.py" --ws "$WS" --out "$results/workspace_checks" \
-  || echo "run_tests: workspace checks reported failures" >&2
+bash "$WS/scripts/build.sh" 2>&1 | tee "$RUN_HOME/build.log"
+[ "${PIPESTATUS[0]}" -eq 0 ] || summary_fail "build failed"
 
 # shellcheck disable=SC1091
 set +u  # ROS setup scripts read unset variables
 source "$DEVEL_DIR/setup.bash"
 set -u
-catkin_make --source "$WS/src" --build "$BUILD_DIR" run_tests -j1 \
-  || echo "run_tests: some test targets returned non-zero" >&2
+# Build the test executables on every core, then run the tests one at a time.
+make -C "$BUILD_DIR" -j"${BUILD_JOBS:-$(nproc)}" tests >"$RUN_HOME/tests_build.log" 2>&1 \
+  || { tail -40 "$RUN_HOME/tests_build.log" >&2; summary_fail "building the tests failed"; }
+results="$BUILD_DIR/test_results"
+rm -rf "$results"
+mkdir -p "$results/workspace_checks"
+python3 "$WS/scripts/workspace_checks.py" --ws "$WS" --out "$results/workspace_checks" \
+  --build-log "$RUN_HOME/build.log" --build-log "$RUN_HOME/tests_build.log" \
+  || echo "run_tests: workspace checks reported failures" >&2
+
+make -C "$BUILD_DIR" -j1 run_tests || echo "run_tests: some test targets returned non-zero" >&2
 
 out="$(catkin_test_results --all "$results" 2>&1)"
 rc=$?

@@ -4,6 +4,7 @@
 - clang_format: every C++ file under src/ is formatted per the committed .clang-format.
 - catkin_lint: `catkin_lint -W2 src` reports no warning or error.
 - rosinstall: catkin_ws.rosinstall names every package directory under src/.
+- compiler_warnings: the build logs (-Wall -Wextra) hold no compiler warning.
 """
 import argparse
 import os
@@ -73,15 +74,29 @@ def check_rosinstall(ws):
              ("catkin_ws.rosinstall misses: " + ", ".join(missing)) if missing else None)]
 
 
+def check_warnings(logs):
+    found = []
+    for path in logs:
+        try:
+            with open(path, errors="replace") as f:
+                found += [l.rstrip() for l in f if "warning:" in l and "/src/" in l]
+        except OSError as e:
+            found.append("cannot read build log %s: %s" % (path, e))
+    return [("compiler_warnings", ("%d compiler warnings:\n" % len(found)) + "\n".join(found[:40])
+             if found else None)]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--ws", required=True)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--build-log", action="append", default=[])
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     failed = 0
     for suite, fn in (("clang_format", check_format), ("catkin_lint", check_lint),
-                      ("rosinstall", check_rosinstall)):
+                      ("rosinstall", check_rosinstall),
+                      ("compiler_warnings", lambda ws: check_warnings(a.build_log))):
         cases = fn(a.ws)
         for name, msg in cases:
             print("workspace_checks: %s %s" % (name, "FAILED: " + msg if msg else "ok"),

@@ -4,12 +4,8 @@
 // by RigDriverCore; this file wires sockets, topics, services, diagnostics and reconfigure.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
-#include <geometry_msgs/TransformStamped.h>
-#include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
-#include <sensor_msgs/JointState.h>
 #include <std_srvs/Trigger.h>
-#include <tf2_ros/transform_broadcaster.h>
 
 #include <atomic>
 #include <chrono>
@@ -25,6 +21,7 @@
 #include "rig_driver/node_params.h"
 #include "rig_driver/udp_socket.h"
 #include "trailer_dynamics/ros_params.h"
+#include "trailer_dynamics/state_outputs.h"
 #include "trailer_msgs/CarTrailerState.h"
 #include "trailer_msgs/RigRaw.h"
 #include "trailer_msgs/SteeringCommand.h"
@@ -36,13 +33,6 @@ double monotonicNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-geometry_msgs::Quaternion yawQuaternion(double yaw) {
-  geometry_msgs::Quaternion q;
-  q.z = std::sin(0.5 * yaw);
-  q.w = std::cos(0.5 * yaw);
-  return q;
-}
-
 class DriverNode {
  public:
   DriverNode(ros::NodeHandle nh, ros::NodeHandle pnh)
@@ -52,10 +42,8 @@ class DriverNode {
         core_(p_.core),
         socket_(makeAddress(p_.local_host, p_.local_port, "local"),
                 makeAddress(p_.rig_host, p_.rig_port, "rig")),
+        outputs_(nh_, p_.child_frame_id, p_.publish_tf),
         updater_(nh, pnh, pnh.getNamespace()) {
-    state_pub_ = nh_.advertise<trailer_msgs::CarTrailerState>("state", 10);
-    joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
-    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
     raw_pub_ = nh_.advertise<trailer_msgs::RigRaw>("rig_raw", 100);
     cmd_sub_ = nh_.subscribe("steering_cmd", 10, &DriverNode::onSteering, this,
                              ros::TransportHints().tcpNoDelay());
@@ -181,7 +169,7 @@ class DriverNode {
     m.delta = s.delta;
     m.V = s.V;
     m.jackknifed = s.jackknifed;
-    state_pub_.publish(m);
+    outputs_.publish(m);  // state, odom, joint_states, tf: the same as the simulation
 
     trailer_msgs::RigRaw r;
     r.header.stamp = stamp;
@@ -196,36 +184,6 @@ class DriverNode {
     r.last_command_sequence = s.raw.last_command_sequence;
     r.latency = s.latency;
     raw_pub_.publish(r);
-
-    if (joint_pub_.getNumSubscribers() > 0) {
-      sensor_msgs::JointState j;
-      j.header.stamp = stamp;
-      j.name = {"hitch_joint", "front_left_steer_joint", "front_right_steer_joint"};
-      j.position = {m.psi2, m.delta, m.delta};
-      j.velocity = {m.sigma3 - m.sigma2, 0.0, 0.0};
-      joint_pub_.publish(j);
-    }
-    if (odom_pub_.getNumSubscribers() > 0) {
-      nav_msgs::Odometry o;
-      o.header = m.header;
-      o.child_frame_id = p_.child_frame_id;
-      o.pose.pose.position.x = m.X;
-      o.pose.pose.position.y = m.Y;
-      o.pose.pose.orientation = yawQuaternion(m.psi1);
-      o.twist.twist.linear.x = m.V;
-      o.twist.twist.linear.y = m.sigma1;
-      o.twist.twist.angular.z = m.sigma2;
-      odom_pub_.publish(o);
-    }
-    if (p_.publish_tf) {
-      geometry_msgs::TransformStamped tf;
-      tf.header = m.header;
-      tf.child_frame_id = p_.child_frame_id;
-      tf.transform.translation.x = m.X;
-      tf.transform.translation.y = m.Y;
-      tf.transform.rotation = yawQuaternion(m.psi1);
-      tf_.sendTransform(tf);
-    }
   }
 
   void onSteering(const trailer_msgs::SteeringCommand::ConstPtr& msg) {
@@ -411,12 +369,12 @@ class DriverNode {
   RigDriverCore core_;
   UdpSocket socket_;
   ClockMapper clock_;  // I/O thread only
+  trailer_dynamics::StateOutputs outputs_;
   diagnostic_updater::Updater updater_;
-  ros::Publisher state_pub_, joint_pub_, odom_pub_, raw_pub_;
+  ros::Publisher raw_pub_;
   ros::Subscriber cmd_sub_;
   ros::ServiceServer srv_arm_, srv_disarm_, srv_estop_, srv_reset_, srv_cal_;
   ros::WallTimer diag_timer_;
-  tf2_ros::TransformBroadcaster tf_;
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<rig_driver::DriverReconfigureConfig>> reconfigure_;
   std::mutex pending_mutex_;

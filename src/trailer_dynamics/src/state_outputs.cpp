@@ -47,7 +47,8 @@ geometry_msgs::TransformStamped toTransform(const trailer_msgs::CarTrailerState&
 
 StateOutputs::StateOutputs(ros::NodeHandle& nh, const std::string& child_frame, bool publish_tf)
     : child_frame_(child_frame), publish_tf_(publish_tf) {
-  state_pub_ = nh.advertise<trailer_msgs::CarTrailerState>("state", 10);
+  // A deep queue: a recorder must not lose states when the plant runs faster than real time.
+  state_pub_ = nh.advertise<trailer_msgs::CarTrailerState>("state", 1000);
   odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 10);
   joint_pub_ = nh.advertise<sensor_msgs::JointState>("joint_states", 10);
 }
