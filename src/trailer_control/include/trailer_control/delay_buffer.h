@@ -27,7 +27,7 @@ class DelayBuffer {
   // Capacity that holds tau_max [s] of history at a sample period of at least dt_min [s].
   static std::size_t capacityFor(double tau_max, double dt_min);
 
-  bool push(double t, const double* value);  // t [s]
+  bool push(double t, const double* value);               // t [s]
   Status query(double t, double tau, double* out) const;  // t, tau [s]; out has dim() values
 
   void clear();
