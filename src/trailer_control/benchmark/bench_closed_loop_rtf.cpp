@@ -8,7 +8,6 @@
 #include <benchmark/benchmark.h>
 #include <nodelet/loader.h>
 #include <ros/ros.h>
-#include <rosgraph_msgs/Clock.h>
 #include <std_srvs/SetBool.h>
 
 #include <atomic>
@@ -20,9 +19,13 @@ namespace {
 
 std::string g_vehicle = VEHICLE_FILE;
 double g_sim = 10.0;
-std::atomic<double> g_clock{0.0};
 
-void onClock(const rosgraph_msgs::Clock::ConstPtr& c) { g_clock = c->clock.toSec(); }
+// Sim time of this process (use_sim_time: roscpp follows /clock). Polled every millisecond of
+// wall time, so that the benchmark adds no per-step work of its own to the loop it measures.
+double simNow() { return ros::Time::now().toSec(); }
+void pollUntil(double sim_t) {
+  while (simNow() < sim_t && ros::ok()) ros::WallDuration(0.001).sleep();
+}
 
 void BM_ClosedLoopRtf(benchmark::State& st, const std::string& mode) {
   ros::NodeHandle nh;
@@ -51,7 +54,6 @@ void BM_ClosedLoopRtf(benchmark::State& st, const std::string& mode) {
     children.push_back(std::make_unique<trailer_control::bench::Child>(std::vector<std::string>{
         "rosrun", "trailer_dynamics", "trailer_plant", "__name:=trailer_plant"}));
   }
-  ros::Subscriber sub = nh.subscribe("/clock", 10, &onClock, ros::TransportHints().tcpNoDelay());
   if (!ros::service::waitForService("/trailer_plant/pause", ros::Duration(20.0)) ||
       !ros::service::waitForService("/trailer_controller/set_parameters", ros::Duration(20.0))) {
     st.SkipWithError("plant or controller did not come up");
@@ -59,14 +61,17 @@ void BM_ClosedLoopRtf(benchmark::State& st, const std::string& mode) {
   }
   ros::WallDuration(1.0).sleep();  // connections
   for (auto _ : st) {
+    // The plant starts paused at sim time 0, but this process may still hold the previous case's
+    // sim time (the plant's first /clock can come before this process is connected): restart it.
+    ros::Time::setNow(ros::Time(0.0));
     std_srvs::SetBool run;
     run.request.data = false;
     ros::service::call("/trailer_plant/pause", run);
-    while (g_clock < 1.0) ros::WallDuration(0.0002).sleep();
+    pollUntil(1.0);
     const ros::WallTime w0 = ros::WallTime::now();
-    const double s0 = g_clock;
-    while (g_clock < s0 + g_sim) ros::WallDuration(0.0002).sleep();
-    const double wall = (ros::WallTime::now() - w0).toSec(), sim = g_clock - s0;
+    const double s0 = simNow();
+    pollUntil(s0 + g_sim);
+    const double sim = simNow() - s0, wall = (ros::WallTime::now() - w0).toSec();
     st.SetIterationTime(wall);
     st.counters["real_time_factor"] = sim / wall;
     st.counters["steps_per_s"] = sim / 0.001 / wall;
