@@ -24,8 +24,6 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
   sim_->reset(cfg_.initial, 0.0);
 
   outputs_ = std::make_unique<StateOutputs>(nh_);
-  cmd_sub_ = nh_.subscribe("steering_cmd", 10, &PlantNode::onCommand, this,
-                           ros::TransportHints().tcpNoDelay());
   reset_srv_ = pnh_.advertiseService("reset", &PlantNode::onReset, this);
   pause_srv_ = pnh_.advertiseService("pause", &PlantNode::onPause, this);
 
@@ -47,6 +45,7 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
     finished_ = true;
   };
   loop_ = std::make_unique<SimLoop>(nh_, o, h);
+  cmd_sub_ = loop_->subscribeCommand(nh_, "steering_cmd", &PlantNode::onCommand, this);
 
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<PlantReconfigureConfig>>(
       reconfigure_mutex_, pnh_);

@@ -25,12 +25,14 @@ void SimLoop::start(double t0) {
     now_ = ros::Time(t0_);
   }
   running_ = true;
+  command_queue_.enable();
   thread_ = std::thread(&SimLoop::run, this);
 }
 
 void SimLoop::stop() {
   running_ = false;
   cv_.notify_all();
+  command_queue_.disable();  // wakes a lockstep wait
   if (thread_.joinable()) thread_.join();
 }
 
@@ -39,7 +41,6 @@ void SimLoop::notifyCommand(const ros::Time& state_stamp) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (state_stamp > last_ack_) last_ack_ = state_stamp;
   }
-  cv_.notify_all();
 }
 
 void SimLoop::setPaused(bool paused) {
@@ -73,13 +74,23 @@ void SimLoop::publishClock(const ros::Time& t) {
 }
 
 void SimLoop::waitForCommand(const ros::Time& stamp) {
-  std::unique_lock<std::mutex> lock(mutex_);
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(opt_.lockstep_timeout);
-  const bool ok = cv_.wait_until(lock, deadline, [&] { return !running_ || last_ack_ >= stamp; });
-  if (!ok) {
-    ++stats_.lockstep_timeouts;
-    lock.unlock();
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(opt_.lockstep_timeout);
+  auto answered = [&] {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return !running_ || last_ack_ >= stamp;
+  };
+  // The command callback runs here, in this thread; the queue wakes this wait when it arrives.
+  command_queue_.callAvailable();
+  while (!answered()) {
+    const ros::WallDuration left = deadline - ros::WallTime::now();
+    if (left <= ros::WallDuration(0.0)) break;
+    command_queue_.callAvailable(left);
+  }
+  if (!answered()) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++stats_.lockstep_timeouts;
+    }
     ROS_WARN_THROTTLE(5.0,
                       "lockstep: no command for the state at t = %.6f s within %.3f s (wall); "
                       "stepping on with the last command",
@@ -98,6 +109,7 @@ void SimLoop::run() {
   double last_factor = real_time_factor_;
   publishClock(ros::Time(t0_));
   while (running_ && ros::ok()) {
+    command_queue_.callAvailable();  // commands that came while stepping (or paused)
     if (hooks_.at_boundary) hooks_.at_boundary();
     ros::Time t;
     long index;

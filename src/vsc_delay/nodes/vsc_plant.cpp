@@ -46,8 +46,6 @@ class PlantNode {
 
     state_pub_ = nh_.advertise<trailer_msgs::VehicleState>("vsc/state", 50);
     odom_pub_ = nh_.advertise<nav_msgs::Odometry>("vsc/odom", 50);
-    mz_sub_ = nh_.subscribe("vsc/yaw_moment", 10, &PlantNode::onYawMoment, this,
-                            ros::TransportHints().tcpNoDelay());
     steer_sub_ = nh_.subscribe("vsc/steer", 10, &PlantNode::onSteer, this);
     speed_sub_ = nh_.subscribe("vsc/speed", 10, &PlantNode::onSpeed, this);
 
@@ -68,6 +66,7 @@ class PlantNode {
       ros::shutdown();
     };
     loop_ = std::make_unique<trailer_dynamics::SimLoop>(nh_, o, h);
+    mz_sub_ = loop_->subscribeCommand(nh_, "vsc/yaw_moment", &PlantNode::onYawMoment, this);
 
     reconfigure_ =
         std::make_unique<dynamic_reconfigure::Server<VscPlantConfig>>(reconfigure_mutex_, pnh_);
@@ -206,9 +205,9 @@ class PlantNode {
   PlantSettings cfg_;
   std::unique_ptr<VscPlant> plant_;
   ros::Publisher state_pub_, odom_pub_;
+  std::unique_ptr<trailer_dynamics::SimLoop> loop_;  // before mz_sub_: its queue outlives it
   ros::Subscriber mz_sub_, steer_sub_, speed_sub_;
   tf2_ros::TransformBroadcaster tf_;
-  std::unique_ptr<trailer_dynamics::SimLoop> loop_;
   std::unique_ptr<dynamic_reconfigure::Server<VscPlantConfig>> reconfigure_;
   boost::recursive_mutex reconfigure_mutex_;
   std::mutex mutex_;

@@ -3,8 +3,13 @@
 // controller (after publishing the state at t it does not step past t until the command computed
 // from that state has arrived, or a wall-time timeout). Shared by the car-trailer and the vsc
 // plants.
+//
+// The command subscription belongs on the loop's own callback queue (subscribeCommand): the loop
+// thread serves it at each step boundary and while it waits in lockstep, so a command reaches the
+// plant without a hand-off through a spinner thread (one thread wake-up less per step).
 #pragma once
 
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 
 #include <atomic>
@@ -44,8 +49,21 @@ class SimLoop {
   void start(double t0);
   void stop();
 
-  // From the command subscriber: the command computed from the state stamped `state_stamp`
-  // has arrived (lockstep key).
+  // Subscribes the command topic on the loop's queue (TCP_NODELAY), served by the loop thread;
+  // the callback runs between steps and calls notifyCommand.
+  template <class M, class T>
+  ros::Subscriber subscribeCommand(ros::NodeHandle& nh, const std::string& topic,
+                                   void (T::*callback)(const boost::shared_ptr<const M>&),
+                                   T* object) {
+    ros::SubscribeOptions so;
+    so.template init<M>(topic, 10, boost::bind(callback, object, boost::placeholders::_1));
+    so.callback_queue = &command_queue_;
+    so.transport_hints = ros::TransportHints().tcpNoDelay();
+    return nh.subscribe(so);
+  }
+
+  // From the command callback (on the loop's queue, see subscribeCommand): the command computed
+  // from the state stamped `state_stamp` has arrived (lockstep key).
   void notifyCommand(const ros::Time& state_stamp);
 
   void setPaused(bool paused);
@@ -65,6 +83,7 @@ class SimLoop {
 
   Options opt_;
   Hooks hooks_;
+  ros::CallbackQueue command_queue_;  // served by the loop thread only
   ros::Publisher clock_pub_;
   bool sim_time_ = false;
   std::thread thread_;
