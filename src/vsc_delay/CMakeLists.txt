@@ -10,6 +10,7 @@ find_package(catkin REQUIRED COMPONENTS
   nav_msgs
   roscpp
   std_msgs
+  std_srvs
   tf2_ros
   trailer_control
   trailer_dynamics
@@ -106,4 +107,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_vsc_closed_loop test/vsc_closed_loop_decay.test test/test_vsc_closed_loop.cpp)
   target_link_libraries(test_vsc_closed_loop ${PROJECT_NAME}_core trailer_dynamics_params ${catkin_LIBRARIES})
   add_dependencies(test_vsc_closed_loop vsc_plant vsc_controller)
+  add_rostest_gtest(test_vsc_plant_node test/vsc_plant_contract.test test/test_vsc_plant_node.cpp)
+  target_link_libraries(test_vsc_plant_node ${catkin_LIBRARIES})
+  add_dependencies(test_vsc_plant_node vsc_plant)
 endif()

@@ -19,10 +19,9 @@
   <arg name="steer" default="" doc="steering angle delta [rad]; empty: the scenario's"/>
   <arg name="duration" default="10.0" doc="sim time [s]"/>
   <arg name="perturb_time" default="3.0" doc="yaw-rate perturbation at this sim time [s]"/>
-  <!-- The vsc plant has no pause service yet, so run_info cannot hold it until the recorder
-       listens: real time by default, perturbation at 3 s, so that a bag holds the whole
-       response. With a pause service this becomes a start gate as in sim.launch. -->
-  <arg name="real_time_factor" default="1.0" doc="0 = as fast as possible"/>
+  <!-- The plant starts paused; run_info starts it once the controller (and the recorder) listen,
+       so in lockstep a bag holds the whole run from t = 0, as fast as possible. -->
+  <arg name="real_time_factor" default="0.0" doc="0 = as fast as possible"/>
   <arg name="record" default="false"/>
   <arg name="bag" default=""/>
   <arg name="bag_dir" default="$(optenv HOME /tmp)"/>
@@ -36,6 +35,7 @@
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="perturb_time" value="$(arg perturb_time)"/>
     <arg name="record" value="false"/>
+    <arg name="start_paused" value="true"/>
   </include>
   <!-- after the include: the scenario file, then the non-empty arguments, win -->
   <rosparam command="load" file="$(arg scenario_file)"/>
@@ -48,6 +48,10 @@
     <param name="vehicle_file" value="$(arg vehicle)"/>
     <param name="scenario_file" value="$(arg scenario_file)"/>
     <param name="namespaces" value="vsc_plant vsc_controller"/>
+    <param name="state_topic" value="vsc/state"/>
+    <param name="start_when_subscribed"
+           value="$(eval 'vsc_controller recorder' if record else 'vsc_controller')"/>
+    <param name="unpause_service" value="vsc_plant/pause"/>
   </node>
 
   <include file="$(find launch_configs)/launch/record.launch" if="$(arg record)">

@@ -17,6 +17,7 @@
   <arg name="real_time_factor" default="1.0"/>
   <arg name="lockstep" default="true"/>
   <arg name="perturb_time" default="1.0"/>
+  <arg name="start_paused" default="false" doc="hold the plant until ~pause is called with false"/>
 
   <arg name="us" value="$(eval scenario == 'us')"/>
   <arg name="vehicle" default="$(find vsc_delay)/config/vsc_understeer.yaml" if="$(arg us)"/>
@@ -43,6 +44,7 @@
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="duration" value="$(arg duration)"/>
     <param name="perturb/time" value="$(arg perturb_time)"/>
+    <param name="start_paused" value="$(arg start_paused)"/>
     <param name="perturb/dr" value="$(arg perturb_dr)"/>
   </node>
 

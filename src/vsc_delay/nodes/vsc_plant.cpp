@@ -2,12 +2,16 @@
 // the stability controller, driven by trailer_dynamics::SimLoop (owns /clock with use_sim_time,
 // pacing, lockstep). Publishes vsc/state (trailer_msgs/VehicleState), vsc/odom and the tf
 // odom -> vsc_base_link; subscribes vsc/yaw_moment (trailer_msgs/YawMoment), vsc/steer and
-// vsc/speed (std_msgs/Float64, the driver); dynamic_reconfigure for u, delta, pacing.
+// vsc/speed (std_msgs/Float64, the driver); dynamic_reconfigure for u, delta, pacing; services
+// ~pause (std_srvs/SetBool, true = hold) and ~reset (std_srvs/Trigger: time restarts at 0 from
+// the start state for the current delta and u, the perturbation armed again).
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <std_msgs/Float64.h>
+#include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <trailer_msgs/VehicleState.h>
 #include <trailer_msgs/YawMoment.h>
@@ -35,16 +39,10 @@ class PlantNode {
     plant_ = std::make_unique<VscPlant>(params_, cfg_.tyre);
     delta_ = cfg_.delta;
     u_ = cfg_.u;
-    Eigen::Vector2d x0(cfg_.initial_v, cfg_.initial_r);
-    if (cfg_.start_at_equilibrium) {
-      const Equilibrium e = desiredEquilibrium(plant_->model(), delta_, u_);
-      x0 = Eigen::Vector2d(e.v, e.r);
-      ROS_INFO("vsc_plant: starting at the equilibrium v0 = %.6f m/s, r0 = %.6f rad/s (%s)", e.v,
-               e.r, e.type.c_str());
-    }
-    plant_->reset(x0, 0.0);
+    plant_->reset(startState(), 0.0);
 
-    state_pub_ = nh_.advertise<trailer_msgs::VehicleState>("vsc/state", 50);
+    // A deep queue: a recorder must not lose states when the plant runs faster than real time.
+    state_pub_ = nh_.advertise<trailer_msgs::VehicleState>("vsc/state", 1000);
     odom_pub_ = nh_.advertise<nav_msgs::Odometry>("vsc/odom", 50);
     steer_sub_ = nh_.subscribe("vsc/steer", 10, &PlantNode::onSteer, this);
     speed_sub_ = nh_.subscribe("vsc/speed", 10, &PlantNode::onSpeed, this);
@@ -67,6 +65,8 @@ class PlantNode {
     };
     loop_ = std::make_unique<trailer_dynamics::SimLoop>(nh_, o, h);
     mz_sub_ = loop_->subscribeCommand(nh_, "vsc/yaw_moment", &PlantNode::onYawMoment, this);
+    pause_srv_ = pnh_.advertiseService("pause", &PlantNode::onPause, this);
+    reset_srv_ = pnh_.advertiseService("reset", &PlantNode::onReset, this);
 
     reconfigure_ =
         std::make_unique<dynamic_reconfigure::Server<VscPlantConfig>>(reconfigure_mutex_, pnh_);
@@ -88,7 +88,32 @@ class PlantNode {
  private:
   struct Pending {
     std::optional<double> u, delta, rtf;
+    bool reset = false;
   };
+
+  // The state a run starts from: the desired equilibrium for the current delta and u
+  // (start_at_equilibrium) or initial/v, initial/r.
+  Eigen::Vector2d startState() const {
+    if (!cfg_.start_at_equilibrium) return Eigen::Vector2d(cfg_.initial_v, cfg_.initial_r);
+    const Equilibrium e = desiredEquilibrium(plant_->model(), delta_, u_);
+    ROS_INFO("vsc_plant: starting at the equilibrium v0 = %.6f m/s, r0 = %.6f rad/s (%s)", e.v, e.r,
+             e.type.c_str());
+    return Eigen::Vector2d(e.v, e.r);
+  }
+
+  bool onPause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+    loop_->setPaused(req.data);
+    res.success = true;
+    res.message = req.data ? "paused" : "running";
+    return true;
+  }
+  bool onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    std::lock_guard<std::mutex> l(mutex_);
+    pending_.reset = true;
+    res.success = true;
+    res.message = "reset at the next step boundary; time restarts at 0";
+    return true;
+  }
 
   void onYawMoment(const trailer_msgs::YawMoment::ConstPtr& m) {
     {
@@ -136,6 +161,13 @@ class PlantNode {
     if (pending_.u) u_ = *pending_.u;
     if (pending_.delta) delta_ = *pending_.delta;
     if (pending_.rtf) loop_->setRealTimeFactor(*pending_.rtf);
+    if (pending_.reset) {
+      plant_->reset(startState(), 0.0);
+      have_cmd_ = false;
+      stale_ = false;
+      perturbed_ = false;
+      loop_->restartAt(0.0);
+    }
     pending_ = Pending();
     if (!perturbed_ && cfg_.perturb_time >= 0.0 &&
         plant_->t() >= cfg_.perturb_time - 0.5 * cfg_.dt) {
@@ -207,6 +239,7 @@ class PlantNode {
   ros::Publisher state_pub_, odom_pub_;
   std::unique_ptr<trailer_dynamics::SimLoop> loop_;  // before mz_sub_: its queue outlives it
   ros::Subscriber mz_sub_, steer_sub_, speed_sub_;
+  ros::ServiceServer pause_srv_, reset_srv_;
   tf2_ros::TransformBroadcaster tf_;
   std::unique_ptr<dynamic_reconfigure::Server<VscPlantConfig>> reconfigure_;
   boost::recursive_mutex reconfigure_mutex_;
