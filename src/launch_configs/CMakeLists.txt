@@ -1,11 +1,21 @@
 cmake_minimum_required(VERSION 3.10)
 project(launch_configs)
 
-# Launch files, parameter sets, the run-info publisher and the bag analysis (python). No C++.
-find_package(catkin REQUIRED)
+# Launch files, parameter sets, the run-info publisher and the bag analysis (python), and the
+# lossless recorder (C++: launch_configs_core parses its command line, no ROS; nodes/recorder).
+find_package(catkin REQUIRED COMPONENTS rosbag roscpp topic_tools)
 
 catkin_python_setup()
-catkin_package()
+catkin_package(CATKIN_DEPENDS rosbag roscpp topic_tools)
+
+include_directories(include ${catkin_INCLUDE_DIRS})
+add_library(${PROJECT_NAME}_core src/recorder_options.cpp)
+add_executable(recorder nodes/recorder.cpp)
+target_link_libraries(recorder ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+install(TARGETS ${PROJECT_NAME}_core recorder
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 catkin_install_python(PROGRAMS nodes/run_info scripts/bag_report scripts/gain_sweep
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -39,6 +49,9 @@ if(CATKIN_ENABLE_TESTING)
     message(STATUS "${PROJECT_NAME}: vsc_delay/launch/vsc_closed_loop.launch missing; vsc tests skipped")
   endif()
   # Pure analysis and bag_report on bags synthesised in the test (no master).
+  catkin_add_gtest(test_recorder_options test/test_recorder_options.cpp)
+  target_link_libraries(test_recorder_options ${PROJECT_NAME}_core gtest_main)
+  catkin_add_nosetests(test/test_record.py TIMEOUT 300)
   catkin_add_nosetests(test/test_analysis.py)
   catkin_add_nosetests(test/test_bag_report.py TIMEOUT 600)
   # The sweep runner with the real plant and controller (two closed-loop runs).

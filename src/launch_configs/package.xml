@@ -10,6 +10,10 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
+  <depend>roscpp</depend>
+  <depend>rosbag</depend>
+  <depend>topic_tools</depend>
+
   <exec_depend>trailer_msgs</exec_depend>
   <exec_depend>trailer_dynamics</exec_depend>
   <exec_depend>trailer_control</exec_depend>
@@ -18,7 +22,6 @@
   <exec_depend>trailer_description</exec_depend>
   <exec_depend>nodelet</exec_depend>
   <exec_depend>rospy</exec_depend>
-  <exec_depend>rosbag</exec_depend>
   <exec_depend>rosgraph</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>

@@ -24,8 +24,8 @@ generate_dynamic_reconfigure_options(cfg/VscPlant.cfg cfg/VscController.cfg)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_cli ${PROJECT_NAME}_core
-  CATKIN_DEPENDS dynamic_reconfigure geometry_msgs nav_msgs roscpp std_msgs tf2_ros trailer_control
-                 trailer_dynamics trailer_msgs
+  CATKIN_DEPENDS dynamic_reconfigure geometry_msgs nav_msgs roscpp std_msgs std_srvs tf2_ros
+                 trailer_control trailer_dynamics trailer_msgs
   DEPENDS EIGEN3
 )
 

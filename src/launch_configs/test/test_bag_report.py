@@ -270,6 +270,25 @@ class BagReportTest(unittest.TestCase):
         self.assert_bad([self.p("wrong.bag"), "--state-topic", "/nope"],
                         "state topic /nope is missing")
 
+    def test_missing_states_are_reported(self):
+        from launch_configs import bag_io
+        t, Y, psi1, psi2 = damped(0.4, 1.0)
+        write_bag(self.p("whole.bag"), t, Y, psi1, psi2, info=run_info_msg())
+        self.assertEqual([w for w in bag_io.read_run(self.p("whole.bag"))["warnings"]
+                          if "gaps" in w], [])
+        keep = np.ones(t.size, dtype=bool)
+        keep[500:700] = False  # 200 states lost in one gap,
+        keep[1000:1003] = False  # 3 in another
+        write_bag(self.p("gaps.bag"), t[keep], Y[keep], psi1[keep], psi2[keep],
+                  info=run_info_msg())
+        w = [w for w in bag_io.read_run(self.p("gaps.bag"))["warnings"] if "gaps" in w]
+        self.assertEqual(len(w), 1)
+        self.assertIn("2 gaps in the state stamps, about 203 states missing at the 0.01 s", w[0])
+        self.assertIn("the longest 2.01 s after t = 5.99 s", w[0])
+        rc, out, err = bag_report(self.p("gaps.bag"), "--json", "--tool", self.fake)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("about 203 states missing", err)
+
     def test_too_few_states(self):
         t = np.arange(0.0, 0.05, 0.01)
         write_bag(self.p("short.bag"), t, 0 * t, 0 * t, 0 * t, info=run_info_msg())

@@ -161,6 +161,7 @@ def read_run(path, state_topic=None, run_info_topic=None, min_states=MIN_STATES)
     if data.shape[0] < min_states:
         raise BagError("%s: only %d usable state messages on %s, at least %d are needed"
                        % (path, data.shape[0], st, min_states))
+    warnings.extend(stamp_gaps(data[:, 0]))
     run = {"path": path, "state_topic": st, "topics": {n: (i.msg_type, i.message_count)
                                                        for n, i in topics.items()}}
     run["kind"] = kind
@@ -192,6 +193,25 @@ def read_run(path, state_topic=None, run_info_topic=None, min_states=MIN_STATES)
                            "git_revision": m.git_revision, "parameters": params or {}}
     run["warnings"] = warnings
     return run
+
+
+def stamp_gaps(t):
+    """A warning (list of 0 or 1 str) when the state stamps t [s] (sorted) have gaps: steps of
+    1.9 or more times the median period, i.e. at least one state missing there."""
+    dt = np.diff(t)
+    if dt.size < 10:
+        return []
+    period = float(np.median(dt))
+    gaps = dt >= 1.9 * period
+    if period <= 0 or not np.any(gaps):
+        return []
+    missing = int(np.sum(np.round(dt[gaps] / period) - 1))
+    worst = int(np.argmax(dt))
+    return ["%d gaps in the state stamps, about %d states missing at the %.4g s period (the "
+            "longest %.4g s after t = %.4g s): the recorder dropped messages or the publisher "
+            "skipped; rosbag record drops when it falls behind, launch_configs' recorder "
+            "(record.launch) keeps every message" % (int(np.sum(gaps)), missing, period,
+                                                      float(dt[worst]), float(t[worst]))]
 
 
 def _walk(d, prefix=""):
