@@ -14,6 +14,7 @@ using trailer_dynamics::Range;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+}  // namespace
 
 void checkSign(const std::string& key, double v) {
   if (v != 1.0 && v != -1.0) {
@@ -22,23 +23,13 @@ void checkSign(const std::string& key, double v) {
     throw ParamError(key, s.str());
   }
 }
-}  // namespace
 
 void validate(const RigCalibration& c) {
-  checkValue("counts_per_metre", c.counts_per_metre, Range::positive());
-  checkValue("y_offset", c.y_offset, Range::closed(-2147483648.0, 2147483647.0));
-  checkSign("y_sign", c.y_sign);
-  checkValue("angle_counts_per_rev", c.angle_counts_per_rev, Range{1.0, 65536.0, true, false});
-  checkValue("psi1_offset", c.psi1_offset, Range{0.0, c.angle_counts_per_rev, false, true});
-  checkSign("psi1_sign", c.psi1_sign);
-  checkValue("psi2_offset", c.psi2_offset, Range{0.0, c.angle_counts_per_rev, false, true});
-  checkSign("psi2_sign", c.psi2_sign);
+  validateMounting(c);
   checkSign("belt_speed_sign", c.belt_speed_sign);
   checkValue("servo_min_pulse", c.servo_min_pulse, Range::closed(0.0, 6553.5));
   checkValue("servo_max_pulse", c.servo_max_pulse, Range{c.servo_min_pulse, 6553.5, true, false});
   checkValue("servo_center", c.servo_center, Range::closed(c.servo_min_pulse, c.servo_max_pulse));
-  checkValue("servo_us_per_rad", c.servo_us_per_rad, Range::positive());
-  checkSign("servo_sign", c.servo_sign);
 }
 
 RigCalibration calibrationFromMap(const ParamMap& m) {

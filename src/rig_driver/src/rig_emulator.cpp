@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "rig_driver/calibration.h"
+
 namespace rig_driver {
 
 using trailer_dynamics::checkedParam;
@@ -13,11 +15,6 @@ namespace td = trailer_dynamics;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-
-void checkSign(const std::string& key, double v) {
-  if (v != 1.0 && v != -1.0)
-    throw ParamError(key, "parameter '" + key + "' = " + std::to_string(v) + ": must be +1 or -1");
-}
 
 td::SimulatorSettings simSettings(const EmulatorConfig& c) {
   td::SimulatorSettings s;
@@ -47,20 +44,11 @@ void validate(const EmulatorConfig& c) {
   checkValue("jackknife_limit", c.jackknife_limit, Range{0.0, kPi, true, false});
   for (int i = 0; i < td::kStateSize; ++i)
     checkValue("initial", c.initial[i], Range::closed(-1e3, 1e3));
-  checkValue("counts_per_metre", c.counts_per_metre, Range::positive());
-  checkValue("y_offset", c.y_offset, Range::closed(-1e9, 1e9));
-  checkSign("y_sign", c.y_sign);
-  checkValue("angle_counts_per_rev", c.angle_counts_per_rev, Range{1.0, 65536.0, true, false});
-  checkValue("psi1_offset", c.psi1_offset, Range{0.0, c.angle_counts_per_rev, false, true});
-  checkSign("psi1_sign", c.psi1_sign);
-  checkValue("psi2_offset", c.psi2_offset, Range{0.0, c.angle_counts_per_rev, false, true});
-  checkSign("psi2_sign", c.psi2_sign);
+  validateMounting(c);
   checkValue("encoder_noise", c.encoder_noise, Range::closed(0.0, 1e6));
   checkValue("angle_noise", c.angle_noise, Range::closed(0.0, 1e4));
   checkValue("filter_tau", c.filter_tau, Range::closed(0.0, 1.0));
   checkValue("servo_center", c.servo_center, Range::closed(500.0, 2500.0));
-  checkValue("servo_us_per_rad", c.servo_us_per_rad, Range::positive());
-  checkSign("servo_sign", c.servo_sign);
   checkValue("servo_tau", c.servo_tau, Range::closed(0.0, 1.0));
   checkValue("servo_rate", c.servo_rate, Range::positive());
   checkValue("servo_deadband", c.servo_deadband, Range::closed(0.0, 0.1));

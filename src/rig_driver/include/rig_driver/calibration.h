@@ -35,6 +35,29 @@ struct RigCalibration {
 RigCalibration calibrationFromMap(const trailer_dynamics::ParamMap& map);
 void validate(const RigCalibration& c);
 
+// Throws ParamError unless v is +1 or -1.
+void checkSign(const std::string& key, double v);
+
+// Checks the sensor-mounting fields that the driver's calibration and the emulator's hardware
+// truth (EmulatorConfig) share under the same names: encoder scale, offset (an int32 reading)
+// and sign, rotary resolution, offsets and signs, servo scale and sign. Throws ParamError naming
+// the key.
+template <class Mounting>
+void validateMounting(const Mounting& c) {
+  using trailer_dynamics::checkValue;
+  using trailer_dynamics::Range;
+  checkValue("counts_per_metre", c.counts_per_metre, Range::positive());
+  checkValue("y_offset", c.y_offset, Range::closed(-2147483648.0, 2147483647.0));
+  checkSign("y_sign", c.y_sign);
+  checkValue("angle_counts_per_rev", c.angle_counts_per_rev, Range{1.0, 65536.0, true, false});
+  checkValue("psi1_offset", c.psi1_offset, Range{0.0, c.angle_counts_per_rev, false, true});
+  checkSign("psi1_sign", c.psi1_sign);
+  checkValue("psi2_offset", c.psi2_offset, Range{0.0, c.angle_counts_per_rev, false, true});
+  checkSign("psi2_sign", c.psi2_sign);
+  checkValue("servo_us_per_rad", c.servo_us_per_rad, Range::positive());
+  checkSign("servo_sign", c.servo_sign);
+}
+
 // Angle [rad] in (-pi, pi] of a rotary reading: sign * wrap(raw - offset) * 2 pi / counts.
 double angleFromRaw(double raw, double offset, double sign, double counts_per_rev);
 double yFromCounts(std::int32_t counts, const RigCalibration& c);             // [m]
