@@ -32,6 +32,7 @@
 #include "trailer_control/dde_roots.h"
 #include "trailer_dynamics/car_trailer_model.h"
 #include "trailer_dynamics/ros_params.h"
+#include "trailer_dynamics/wall_wait.h"
 
 namespace trailer_control {
 namespace {
@@ -103,11 +104,9 @@ class ClosedLoop : public ::testing::Test {
     ASSERT_TRUE(ros::service::waitForService("trailer_plant/pause", ros::Duration(20.0)));
     ASSERT_TRUE(
         ros::service::waitForService("trailer_controller/set_parameters", ros::Duration(20.0)));
-    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(20.0);
-    while ((state_sub_.getNumPublishers() == 0 || cmd_sub_.getNumPublishers() == 0) &&
-           ros::WallTime::now() < until) {
-      ros::WallDuration(0.01).sleep();
-    }
+    trailer_dynamics::waitUntil(
+        [this] { return state_sub_.getNumPublishers() > 0 && cmd_sub_.getNumPublishers() > 0; },
+        20.0, 0.01);
     ASSERT_GT(state_sub_.getNumPublishers(), 0u);
     ASSERT_GT(cmd_sub_.getNumPublishers(), 0u);
     ros::WallDuration(0.5).sleep();  // the controller's own connections
@@ -116,14 +115,12 @@ class ClosedLoop : public ::testing::Test {
   // Runs the loop until plant time `end` (or a jackknife, or wall timeout).
   void runUntil(double end, double wall_timeout = 50.0) {
     ASSERT_TRUE(setPaused(false));
-    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(wall_timeout);
-    while (ros::WallTime::now() < until) {
-      {
-        std::lock_guard<std::mutex> l(rec_.m);
-        if (rec_.newest >= end - 1e-9 || rec_.jackknifed) break;
-      }
-      ros::WallDuration(0.002).sleep();
-    }
+    trailer_dynamics::waitUntil(
+        [this, end] {
+          std::lock_guard<std::mutex> l(rec_.m);
+          return rec_.newest >= end - 1e-9 || rec_.jackknifed;
+        },
+        wall_timeout);
     ASSERT_TRUE(setPaused(true));
     ros::WallDuration(0.3).sleep();  // the last commands arrive
   }

@@ -18,6 +18,8 @@
 #include <mutex>
 #include <vector>
 
+#include "trailer_dynamics/wall_wait.h"
+
 namespace {
 
 class Contract : public ::testing::Test {
@@ -30,11 +32,9 @@ class Contract : public ::testing::Test {
     diag_sub_ = nh_.subscribe("/diagnostics", 100, &Contract::onDiag, this);
     ASSERT_TRUE(
         ros::service::waitForService("trailer_controller/set_parameters", ros::Duration(20.0)));
-    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(20.0);
-    while ((state_pub_.getNumSubscribers() == 0 || cmd_sub_.getNumPublishers() == 0) &&
-           ros::WallTime::now() < until) {
-      ros::WallDuration(0.01).sleep();
-    }
+    trailer_dynamics::waitUntil(
+        [this] { return state_pub_.getNumSubscribers() > 0 && cmd_sub_.getNumPublishers() > 0; },
+        20.0, 0.01);
     ASSERT_GT(state_pub_.getNumSubscribers(), 0u);
     ros::WallDuration(0.3).sleep();
   }
@@ -126,15 +126,14 @@ class Contract : public ::testing::Test {
       setClock(t_from + 0.05 * i);
       ros::WallDuration(0.02).sleep();
     }
-    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(3.0);
-    while (ros::WallTime::now() < until) {
-      {
-        std::lock_guard<std::mutex> l(m_);
-        if (!diags_.empty()) return diags_.back();
-      }
-      ros::WallDuration(0.01).sleep();
-    }
-    return diagnostic_msgs::DiagnosticStatus();
+    trailer_dynamics::waitUntil(
+        [this] {
+          std::lock_guard<std::mutex> l(m_);
+          return !diags_.empty();
+        },
+        3.0, 0.01);
+    std::lock_guard<std::mutex> l(m_);
+    return diags_.empty() ? diagnostic_msgs::DiagnosticStatus() : diags_.back();
   }
 
   static std::string value(const diagnostic_msgs::DiagnosticStatus& s, const std::string& key) {
@@ -178,10 +177,8 @@ TEST_F(Contract, NodeContract) {
     trailer_msgs::CarTrailerState s;
     s.header.stamp = ros::Time(t_last);
     state_pub_.publish(s);
-    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(2.0);
-    while (answersFor(ros::Time(t_last), 0.0).size() < 2 && ros::WallTime::now() < until) {
-      ros::WallDuration(0.01).sleep();
-    }
+    trailer_dynamics::waitUntil([&] { return answersFor(ros::Time(t_last), 0.0).size() >= 2; }, 2.0,
+                                0.01);
     const auto a = answersFor(ros::Time(t_last), 0.0);
     ASSERT_EQ(a.size(), 2u);
     EXPECT_DOUBLE_EQ(a[1].steering_angle, a[0].steering_angle);

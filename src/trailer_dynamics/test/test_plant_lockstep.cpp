@@ -11,6 +11,8 @@
 #include <mutex>
 #include <vector>
 
+#include "trailer_dynamics/wall_wait.h"
+
 namespace {
 
 const double kTimeout = 1.0;  // lockstep_timeout of the launch file, wall [s]
@@ -41,12 +43,7 @@ Received at(std::size_t i) {
 
 // Waits (wall time) until more than n states have arrived.
 bool waitForMoreThan(std::size_t n, double wall_seconds) {
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(wall_seconds);
-  while (count() <= n) {
-    if (ros::WallTime::now() > end) return false;
-    ros::WallDuration(0.0005).sleep();
-  }
-  return true;
+  return trailer_dynamics::waitUntil([n] { return count() > n; }, wall_seconds, 0.0005);
 }
 
 class PlantLockstep : public ::testing::Test {

@@ -14,6 +14,8 @@
 #include <mutex>
 #include <vector>
 
+#include "trailer_dynamics/wall_wait.h"
+
 namespace {
 
 std::mutex g_mutex;
@@ -62,15 +64,12 @@ void sendSteering(ros::Publisher& pub, double delta) {
 
 // Waits (wall time) until the newest state's applied steering equals `delta`.
 bool appliedSteeringBecomes(double delta, double wall_timeout) {
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(wall_timeout);
-  while (ros::WallTime::now() < end) {
-    {
-      std::lock_guard<std::mutex> l(g_mutex);
-      if (!g_states.empty() && g_states.back().delta == delta) return true;
-    }
-    ros::WallDuration(0.01).sleep();
-  }
-  return false;
+  return trailer_dynamics::waitUntil(
+      [delta] {
+        std::lock_guard<std::mutex> l(g_mutex);
+        return !g_states.empty() && g_states.back().delta == delta;
+      },
+      wall_timeout, 0.01);
 }
 
 }  // namespace

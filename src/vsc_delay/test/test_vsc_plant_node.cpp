@@ -17,6 +17,8 @@
 #include <mutex>
 #include <vector>
 
+#include "trailer_dynamics/wall_wait.h"
+
 namespace {
 
 const double kPerturbTime = 0.5;  // perturb/time of the launch file [s]
@@ -38,15 +40,12 @@ std::vector<trailer_msgs::VehicleState> states() {
 // Waits (wall time) until the newest state satisfies `ok`.
 bool newestBecomes(const std::function<bool(const trailer_msgs::VehicleState&)>& ok,
                    double wall_seconds) {
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(wall_seconds);
-  while (ros::WallTime::now() < end) {
-    {
-      std::lock_guard<std::mutex> l(g_mutex);
-      if (!g_states.empty() && ok(g_states.back())) return true;
-    }
-    ros::WallDuration(0.005).sleep();
-  }
-  return false;
+  return trailer_dynamics::waitUntil(
+      [&] {
+        std::lock_guard<std::mutex> l(g_mutex);
+        return !g_states.empty() && ok(g_states.back());
+      },
+      wall_seconds, 0.005);
 }
 
 class VscPlantContract : public ::testing::Test {
@@ -56,12 +55,12 @@ class VscPlantContract : public ::testing::Test {
     steer_pub_ = nh_.advertise<std_msgs::Float64>("vsc/steer", 10);
     speed_pub_ = nh_.advertise<std_msgs::Float64>("vsc/speed", 10);
     ASSERT_TRUE(ros::service::waitForService("vsc_plant/reset", ros::Duration(20.0)));
-    for (int i = 0;
-         i < 500 && (mz_pub_.getNumSubscribers() == 0 || steer_pub_.getNumSubscribers() == 0 ||
-                     speed_pub_.getNumSubscribers() == 0);
-         ++i) {
-      ros::WallDuration(0.01).sleep();
-    }
+    trailer_dynamics::waitUntil(
+        [this] {
+          return mz_pub_.getNumSubscribers() > 0 && steer_pub_.getNumSubscribers() > 0 &&
+                 speed_pub_.getNumSubscribers() > 0;
+        },
+        5.0);
     ASSERT_TRUE(newestBecomes([](const auto&) { return true; }, 20.0)) << "no state";
   }
   void publish(ros::Publisher& pub, double value) {
