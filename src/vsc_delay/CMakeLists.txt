@@ -110,4 +110,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_vsc_plant_node test/vsc_plant_contract.test test/test_vsc_plant_node.cpp)
   target_link_libraries(test_vsc_plant_node ${catkin_LIBRARIES})
   add_dependencies(test_vsc_plant_node vsc_plant)
+  add_rostest_gtest(test_vsc_controller_node test/vsc_controller_contract.test
+    test/test_vsc_controller_node.cpp)
+  target_link_libraries(test_vsc_controller_node trailer_dynamics_params ${catkin_LIBRARIES})
+  add_dependencies(test_vsc_controller_node vsc_controller)
 endif()
