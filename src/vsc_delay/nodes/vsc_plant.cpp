@@ -162,11 +162,16 @@ class PlantNode {
     if (pending_.delta) delta_ = *pending_.delta;
     if (pending_.rtf) loop_->setRealTimeFactor(*pending_.rtf);
     if (pending_.reset) {
-      plant_->reset(startState(), 0.0);
-      have_cmd_ = false;
-      stale_ = false;
-      perturbed_ = false;
-      loop_->restartAt(0.0);
+      try {
+        plant_->reset(startState(), 0.0);
+        have_cmd_ = false;
+        stale_ = false;
+        perturbed_ = false;
+        loop_->restartAt(0.0);
+      } catch (const std::exception& e) {  // no equilibrium for the current delta, u
+        ROS_ERROR("vsc_plant: reset refused: %s (delta = %.4f rad, u = %.3f m/s)", e.what(), delta_,
+                  u_);
+      }
     }
     pending_ = Pending();
     if (!perturbed_ && cfg_.perturb_time >= 0.0 &&
@@ -227,8 +232,14 @@ class PlantNode {
     plant_->step(cfg_.dt, delta_, u_, appliedMz());
     if (!plant_->x().allFinite()) {
       ROS_ERROR("vsc_plant: state became non-finite; resetting to the equilibrium");
-      const Equilibrium e = desiredEquilibrium(plant_->model(), delta_, u_);
-      plant_->setState(Eigen::Vector2d(e.v, e.r));
+      Eigen::Vector2d x = Eigen::Vector2d::Zero();  // straight running if there is none
+      try {
+        const Equilibrium e = desiredEquilibrium(plant_->model(), delta_, u_);
+        x = Eigen::Vector2d(e.v, e.r);
+      } catch (const std::exception& e) {
+        ROS_ERROR("vsc_plant: %s; resetting to v = r = 0", e.what());
+      }
+      plant_->setState(x);
     }
   }
 
