@@ -1,30 +1,12 @@
 #include "rig_driver/node_params.h"
 
-#include <cmath>
-
 namespace rig_driver {
 
+using trailer_dynamics::checkedInt;
 using trailer_dynamics::checkedParam;
-using trailer_dynamics::ParamError;
 using trailer_dynamics::ParamMap;
 using trailer_dynamics::Range;
-
-int checkedInt(const ParamMap& m, const std::string& key, int lo, int hi, int fallback) {
-  const double v = checkedParam(m, key, Range::closed(lo, hi), fallback);
-  if (v != std::floor(v))
-    throw ParamError(key, "parameter '" + key + "' = " + std::to_string(v) +
-                              ": must be a whole number in [" + std::to_string(lo) + ", " +
-                              std::to_string(hi) + "]");
-  return static_cast<int>(v);
-}
-
-std::string textParam(const ParamMap& m, const std::string& key, const std::string& fallback) {
-  if (m.has(key))
-    throw ParamError(key, "parameter '" + key + "' = " + std::to_string(m.numbers.at(key)) +
-                              ": must be a string");
-  const auto it = m.text.find(key);
-  return it == m.text.end() ? fallback : it->second;
-}
+using trailer_dynamics::textParam;
 
 DriverNodeParams driverNodeParamsFromMap(const ParamMap& m) {
   DriverNodeParams p;

@@ -72,10 +72,7 @@ EmulatorConfig emulatorConfigFromMap(const td::ParamMap& m) {
   const Range any = Range::any();
   c.V = checkedParam(m, "V", any, c.V);
   c.dt = checkedParam(m, "dt", Range{0.0, 0.01, true, false}, c.dt);
-  c.measurement_every = static_cast<int>(
-      checkedParam(m, "measurement_every", Range::closed(1, 1000), c.measurement_every));
-  if (m.has("measurement_every") && m.numbers.at("measurement_every") != c.measurement_every)
-    throw ParamError("measurement_every", "parameter 'measurement_every' must be an integer");
+  c.measurement_every = td::checkedInt(m, "measurement_every", 1, 1000, c.measurement_every);
   c.steering_limit = checkedParam(m, "steering_limit", any, c.steering_limit);
   c.jackknife_limit = checkedParam(m, "jackknife_limit", any, c.jackknife_limit);
   c.initial[td::kY] = checkedParam(m, "initial/Y", any, 0.0);

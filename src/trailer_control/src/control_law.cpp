@@ -5,6 +5,8 @@
 
 namespace trailer_control {
 
+using trailer_dynamics::checkedChoice;
+using trailer_dynamics::checkedInt;
 using trailer_dynamics::checkedParam;
 using trailer_dynamics::checkValue;
 using trailer_dynamics::ParamError;
@@ -60,38 +62,27 @@ ControlSettings controlSettingsFromMap(const ParamMap& map, double tau_max,
   s.steering_rate_limit =
       checkedParam(map, "steering_rate_limit", ControlLimits::rateLimit(), d.steering_rate_limit);
   s.enable = checkedParam(map, "enable", Range::closed(0.0, 1.0), d.enable ? 1.0 : 0.0) != 0.0;
-  const auto it = map.text.find("interpolation");
-  if (it != map.text.end()) {
-    if (it->second == "linear") {
-      s.interpolation = DelayBuffer::Interpolation::kLinear;
-    } else if (it->second == "zoh") {
-      s.interpolation = DelayBuffer::Interpolation::kZeroOrderHold;
-    } else {
-      throw ParamError("interpolation", "parameter 'interpolation' = '" + it->second +
-                                            "' is not allowed; allowed: 'linear', 'zoh'");
-    }
-  }
+  // 'linear' | 'zoh', or the dynamic_reconfigure enum (0 | 1) that its server keeps on the
+  // parameter server, so that a restarted node takes the reconfigured value.
+  const bool linear = map.has("interpolation")
+                          ? checkedInt(map, "interpolation", 0, 1, 0) == 0
+                          : checkedChoice(map, "interpolation", {"linear", "zoh"},
+                                          d.interpolation == DelayBuffer::Interpolation::kLinear
+                                              ? "linear"
+                                              : "zoh") == "linear";
+  s.interpolation =
+      linear ? DelayBuffer::Interpolation::kLinear : DelayBuffer::Interpolation::kZeroOrderHold;
   validate(s, tau_max);
   return s;
 }
 
 ReferencePath referenceFromMap(const ParamMap& map, double speed) {
   ReferencePath r;
-  const auto it = map.text.find("reference/type");
-  if (it != map.text.end()) {
-    if (it->second == "straight") {
-      r.kind = ReferencePath::Kind::kStraight;
-    } else if (it->second == "lane_change") {
-      r.kind = ReferencePath::Kind::kLaneChange;
-    } else {
-      throw ParamError("reference/type", "parameter 'reference/type' = '" + it->second +
-                                             "' is not allowed; allowed: 'straight', "
-                                             "'lane_change'");
-    }
-  } else if (map.has("reference/type")) {
-    throw ParamError("reference/type",
-                     "parameter 'reference/type' is a number; allowed: 'straight', 'lane_change'");
-  }
+  r.kind = checkedChoice(map, "reference/type", {"straight", "lane_change"},
+                         r.kind == ReferencePath::Kind::kStraight ? "straight" : "lane_change") ==
+                   "straight"
+               ? ReferencePath::Kind::kStraight
+               : ReferencePath::Kind::kLaneChange;
   r.Y0 = checkedParam(map, "reference/Y0", Range::closed(-1e4, 1e4), 0.0);
   if (r.kind == ReferencePath::Kind::kLaneChange) {
     r.width = checkedParam(map, "reference/width", Range::closed(-1e3, 1e3));

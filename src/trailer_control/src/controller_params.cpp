@@ -4,6 +4,7 @@
 
 namespace trailer_control {
 
+using trailer_dynamics::checkedChoice;
 using trailer_dynamics::checkedParam;
 using trailer_dynamics::ParamError;
 using trailer_dynamics::Range;
@@ -19,19 +20,10 @@ ControllerParams controllerParamsFromMap(const trailer_dynamics::ParamMap& map) 
                                              " samples of delay history; allowed: at most 1e7");
   }
   p.settings = controlSettingsFromMap(map, p.tau_max);
-  const auto mode = map.text.find("mode");
-  if (mode != map.text.end()) {
-    if (mode->second == "event") {
-      p.mode = ControllerParams::Mode::kEvent;
-    } else if (mode->second == "timer") {
-      p.mode = ControllerParams::Mode::kTimer;
-    } else {
-      throw ParamError("mode", "parameter 'mode' = '" + mode->second +
-                                   "' is not allowed; allowed: 'event', 'timer'");
-    }
-  } else if (map.has("mode")) {
-    throw ParamError("mode", "parameter 'mode' is a number; allowed: 'event', 'timer'");
-  }
+  p.mode = checkedChoice(map, "mode", {"event", "timer"},
+                         p.mode == ControllerParams::Mode::kEvent ? "event" : "timer") == "event"
+               ? ControllerParams::Mode::kEvent
+               : ControllerParams::Mode::kTimer;
   p.control_rate = checkedParam(map, "control_rate", {0.0, 1e5, true, false}, p.control_rate);
   p.state_timeout = checkedParam(map, "state_timeout", {0.0, 60.0, true, false}, p.state_timeout);
   const double V = map.has("V") ? checkedParam(map, "V", Range::any())

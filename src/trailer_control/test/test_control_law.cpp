@@ -308,6 +308,15 @@ TEST(Settings, FromMap) {
     EXPECT_EQ(e.key(), "interpolation");
   }
   m.text.erase("interpolation");
+  // the dynamic_reconfigure enum as its server leaves it on the parameter server: 0 | 1
+  m.numbers["interpolation"] = 1.0;
+  EXPECT_EQ(controlSettingsFromMap(m, 0.5).interpolation,
+            DelayBuffer::Interpolation::kZeroOrderHold);
+  m.numbers["interpolation"] = 0.0;
+  EXPECT_EQ(controlSettingsFromMap(m, 0.5).interpolation, DelayBuffer::Interpolation::kLinear);
+  m.numbers["interpolation"] = 2.0;
+  EXPECT_THROW(controlSettingsFromMap(m, 0.5), ParamError);
+  m.numbers.erase("interpolation");
   m.text["P_psi1"] = "six";
   try {
     controlSettingsFromMap(m, 0.5);

@@ -57,4 +57,40 @@ double checkedParam(const ParamMap& map, const std::string& key, const Range& ra
   return checkedParam(map, key, range);
 }
 
+int checkedInt(const ParamMap& map, const std::string& key, int lo, int hi, int fallback) {
+  const double v = checkedParam(map, key, Range::closed(lo, hi), fallback);
+  if (v != std::floor(v)) {
+    throw ParamError(key,
+                     "parameter '" + key + "' = " + num(v) +
+                         " is not a whole number; allowed: " + Range::closed(lo, hi).describe());
+  }
+  return static_cast<int>(v);
+}
+
+std::string checkedChoice(const ParamMap& map, const std::string& key,
+                          const std::vector<std::string>& allowed, const std::string& fallback) {
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "'" : ", '") + a + "'";
+  if (map.has(key)) {
+    throw ParamError(key, "parameter '" + key + "' = " + num(map.numbers.at(key)) +
+                              " is a number; allowed: " + list);
+  }
+  const auto it = map.text.find(key);
+  if (it == map.text.end()) return fallback;
+  for (const auto& a : allowed) {
+    if (it->second == a) return a;
+  }
+  throw ParamError(
+      key, "parameter '" + key + "' = '" + it->second + "' is not allowed; allowed: " + list);
+}
+
+std::string textParam(const ParamMap& map, const std::string& key, const std::string& fallback) {
+  if (map.has(key)) {
+    throw ParamError(key, "parameter '" + key + "' = " + num(map.numbers.at(key)) +
+                              " is a number; allowed: a text");
+  }
+  const auto it = map.text.find(key);
+  return it == map.text.end() ? fallback : it->second;
+}
+
 }  // namespace trailer_dynamics

@@ -24,11 +24,7 @@ PlantConfig plantConfigFromMap(const ParamMap& m) {
   c.sim.dt = checkedParam(m, "dt", Range{0.0, 0.1, true, false}, 1e-3);
   c.sim.jackknife_limit = checkedParam(m, "jackknife_limit", Range{0.0, M_PI, true, false}, 1.2);
   c.sim.steering_limit = checkedParam(m, "steering_limit", Range{0.0, M_PI / 2, true, true}, 0.6);
-  const double publish_every = checkedParam(m, "publish_every", Range::closed(1.0, 1e6), 1.0);
-  c.publish_every = static_cast<int>(publish_every);
-  if (c.publish_every != publish_every) {
-    throw ParamError("publish_every", "parameter 'publish_every' must be a whole number >= 1");
-  }
+  c.publish_every = checkedInt(m, "publish_every", 1, 1000000, 1);
   c.real_time_factor = checkedParam(m, "real_time_factor", Range::closed(0.0, 1e6), 0.0);
   c.lockstep = flag(m, "lockstep", false);
   c.lockstep_timeout = checkedParam(m, "lockstep_timeout", Range{0.0, 60.0, true, false}, 1.0);

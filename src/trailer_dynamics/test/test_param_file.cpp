@@ -48,3 +48,53 @@ TEST(ParamMap, RangesDescribeThemselves) {
   EXPECT_TRUE(Range::nonNegative().contains(0.0));
   EXPECT_THROW(checkValue("x", std::nan(""), Range::any()), ParamError);
 }
+
+namespace {
+// The message of the ParamError that f throws (and that it names `key`), or "" if none.
+template <class F>
+std::string errorOf(const std::string& key, F f) {
+  try {
+    f();
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.key(), key);
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(ParamMap, WholeNumbers) {
+  ParamMap m;
+  m.numbers = {{"n", 4.0}, {"half", 2.5}, {"big", 11.0}};
+  m.text = {{"word", "four"}};
+  EXPECT_EQ(checkedInt(m, "n", 1, 10, 7), 4);
+  EXPECT_EQ(checkedInt(m, "absent", 1, 10, 7), 7);
+  EXPECT_NE(errorOf("half", [&] { checkedInt(m, "half", 1, 10, 1); }).find("not a whole number"),
+            std::string::npos);
+  EXPECT_NE(errorOf("big", [&] { checkedInt(m, "big", 1, 10, 1); }).find("allowed: [1, 10]"),
+            std::string::npos);
+  EXPECT_NE(errorOf("word", [&] { checkedInt(m, "word", 1, 10, 1); }).find("not a number"),
+            std::string::npos);
+}
+
+TEST(ParamMap, ChoicesAndText) {
+  ParamMap m;
+  m.numbers = {{"num", 3.0}};
+  m.text = {{"mode", "timer"}, {"bad", "sometimes"}, {"host", "rig.local"}};
+  EXPECT_EQ(checkedChoice(m, "mode", {"event", "timer"}, "event"), "timer");
+  EXPECT_EQ(checkedChoice(m, "absent", {"event", "timer"}, "event"), "event");
+  EXPECT_EQ(errorOf("bad",
+                    [&] {
+                      checkedChoice(m, "bad", {"event", "timer"}, "event");
+                    }),
+            "parameter 'bad' = 'sometimes' is not allowed; allowed: 'event', 'timer'");
+  EXPECT_EQ(errorOf("num",
+                    [&] {
+                      checkedChoice(m, "num", {"event", "timer"}, "event");
+                    }),
+            "parameter 'num' = 3 is a number; allowed: 'event', 'timer'");
+  EXPECT_EQ(textParam(m, "host", "localhost"), "rig.local");
+  EXPECT_EQ(textParam(m, "absent", "localhost"), "localhost");
+  EXPECT_NE(errorOf("num", [&] { textParam(m, "num", ""); }).find("is a number"),
+            std::string::npos);
+}

@@ -31,15 +31,7 @@ class ControllerNode {
   ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
     const trailer_dynamics::ParamMap map = trailer_dynamics::loadParamMap(pnh_);
     params_ = VscParams::fromParams(map);
-    const auto t = map.text.find("tyre_model");
-    TyreKind kind = TyreKind::kPac2002;
-    if (t != map.text.end() && t->second == "linear")
-      kind = TyreKind::kLinear;
-    else if (t != map.text.end() && t->second != "pac2002")
-      throw trailer_dynamics::ParamError("tyre_model",
-                                         "parameter 'tyre_model' = '" + t->second +
-                                             "' is not allowed; allowed: 'pac2002', 'linear'");
-    model_ = std::make_unique<BicycleModel>(params_, kind);
+    model_ = std::make_unique<BicycleModel>(params_, tyreKindFromParams(map));
     tau_max_ = checkedParam(map, "tau_max", Range{0.0, 10.0, true, false}, 2.0);
     const double dt_min = checkedParam(map, "dt_min", Range{0.0, 1.0, true, false}, 5e-4);
     state_timeout_ = checkedParam(map, "state_timeout", Range::positive(), 0.5);

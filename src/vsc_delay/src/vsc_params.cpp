@@ -10,6 +10,13 @@ using trailer_dynamics::ParamError;
 using trailer_dynamics::ParamMap;
 using trailer_dynamics::Range;
 
+TyreKind tyreKindFromParams(const ParamMap& map) {
+  return trailer_dynamics::checkedChoice(map, "tyre_model", {"pac2002", "linear"}, "pac2002") ==
+                 "linear"
+             ? TyreKind::kLinear
+             : TyreKind::kPac2002;
+}
+
 VscParams VscParams::fromParams(const ParamMap& map) {
   VscParams p;
   p.m = checkedParam(map, "m", Range::positive());

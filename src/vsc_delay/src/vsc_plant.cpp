@@ -7,26 +7,15 @@
 namespace vsc_delay {
 
 using trailer_dynamics::checkedParam;
-using trailer_dynamics::ParamError;
 using trailer_dynamics::Range;
 
 PlantSettings PlantSettings::fromParams(const trailer_dynamics::ParamMap& m) {
   PlantSettings s;
-  const auto t = m.text.find("tyre_model");
-  if (t != m.text.end()) {
-    if (t->second == "linear") {
-      s.tyre = TyreKind::kLinear;
-    } else if (t->second == "pac2002") {
-      s.tyre = TyreKind::kPac2002;
-    } else {
-      throw ParamError("tyre_model", "parameter 'tyre_model' = '" + t->second +
-                                         "' is not allowed; allowed: 'pac2002', 'linear'");
-    }
-  }
+  s.tyre = tyreKindFromParams(m);
   s.u = checkedParam(m, "u", Range{0.0, 100.0, true, false}, s.u);
   s.delta = checkedParam(m, "delta", Range::open(-1.0, 1.0), s.delta);
   s.dt = checkedParam(m, "dt", Range::closed(1e-5, 0.05), s.dt);
-  s.publish_every = static_cast<int>(checkedParam(m, "publish_every", Range::closed(1, 10000), 1));
+  s.publish_every = trailer_dynamics::checkedInt(m, "publish_every", 1, 10000, 1);
   s.real_time_factor = checkedParam(m, "real_time_factor", Range::closed(0.0, 1000.0), 0.0);
   s.lockstep = checkedParam(m, "lockstep", Range::closed(0, 1), 0.0) != 0.0;
   s.lockstep_timeout = checkedParam(m, "lockstep_timeout", Range::positive(), 1.0);

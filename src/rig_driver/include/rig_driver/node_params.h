@@ -38,10 +38,4 @@ struct EmulatorNodeParams {
 };
 EmulatorNodeParams emulatorNodeParamsFromMap(const trailer_dynamics::ParamMap& m);
 
-// A required-integer helper: the value must be a whole number in [lo, hi].
-int checkedInt(const trailer_dynamics::ParamMap& m, const std::string& key, int lo, int hi,
-               int fallback);
-std::string textParam(const trailer_dynamics::ParamMap& m, const std::string& key,
-                      const std::string& fallback);
-
 }  // namespace rig_driver

@@ -10,6 +10,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace trailer_dynamics {
 
@@ -60,5 +61,18 @@ double checkedParam(const ParamMap& map, const std::string& key, const Range& ra
 // The value of an optional key (fallback when absent), checked like checkedParam.
 double checkedParam(const ParamMap& map, const std::string& key, const Range& range,
                     double fallback);
+
+// The value of an optional whole-number key in [lo, hi] (fallback when absent). Throws
+// ParamError when it is not a number, not whole or out of range.
+int checkedInt(const ParamMap& map, const std::string& key, int lo, int hi, int fallback);
+
+// The value of an optional text key that must be one of `allowed` (fallback when absent).
+// Throws ParamError naming the allowed values when it is another text or a number.
+std::string checkedChoice(const ParamMap& map, const std::string& key,
+                          const std::vector<std::string>& allowed, const std::string& fallback);
+
+// The value of an optional free-text key (host names, frame ids; fallback when absent). Throws
+// ParamError when it is a number.
+std::string textParam(const ParamMap& map, const std::string& key, const std::string& fallback);
 
 }  // namespace trailer_dynamics

@@ -8,6 +8,9 @@ namespace vsc_delay {
 
 enum class TyreKind { kLinear, kPac2002 };
 
+// The optional key tyre_model: 'pac2002' (default) or 'linear'. Throws ParamError otherwise.
+TyreKind tyreKindFromParams(const trailer_dynamics::ParamMap& map);
+
 struct VscParams {
   double m = 0.0;         // mass [kg]
   double I_z = 0.0;       // yaw inertia [kg m^2]
