@@ -21,6 +21,7 @@
 #include "rig_driver/node_params.h"
 #include "rig_driver/udp_socket.h"
 #include "trailer_dynamics/ros_params.h"
+#include "trailer_dynamics/state_outputs.h"
 #include "trailer_msgs/CarTrailerState.h"
 #include "trailer_msgs/SetState.h"
 
@@ -191,19 +192,14 @@ class EmulatorNode {
   }
 
   bool onReset(trailer_msgs::SetState::Request& req, trailer_msgs::SetState::Response& res) {
-    const trailer_msgs::CarTrailerState& s = req.state;
-    const double v[] = {s.X, s.Y, s.psi1, s.psi2, s.sigma1, s.sigma2, s.sigma3, s.delta};
-    for (double x : v) {
-      if (!std::isfinite(x)) {
-        res.success = false;
-        res.message = "state has a non-finite value";
-        return true;
-      }
+    const std::optional<td::State> x = td::toModelState(req.state);
+    if (!x) {
+      res.success = false;
+      res.message = "state has a non-finite value";
+      return true;
     }
-    td::State x;
-    x << s.X, s.Y, s.psi1, s.psi2, s.sigma1, s.sigma2, s.sigma3;
     std::lock_guard<std::mutex> lock(mutex_);
-    emu_.reset(x, std::clamp(s.delta, -p_.core.steering_limit, p_.core.steering_limit));
+    emu_.reset(*x, std::clamp(req.state.delta, -p_.core.steering_limit, p_.core.steering_limit));
     res.success = true;
     res.message = "state set";
     return true;

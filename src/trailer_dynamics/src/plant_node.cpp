@@ -94,13 +94,11 @@ void PlantNode::onCommand(const trailer_msgs::SteeringCommand::ConstPtr& msg) {
 bool PlantNode::onReset(trailer_msgs::SetState::Request& req,
                         trailer_msgs::SetState::Response& res) {
   const trailer_msgs::CarTrailerState& s = req.state;
-  const double v[] = {s.X, s.Y, s.psi1, s.psi2, s.sigma1, s.sigma2, s.sigma3, s.delta};
-  for (double x : v) {
-    if (!std::isfinite(x)) {
-      res.success = false;
-      res.message = "reset refused: the state has a value that is not finite";
-      return true;
-    }
+  const std::optional<State> x = toModelState(s);
+  if (!x) {
+    res.success = false;
+    res.message = "reset refused: the state has a value that is not finite";
+    return true;
   }
   if (std::abs(s.psi2) >= cfg_.sim.jackknife_limit) {
     res.success = false;
@@ -108,10 +106,8 @@ bool PlantNode::onReset(trailer_msgs::SetState::Request& req,
                   std::to_string(cfg_.sim.jackknife_limit) + " rad";
     return true;
   }
-  State x;
-  x << s.X, s.Y, s.psi1, s.psi2, s.sigma1, s.sigma2, s.sigma3;
   std::lock_guard<std::mutex> lock(mutex_);
-  pending_reset_ = x;
+  pending_reset_ = *x;
   pending_reset_delta_ = s.delta;
   res.success = true;
   res.message = "reset at the next step boundary; time restarts at 0";

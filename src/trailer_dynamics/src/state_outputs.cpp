@@ -45,6 +45,13 @@ geometry_msgs::TransformStamped toTransform(const trailer_msgs::CarTrailerState&
   return tf;
 }
 
+std::optional<State> toModelState(const trailer_msgs::CarTrailerState& s) {
+  State x;
+  x << s.X, s.Y, s.psi1, s.psi2, s.sigma1, s.sigma2, s.sigma3;
+  if (!x.allFinite() || !std::isfinite(s.delta)) return std::nullopt;
+  return x;
+}
+
 StateOutputs::StateOutputs(ros::NodeHandle& nh, const std::string& child_frame, bool publish_tf)
     : child_frame_(child_frame), publish_tf_(publish_tf) {
   // A deep queue: a recorder must not lose states when the plant runs faster than real time.

@@ -11,7 +11,10 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <trailer_msgs/CarTrailerState.h>
 
+#include <optional>
 #include <string>
+
+#include "trailer_dynamics/car_trailer_model.h"
 
 namespace trailer_dynamics {
 
@@ -24,6 +27,9 @@ nav_msgs::Odometry toOdometry(const trailer_msgs::CarTrailerState& s,
 sensor_msgs::JointState toJointState(const trailer_msgs::CarTrailerState& s);
 geometry_msgs::TransformStamped toTransform(const trailer_msgs::CarTrailerState& s,
                                             const std::string& child_frame = "base_link");
+// The model state (X, Y, psi1, psi2, sigma1..3) of a message, as a reset takes it; nullopt when
+// any of those or delta is not finite.
+std::optional<State> toModelState(const trailer_msgs::CarTrailerState& s);
 
 class StateOutputs {
  public:
