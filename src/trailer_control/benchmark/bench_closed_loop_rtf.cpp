@@ -100,19 +100,5 @@ int main(int argc, char** argv) {
                  sim.c_str());
     return 2;
   }
-  const auto master = trailer_control::bench::privateMaster();
-  ros::init(argc, argv, "bench_closed_loop_rtf", ros::init_options::AnonymousName);
-  if (!master || !trailer_control::bench::waitForMaster(20.0)) {
-    std::fprintf(stderr, "bench_closed_loop_rtf: cannot start a ROS master (rosmaster)\n");
-    return 2;
-  }
-  ros::param::set("/use_sim_time", true);  // before ros::start: in-process nodelets use sim time
-  ros::start();
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
-  spinner.stop();
-  ros::shutdown();
-  return 0;
+  return trailer_control::bench::runBenchmarks(argc, argv, "bench_closed_loop_rtf", true);
 }

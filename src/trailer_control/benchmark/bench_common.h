@@ -2,6 +2,7 @@
 #pragma once
 
 #include <arpa/inet.h>
+#include <benchmark/benchmark.h>
 #include <netinet/in.h>
 #include <ros/ros.h>
 #include <signal.h>
@@ -108,6 +109,27 @@ inline bool waitForMaster(double seconds) {
     ros::WallDuration(0.1).sleep();
   }
   return true;
+}
+
+// main() of a ROS benchmark: a private master, ros::init as `name` (with use_sim_time set first
+// when asked, so that in-process nodelets run on sim time), a spinner, the benchmarks. Exit 2
+// when no master comes up.
+inline int runBenchmarks(int argc, char** argv, const char* name, bool use_sim_time) {
+  const auto master = privateMaster();
+  ros::init(argc, argv, name, ros::init_options::AnonymousName);
+  if (!master || !waitForMaster(20.0)) {
+    std::fprintf(stderr, "%s: cannot start a ROS master (rosmaster)\n", name);
+    return 2;
+  }
+  if (use_sim_time) ros::param::set("/use_sim_time", true);
+  ros::start();
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  spinner.stop();
+  ros::shutdown();
+  return 0;
 }
 
 inline double percentile(std::vector<double> v, double p) {

@@ -107,17 +107,5 @@ BENCHMARK_CAPTURE(BM_StateToCommand, nodelet, std::string("nodelet"))
 }  // namespace
 
 int main(int argc, char** argv) {
-  const auto master = trailer_control::bench::privateMaster();
-  ros::init(argc, argv, "bench_controller_latency", ros::init_options::AnonymousName);
-  if (!master || !trailer_control::bench::waitForMaster(20.0)) {
-    std::fprintf(stderr, "bench_controller_latency: cannot start a ROS master (rosmaster)\n");
-    return 2;
-  }
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
-  spinner.stop();
-  ros::shutdown();
-  return 0;
+  return trailer_control::bench::runBenchmarks(argc, argv, "bench_controller_latency", false);
 }
