@@ -14,108 +14,10 @@ of a fixed time. Exit status 0 on success, 1 when rviz or the grab failed, 2 on 
 
 import argparse
 import os
-import subprocess
 import sys
-import tempfile
 import time
 
-import yaml
-
-
-def window_size(config):
-    """(width, height) of the config's main window."""
-    with open(config) as f:
-        cfg = yaml.safe_load(f)
-    geo = cfg.get("Window Geometry", {})
-    return int(geo.get("Width", 1280)), int(geo.get("Height", 720))
-
-
-def stop(procs):
-    """Terminates (then kills) the given processes, newest first."""
-    for p in reversed(procs):
-        if p.poll() is None:
-            p.terminate()
-            try:
-                p.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait()
-
-
-class VirtualDisplay:
-    """An Xvfb on a display number it picks itself; use as a context manager."""
-
-    def __init__(self, width=1280, height=720, log_dir=None):
-        self.size = (width, height)
-        self.log_dir = log_dir or tempfile.mkdtemp(prefix="xvfb_")
-        self.display = None
-        self.proc = None
-
-    def __enter__(self):
-        rfd, wfd = os.pipe()
-        self.proc = subprocess.Popen(["Xvfb", "-displayfd", str(wfd), "-screen", "0",
-                                      "%dx%dx24" % self.size, "-nolisten", "tcp"],
-                                     pass_fds=(wfd,), stdout=subprocess.DEVNULL,
-                                     stderr=open(os.path.join(self.log_dir, "xvfb.log"), "w"))
-        os.close(wfd)
-        with os.fdopen(rfd) as r:
-            number = r.readline().strip()
-        if not number.isdigit():
-            stop([self.proc])
-            raise RuntimeError("Xvfb did not report a display number (see %s/xvfb.log)"
-                               % self.log_dir)
-        self.display = ":" + number
-        return self
-
-    def env(self):
-        return dict(os.environ, DISPLAY=self.display, LIBGL_ALWAYS_SOFTWARE="1")
-
-    def grab(self, path):
-        """PNG of the whole screen (ImageMagick's import)."""
-        subprocess.run(["import", "-display", self.display, "-window", "root", path],
-                       check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                       timeout=30)
-
-    def __exit__(self, *exc):
-        stop([self.proc])
-        return False
-
-
-class VirtualRviz:
-    """Xvfb + rviz with a config; use as a context manager. grab(path) writes a PNG."""
-
-    def __init__(self, config, log_dir=None, rviz_name="screenshot_rviz"):
-        self.config = config
-        self.log_dir = log_dir or tempfile.mkdtemp(prefix="rviz_screenshot_")
-        self.rviz_name = rviz_name
-        self.xvfb = VirtualDisplay(*window_size(config), log_dir=self.log_dir)
-        self.display = None
-        self.rviz = None
-
-    def __enter__(self):
-        self.xvfb.__enter__()
-        self.display = self.xvfb.display
-        try:
-            self.rviz = subprocess.Popen(
-                ["rviz", "-d", self.config, "__name:=" + self.rviz_name], env=self.xvfb.env(),
-                stdout=open(os.path.join(self.log_dir, "rviz.log"), "w"),
-                stderr=subprocess.STDOUT)
-        except Exception:
-            self.xvfb.__exit__(None, None, None)
-            raise
-        return self
-
-    def alive(self):
-        return self.rviz is not None and self.rviz.poll() is None
-
-    def grab(self, path):
-        self.xvfb.grab(path)
-
-    def __exit__(self, *exc):
-        if self.rviz is not None:
-            stop([self.rviz])
-        self.xvfb.__exit__(None, None, None)
-        return False
+from trailer_description.screenshot import VirtualRviz
 
 
 def wait_for_state_time(topic, t_min, timeout):

@@ -19,9 +19,7 @@ import rostest
 from PIL import Image
 from sensor_msgs.msg import JointState
 
-PKG = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(PKG, "scripts"))
-from rviz_screenshot import VirtualDisplay, stop  # noqa: E402
+from trailer_description.screenshot import VirtualDisplay, stop
 
 JOINTS = {"hitch_joint", "front_left_steer_joint", "front_right_steer_joint"}
 

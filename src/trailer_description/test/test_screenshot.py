@@ -25,46 +25,21 @@ import sys
 import tempfile
 import time
 import unittest
-import xml.etree.ElementTree as ET
 
 import numpy
 import yaml
 from PIL import Image
 
 PKG = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(PKG, "scripts"))
-from rviz_screenshot import VirtualRviz, window_size  # noqa: E402
+from trailer_description.screenshot import (VirtualRviz, blob, body_areas, material_rgb,
+                                             window_size)
+
 ARGS = None
 
 
 def load_yaml(path):
     with open(path) as f:
         return {k: v for k, v in yaml.safe_load(f).items()}
-
-
-def material_rgb(urdf_path, name):
-    robot = ET.parse(urdf_path).getroot()
-    for m in robot.findall("material"):
-        if m.get("name") == name:
-            return [float(c) * 255.0 for c in m.find("color").get("rgba").split()[:3]]
-    raise KeyError(name)
-
-
-def blob(img, rgb, tol=30.0):
-    """Pixels within `tol` (per channel) of `rgb`: (count, centre (col, row), long-axis angle
-    in the ground frame [rad, y up], in (-pi/2, pi/2])."""
-    diff = numpy.abs(img.astype(numpy.float64) - numpy.array(rgb)[None, None, :])
-    mask = numpy.all(diff <= tol, axis=2)
-    rows, cols = numpy.nonzero(mask)
-    n = len(rows)
-    if n < 10:
-        return n, None, None
-    cx, cy = cols.mean(), rows.mean()
-    # Second moments in ground axes (x = col, y = -row).
-    dx, dy = cols - cx, -(rows - cy)
-    sxx, syy, sxy = (dx * dx).mean(), (dy * dy).mean(), (dx * dy).mean()
-    angle = 0.5 * math.atan2(2.0 * sxy, sxx - syy)
-    return n, (cx, cy), angle
 
 
 def rviz_view(config):
@@ -94,14 +69,11 @@ class ScreenshotTest(unittest.TestCase):
         # Expected picture, from the YAML geometry.
         e_f, e_r, b, l_c, l_2 = (float(vehicle[k]) for k in ("e_f", "e_r", "b", "l_c", "l_2"))
         psi2 = ARGS.hitch_angle
-        car_len = e_f + e_r + visual["body_front_overhang"] + visual["body_rear_overhang"]
         car_cx = (e_f + visual["body_front_overhang"] - e_r - visual["body_rear_overhang"]) / 2
-        tr_len = visual["trailer_body_front"] + l_2 + visual["trailer_body_rear"]
         tr_cx = (visual["trailer_body_front"] - l_2 - visual["trailer_body_rear"]) / 2  # from C2
         r = tr_cx - l_c  # trailer body centre, from the hitch, along the trailer axis
         trailer_centre = (-b + r * math.cos(psi2), r * math.sin(psi2))
-        car_area = car_len * visual["body_width"] * scale ** 2
-        trailer_area = tr_len * visual["trailer_body_width"] * scale ** 2
+        car_area, trailer_area = body_areas(vehicle, visual, scale)
         offset = ((trailer_centre[0] - car_cx) * scale, trailer_centre[1] * scale)
 
         # rviz needs a few seconds under software GL; wait until both bodies are drawn and the

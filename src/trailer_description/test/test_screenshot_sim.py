@@ -22,7 +22,6 @@ import time
 import unittest
 
 import numpy
-import rosgraph
 import rospkg
 import rospy
 import rostest
@@ -31,59 +30,15 @@ from PIL import Image
 from std_srvs.srv import SetBool
 from trailer_msgs.msg import CarTrailerState
 
+from trailer_description.screenshot import (VirtualRviz, axis_error, blob, count, material_rgb,
+                                             render_area, wait_for_view)
+
 PKG = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(PKG, "scripts"))
-sys.path.insert(0, os.path.join(PKG, "test"))
-from rviz_screenshot import VirtualRviz  # noqa: E402
-from test_screenshot import blob, material_rgb  # noqa: E402
 
 ARGS = None
 
 
-def count(img, rgb, tol=40.0):
-    diff = numpy.abs(img.astype(numpy.float64) - numpy.array(rgb)[None, None, :])
-    return int(numpy.count_nonzero(numpy.all(diff <= tol, axis=2)))
-
-
-def render_area(img, background=(48, 48, 48)):
-    """(row0, row1, col0, col1) of the 3D view: the columns, then the rows, that are mostly of
-    rviz's background colour (dark text in the panels has it too, but only here and there)."""
-    mask = numpy.all(numpy.abs(img.astype(int) - numpy.array(background)) <= 2, axis=2)
-    cols = numpy.nonzero(mask.mean(axis=0) > 0.3)[0]
-    if len(cols) == 0:
-        raise ValueError("no 3D view")
-    c0, c1 = cols.min(), cols.max() + 1
-    rows = numpy.nonzero(mask[:, c0:c1].mean(axis=1) > 0.3)[0]
-    if len(rows) == 0:
-        raise ValueError("no 3D view")
-    return rows.min(), rows.max() + 1, c0, c1
-
-
-def wrap(a):
-    return math.atan2(math.sin(a), math.cos(a))
-
-
 class SimScreenshotTest(unittest.TestCase):
-
-    def wait_for_rviz(self, v, probe, timeout=45.0):
-        """Until rviz subscribes to driven_path and its 3D view shows the background."""
-        master = rosgraph.Master(rospy.get_name())
-        deadline = time.time() + timeout
-        while time.time() < deadline:
-            self.assertTrue(v.alive(), "rviz exited")
-            subs = dict(master.getSystemState()[1])
-            if any(n.endswith("screenshot_rviz") for n in subs.get(rospy.resolve_name(
-                    "driven_path"), [])):
-                v.grab(probe)
-                img = numpy.asarray(Image.open(probe).convert("RGB"))
-                try:
-                    r0, r1, c0, c1 = render_area(img)
-                    if (r1 - r0) * (c1 - c0) > 0.4 * img.shape[0] * img.shape[1]:
-                        return
-                except ValueError:  # no background pixel yet
-                    pass
-            time.sleep(0.5)
-        self.fail("rviz did not come up within %g s" % timeout)
 
     def test_running_plant_is_drawn(self):
         rospy.init_node("test_screenshot_sim", anonymous=True)
@@ -94,7 +49,9 @@ class SimScreenshotTest(unittest.TestCase):
         tmp = tempfile.mkdtemp(prefix="trailer_screenshot_sim_")
         try:
             with VirtualRviz(config, log_dir=tmp) as v:
-                self.wait_for_rviz(v, os.path.join(tmp, "probe.png"))
+                error = wait_for_view(v.grab, v.alive, os.path.join(tmp, "probe.png"),
+                                      "screenshot_rviz", "driven_path")
+                self.assertIsNone(error, error)
                 rospy.wait_for_service("trailer_plant/pause", timeout=10.0)
                 pause = rospy.ServiceProxy("trailer_plant/pause", SetBool)
                 self.assertTrue(pause(False).success)
@@ -134,9 +91,8 @@ class SimScreenshotTest(unittest.TestCase):
         self.assertIsNotNone(trailer[1], "trailer not drawn")
         self.assertGreater(abs(state.psi2), 0.2, "pick a later --stop-at: the trailer is straight")
         # Blob axes are modulo pi; the car's is psi1, the trailer's psi1 + psi2.
-        self.assertLess(abs(wrap(2 * (car[2] - state.psi1))) / 2, math.radians(2.0))
-        self.assertLess(abs(wrap(2 * (trailer[2] - state.psi1 - state.psi2))) / 2,
-                        math.radians(2.0))
+        self.assertLess(axis_error(car[2], state.psi1), math.radians(2.0))
+        self.assertLess(axis_error(trailer[2], state.psi1 + state.psi2), math.radians(2.0))
         # Lines 0.05 m wide at 100 px/m: at least 3 px of exact colour across.
         # Path: at least 1 m in view (most of the 4 m driven lies under the car or beyond the
         # edge of the view).
