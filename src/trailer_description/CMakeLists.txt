@@ -12,6 +12,10 @@ if(CATKIN_ENABLE_TESTING)
   find_package(urdfdom REQUIRED)
 endif()
 
+# Python module trailer_description.screenshot (rviz on Xvfb and the picture checks, also used
+# by launch_configs' tests).
+catkin_python_setup()
+
 # Live parameters of scripts/viz_markers.py.
 generate_dynamic_reconfigure_options(cfg/VizMarkers.cfg)
 
@@ -20,8 +24,11 @@ generate_dynamic_reconfigure_options(cfg/VizMarkers.cfg)
 catkin_package(CATKIN_DEPENDS dynamic_reconfigure)
 
 catkin_install_python(PROGRAMS scripts/generate_urdf.py scripts/joint_sliders.py
-  scripts/rviz_screenshot.py scripts/viz_markers.py
+  scripts/rviz_gl.py scripts/rviz_screenshot.py scripts/viz_markers.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# rviz's launch-prefix in launch/include/rviz.launch is $(find trailer_description)/scripts/...:
+# the share directory in an install space.
+install(PROGRAMS scripts/rviz_gl.py DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
 install(DIRECTORY config launch rviz urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
@@ -32,6 +39,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/test_generate_urdf.py)
   # The ROS-free part of scripts/viz_markers.py.
   catkin_add_nosetests(test/test_viz_core.py)
+  # scripts/rviz_gl.py (rviz's launch-prefix): the probe's decision on canned glxinfo outputs,
+  # and the wrapper around real processes (a fake glxinfo, exit status and signals passed on).
+  catkin_add_nosetests(test/test_rviz_gl.py)
   # viz_markers node: path, lane, text from fed states; hostile states and parameters.
   add_rostest(test/viz_markers.test)
   # While the plant runs (geometry from robot_description): the tf chain odom -> base_link ->

@@ -17,6 +17,7 @@
   <arg name="record" default="false"/>
   <arg name="bag" default=""/>
   <arg name="rviz" default="false"/>
+  <arg name="software_gl" default="auto" doc="rviz OpenGL: auto (probe the display) | true (software) | false (the display's)"/>
   <include file="$(find launch_configs)/launch/sim.launch">
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="vehicle" value="$(arg vehicle)"/>
@@ -32,5 +33,6 @@
     <arg name="record" value="$(arg record)"/>
     <arg name="bag" value="$(arg bag)"/>
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="software_gl" value="$(arg software_gl)"/>
   </include>
 </launch>

@@ -23,6 +23,7 @@
   <arg name="bag" default=""/>
   <arg name="bag_dir" default="$(optenv HOME /tmp)"/>
   <arg name="rviz" default="false"/>
+  <arg name="software_gl" default="auto" doc="rviz OpenGL: auto (probe the display) | true (software) | false (the display's)"/>
 
   <param name="/use_sim_time" value="false"/>
 
@@ -60,5 +61,6 @@
 
   <include file="$(find launch_configs)/launch/rviz.launch" if="$(arg rviz)">
     <arg name="description" value="rig_1to10"/>
+    <arg name="software_gl" value="$(arg software_gl)"/>
   </include>
 </launch>

@@ -15,6 +15,7 @@
   <arg name="record" default="false"/>
   <arg name="bag" default=""/>
   <arg name="rviz" default="false"/>
+  <arg name="software_gl" default="auto" doc="rviz OpenGL: auto (probe the display) | true (software) | false (the display's)"/>
 
   <include file="$(find rig_driver)/launch/emulator.launch"/>
   <include file="$(find launch_configs)/launch/rig.launch">
@@ -29,5 +30,6 @@
     <arg name="record" value="$(arg record)"/>
     <arg name="bag" value="$(arg bag)"/>
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="software_gl" value="$(arg software_gl)"/>
   </include>
 </launch>

@@ -31,6 +31,7 @@
   <arg name="record_topics" default="state steering_cmd odom joint_states run_info /tf /diagnostics"
        doc="topics recorded (relative to ns)"/>
   <arg name="rviz" default="false"/>
+  <arg name="software_gl" default="auto" doc="rviz OpenGL: auto (probe the display) | true (software) | false (the display's)"/>
   <arg name="description" default="$(eval vehicle.split('/')[-1].rsplit('.', 1)[0])"
        doc="trailer_description model: car_trailer_full | rig_1to10"/>
   <arg name="required" default="true" doc="end the launch when the plant ends"/>
@@ -60,6 +61,7 @@
       <arg name="bag_dir" value="$(arg bag_dir)"/>
       <arg name="record_topics" value="$(arg record_topics)"/>
       <arg name="rviz" value="$(arg rviz)"/>
+      <arg name="software_gl" value="$(arg software_gl)"/>
       <arg name="description" value="$(arg description)"/>
       <arg name="required" value="$(arg required)"/>
       <arg name="nodelets" value="$(arg nodelets)"/>

@@ -8,6 +8,8 @@
   <arg name="vehicle" default="car_trailer_full"/>
   <arg name="gui" default="true" doc="joint sliders (joint_state_publisher_gui)"/>
   <arg name="rviz" default="true"/>
+  <arg name="software_gl" default="auto"
+       doc="auto | true | false: OpenGL of rviz (probed | software | the display's), see include/rviz.launch"/>
   <arg name="rviz_config" default="$(find trailer_description)/rviz/$(arg vehicle).rviz"/>
   <arg name="hitch_angle" default="0.0" doc="initial hitch angle psi2 [rad]"/>
   <arg name="steer_angle" default="0.0" doc="initial steering angle delta [rad]"/>
@@ -36,5 +38,8 @@
 
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
 
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>
+  <include if="$(arg rviz)" file="$(find trailer_description)/launch/include/rviz.launch">
+    <arg name="config" value="$(arg rviz_config)"/>
+    <arg name="software_gl" value="$(arg software_gl)"/>
+  </include>
 </launch>

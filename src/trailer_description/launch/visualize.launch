@@ -10,6 +10,8 @@
 <launch>
   <arg name="vehicle" default="car_trailer_full" doc="car_trailer_full | rig_1to10"/>
   <arg name="rviz" default="true"/>
+  <arg name="software_gl" default="auto"
+       doc="auto | true | false: OpenGL of rviz (probed | software | the display's), see include/rviz.launch"/>
   <arg name="rviz_config" default="$(find trailer_description)/rviz/$(arg vehicle).rviz"/>
   <arg name="load_description" default="true"
        doc="set robot_description here (false if the caller already did)"/>
@@ -32,5 +34,8 @@
     <param if="$(eval text_height != '')" name="text_height" value="$(arg text_height)"/>
   </node>
 
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>
+  <include if="$(arg rviz)" file="$(find trailer_description)/launch/include/rviz.launch">
+    <arg name="config" value="$(arg rviz_config)"/>
+    <arg name="software_gl" value="$(arg software_gl)"/>
+  </include>
 </launch>

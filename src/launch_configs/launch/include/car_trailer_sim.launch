@@ -27,6 +27,7 @@
   <arg name="bag_dir"/>
   <arg name="record_topics"/>
   <arg name="rviz"/>
+  <arg name="software_gl"/>
   <arg name="description"/>
   <arg name="required"/>
   <arg name="nodelets"/>
@@ -93,5 +94,6 @@
 
   <include file="$(find launch_configs)/launch/rviz.launch" if="$(arg rviz)">
     <arg name="description" value="$(arg description)"/>
+    <arg name="software_gl" value="$(arg software_gl)"/>
   </include>
 </launch>
