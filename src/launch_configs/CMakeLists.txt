@@ -61,4 +61,15 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/lane_change.test)
   add_rostest(test/delayed_filtered.test)
   add_rostest(test/run_info.test)
+  # sim.launch rviz:=true without hardware OpenGL (a fresh Xvfb, a clean environment without
+  # LIBGL_ALWAYS_SOFTWARE): rviz stays up and draws the vehicle with the default software_gl
+  # (auto), with software_gl:=true, and with auto on a remote-X-like environment
+  # (LIBGL_ALWAYS_INDIRECT=1); software_gl:=false there dies, reported with the wrapper's line.
+  set(_rviz_results results_dir:=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME})
+  add_rostest(test/rviz_sim.test ARGS case:=default ${_rviz_results})
+  add_rostest(test/rviz_sim.test ARGS case:=true software_gl:=true ${_rviz_results})
+  add_rostest(test/rviz_sim.test ARGS case:=auto_indirect software_gl:=auto indirect:=true
+    ${_rviz_results})
+  add_rostest(test/rviz_sim.test ARGS case:=false_indirect software_gl:=false indirect:=true
+    expect:=dies ${_rviz_results})
 endif()

@@ -34,4 +34,8 @@
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>python3-nose</test_depend>
+  <test_depend>imagemagick</test_depend>
+  <test_depend>mesa-utils</test_depend>
+  <test_depend>python3-pil</test_depend>
+  <test_depend>xvfb</test_depend>
 </package>
