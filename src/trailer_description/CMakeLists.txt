@@ -26,9 +26,6 @@ catkin_package(CATKIN_DEPENDS dynamic_reconfigure)
 catkin_install_python(PROGRAMS scripts/generate_urdf.py scripts/joint_sliders.py
   scripts/rviz_gl.py scripts/rviz_screenshot.py scripts/viz_markers.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-# rviz's launch-prefix in launch/include/rviz.launch is $(find trailer_description)/scripts/...:
-# the share directory in an install space.
-install(PROGRAMS scripts/rviz_gl.py DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
 install(DIRECTORY config launch rviz urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

@@ -16,7 +16,7 @@
        value="$(eval {'auto': 'auto', 'True': 'true', 'False': 'false'}.get(str(software_gl)) or {}['software_gl must be auto, true or false, not ' + str(software_gl)])"/>
 
   <node pkg="rviz" type="rviz" name="rviz" args="-d $(arg config)"
-        launch-prefix="$(find trailer_description)/scripts/rviz_gl.py --software-gl $(arg software_gl_mode)">
+        launch-prefix="rosrun trailer_description rviz_gl.py --software-gl $(arg software_gl_mode)">
     <env if="$(eval software_gl_mode == True)" name="LIBGL_ALWAYS_SOFTWARE" value="1"/>
   </node>
 </launch>

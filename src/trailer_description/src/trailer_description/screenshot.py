@@ -87,13 +87,6 @@ class VirtualDisplay:
         return False
 
 
-def rviz_gl_script():
-    """scripts/rviz_gl.py of this package (source, devel or install space)."""
-    import rospkg
-    return os.path.join(rospkg.RosPack().get_path("trailer_description"), "scripts",
-                        "rviz_gl.py")
-
-
 class VirtualRviz:
     """Xvfb + rviz with a config; use as a context manager. grab(path) writes a PNG."""
 
@@ -110,8 +103,8 @@ class VirtualRviz:
         self.display = self.xvfb.display
         try:
             self.rviz = subprocess.Popen(
-                [rviz_gl_script(), "--software-gl", "true", "rviz", "-d", self.config,
-                 "__name:=" + self.rviz_name], env=self.xvfb.env(),
+                ["rosrun", "trailer_description", "rviz_gl.py", "--software-gl", "true",
+                 "rviz", "-d", self.config, "__name:=" + self.rviz_name], env=self.xvfb.env(),
                 stdout=open(os.path.join(self.log_dir, "rviz.log"), "w"),
                 stderr=subprocess.STDOUT)
         except Exception:
