@@ -6,7 +6,11 @@
 set(TRAILER_STABILITY_DEP_LIBS ${catkin_LIBRARIES})
 list(FILTER TRAILER_STABILITY_DEP_LIBS INCLUDE REGEX "trailer_dynamics_(core|params)")
 add_library(${PROJECT_NAME}_stability
+  src/boundary_io.cpp
+  src/d_boundary.cpp
   src/dde_roots.cpp
+  src/delay_margin.cpp
+  src/trailer_boundary.cpp
   src/trailer_stability.cpp
 )
 target_link_libraries(${PROJECT_NAME}_stability ${TRAILER_STABILITY_DEP_LIBS})

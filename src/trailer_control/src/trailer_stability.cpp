@@ -54,10 +54,26 @@ void expAug(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, double t, Eigen:
 
 }  // namespace
 
+RankOneDde withInputLag(const RankOneDde& s, double T) {
+  const auto n = s.A.rows();
+  RankOneDde r;
+  r.tau = s.tau;
+  r.A = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  r.A.topLeftCorner(n, n) = s.A;
+  r.A.block(0, n, n, 1) = s.b;  // the plant sees the lag state
+  r.A(n, n) = -1.0 / T;
+  r.b = Eigen::VectorXd::Zero(n + 1);
+  r.b[n] = 1.0 / T;  // the (delayed, held) command drives the lag
+  r.k = Eigen::VectorXd::Zero(n + 1);
+  r.k.head(n) = s.k;
+  return r;
+}
+
 void validate(const LoopOptions& o) {
   checkNonNegative("delay", o.tau, "the feedback delay tau");
   checkNonNegative("filter", o.T_f, "the filter time constant T_f");
   checkNonNegative("sample", o.T_s, "the sampling period T_s");
+  checkNonNegative("lag", o.T_a, "the actuator lag T_a");
 }
 
 void validate(const TrailerGains& g) {
@@ -145,6 +161,7 @@ RankOneDde TrailerStability::closedLoop(const TrailerGains& g, const LoopOptions
     s.b = lin_.b;
     s.k = k;
   }
+  if (o.T_a > 0.0) s = withInputLag(s, o.T_a);
   return s;
 }
 

@@ -13,6 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "trailer_control/boundary_io.h"
+#include "trailer_control/delay_margin.h"
+#include "trailer_control/trailer_boundary.h"
 #include "trailer_control/trailer_stability.h"
 #include "trailer_dynamics/car_trailer_params.h"
 #include "trailer_dynamics/param_file.h"
@@ -35,13 +38,23 @@ struct UsageError : std::runtime_error {
 const char* kUsage =
     "usage:\n"
     "  trailer_stability roots    --params F --speed V --gains PY,Ppsi1,Ppsi2 [--delay TAU]\n"
-    "                             [--filter T_f] [--sample T_s] [--count K] [--json]\n"
+    "                             [--filter T_f] [--sample T_s] [--lag T_a] [--count K] [--json]\n"
     "  trailer_stability optimize --params F --speed V --ppsi2 P [--delay TAU] [--filter T_f]\n"
-    "                             [--sample T_s] [--py A:B[:N]] [--ppsi1 A:B[:N]] [--json]\n"
+    "                             [--sample T_s] [--lag T_a] [--py A:B[:N]] [--ppsi1 A:B[:N]]\n"
+    "                             [--json]\n"
     "  trailer_stability chart    --params F --speed V --ppsi2 P --py A:B:N --ppsi1 A:B:N\n"
-    "                             [--delay TAU] [--filter T_f] [--sample T_s] --out chart.csv\n"
-    "                             [--png chart.png] [--threads T] [--json]\n"
-    "V < 0 is reversing; delay, filter time constant and sampling period in s (default 0).\n";
+    "                             [--delay TAU] [--filter T_f] [--sample T_s] [--lag T_a]\n"
+    "                             --out chart.csv [--png chart.png] [--threads T] [--json]\n"
+    "  trailer_stability boundary --params F --speed V --ppsi2 P --py A:B --ppsi1 A:B\n"
+    "                             [--delay TAU] [--filter T_f] [--sample T_s] [--lag T_a]\n"
+    "                             --out boundary.csv [--json]\n"
+    "  trailer_stability delay-margin --params F --speed V --gains PY,Ppsi1,Ppsi2 [--filter T_f]\n"
+    "                             [--lag T_a] [--json]\n"
+    "  trailer_stability margin-chart --params F --speed V --ppsi2 P --py A:B:N --ppsi1 A:B:N\n"
+    "                             [--filter T_f] [--lag T_a] [--levels t1,t2,...] --out m.csv\n"
+    "                             [--png m.png] [--threads T] [--json]\n"
+    "V < 0 is reversing; delay, filter time constant, sampling period and actuator lag in s\n"
+    "(default 0). --help (-h) prints this.\n";
 
 struct Args {
   std::string command;
@@ -58,20 +71,37 @@ struct Args {
 
 Args parse(int argc, char** argv) {
   static const std::map<std::string, std::set<std::string>> allowed = {
-      {"roots", {"params", "speed", "gains", "delay", "filter", "sample", "count"}},
-      {"optimize", {"params", "speed", "ppsi2", "delay", "filter", "sample", "py", "ppsi1"}},
+      {"roots", {"params", "speed", "gains", "delay", "filter", "sample", "lag", "count"}},
+      {"optimize", {"params", "speed", "ppsi2", "delay", "filter", "sample", "lag", "py", "ppsi1"}},
       {"chart",
-       {"params", "speed", "ppsi2", "py", "ppsi1", "delay", "filter", "sample", "out", "png",
+       {"params", "speed", "ppsi2", "py", "ppsi1", "delay", "filter", "sample", "lag", "out", "png",
+        "threads"}},
+      {"boundary",
+       {"params", "speed", "ppsi2", "py", "ppsi1", "delay", "filter", "sample", "lag", "out"}},
+      {"delay-margin", {"params", "speed", "gains", "filter", "lag"}},
+      {"margin-chart",
+       {"params", "speed", "ppsi2", "py", "ppsi1", "filter", "lag", "levels", "out", "png",
         "threads"}}};
   Args a;
-  if (argc < 2) throw UsageError("missing command (roots, optimize or chart)");
+  if (argc < 2)
+    throw UsageError(
+        "missing command (roots, optimize, chart, boundary, delay-margin or margin-chart)");
   a.command = argv[1];
   if (a.command == "optimise") a.command = "optimize";
+  if (a.command == "--help" || a.command == "-h") {
+    a.command = "help";
+    return a;
+  }
   auto cmd = allowed.find(a.command);
   if (cmd == allowed.end())
-    throw UsageError("unknown command '" + a.command + "'; allowed: roots, optimize, chart");
+    throw UsageError("unknown command '" + a.command +
+                     "'; allowed: roots, optimize, chart, boundary, delay-margin, margin-chart");
   for (int i = 2; i < argc; ++i) {
     std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      a.command = "help";
+      return a;
+    }
     if (arg.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + arg + "'");
     std::string name = arg.substr(2), value;
     bool attached = false;
@@ -152,6 +182,7 @@ LoopOptions loopOptions(const Args& a) {
   o.tau = numberOr(a, "delay", 0.0);
   o.T_f = numberOr(a, "filter", 0.0);
   o.T_s = numberOr(a, "sample", 0.0);
+  o.T_a = numberOr(a, "lag", 0.0);
   try {
     validate(o);
   } catch (const ParamError& e) {
@@ -192,7 +223,7 @@ std::string jstr(const std::string& v) {
 
 std::string loopJson(double V, const LoopOptions& o) {
   return "\"speed\": " + jnum(V) + ", \"delay\": " + jnum(o.tau) + ", \"filter\": " + jnum(o.T_f) +
-         ", \"sample\": " + jnum(o.T_s);
+         ", \"sample\": " + jnum(o.T_s) + ", \"lag\": " + jnum(o.T_a);
 }
 
 int cmdRoots(const Args& a, std::ostream& out) {
@@ -329,7 +360,22 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
   if (unconverged)
     err << "chart: warning: " << unconverged << " points did not pass the self-check\n";
   int rc = 0;
+  std::string boundaryFiles;
   if (a.has("png")) {
+    // The exact boundaries of the chart window (the decay-rate levels stay from the grid).
+    const GainWindow w{py.lo, py.hi, p1.lo, p1.hi};
+    if (w.x_hi > w.x_lo && w.y_hi > w.y_lo) {
+      try {
+        const TrailerBoundary b = trailerBoundary(m, P2, o, w);
+        const std::string bc = sidecarName(outFile, "_boundary.csv");
+        const std::string rc2 = sidecarName(outFile, "_regions.csv");
+        writeBoundaryCsv(bc, b.curves);
+        writeRegionsCsv(rc2, b.regions);
+        boundaryFiles = " --boundary " + shellQuote(bc) + " --regions " + shellQuote(rc2);
+      } catch (const std::invalid_argument& e) {
+        err << "chart: no exact boundary (" << e.what() << "); drawing the grid edges\n";
+      }
+    }
     std::string script = TRAILER_CONTROL_SCRIPTS_DIR;
     if (const char* env = std::getenv("TRAILER_STABILITY_PLOT"))
       script = env;
@@ -342,9 +388,10 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
     };
     std::ostringstream title;
     title << "V = " << m.speed() << " m/s, P_psi2 = " << P2 << ", tau = " << o.tau
-          << " s, T_f = " << o.T_f << " s, T_s = " << o.T_s << " s";
+          << " s, T_f = " << o.T_f << " s, T_s = " << o.T_s << " s, T_a = " << o.T_a << " s";
     const std::string cmd = "/usr/bin/python3 " + q(script) + " --csv " + q(outFile) + " --png " +
-                            q(a.get("png")) + " --title " + q(title.str()) + " 1>&2";
+                            q(a.get("png")) + " --title " + q(title.str()) + boundaryFiles +
+                            " 1>&2";
     if (std::system(cmd.c_str()) != 0) {
       err << "trailer_stability: plotting failed: " << cmd << "\n";
       rc = 1;
@@ -361,13 +408,197 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
   return rc;
 }
 
+// "A:B" (or "A:B:N", N ignored) for a gain window; an empty range is an error.
+void windowAxis(const Args& a, const std::string& flag, double& lo, double& hi) {
+  std::string t = a.get(flag);
+  if (std::count(t.begin(), t.end(), ':') == 1) t += ":2";
+  GridAxis ax;
+  try {
+    ax = parseAxis(t, flag);
+  } catch (const ParamError& e) {
+    throw UsageError(std::string("flag --") + flag + ": " + e.what());
+  }
+  if (!(ax.hi > ax.lo))
+    throw UsageError("flag --" + flag + " = '" + a.get(flag) +
+                     "': the window is empty, it needs A < B");
+  lo = ax.lo;
+  hi = ax.hi;
+}
+
+GridAxis gridAxis(const Args& a, const std::string& flag) {
+  try {
+    return parseAxis(a.get(flag), flag);
+  } catch (const ParamError& e) {
+    throw UsageError(std::string("flag --") + e.key() + ": " + e.what());
+  }
+}
+
+int threadsFlag(const Args& a) {
+  if (!a.has("threads")) return 2;
+  const double t = number(a, "threads");
+  if (t != std::floor(t) || t < 1 || t > 64)
+    throw UsageError("flag --threads = '" + a.get("threads") +
+                     "' must be a whole number in [1, 64]");
+  return static_cast<int>(t);
+}
+
+int cmdBoundary(const Args& a, std::ostream& out, std::ostream& err) {
+  const LoopOptions o = loopOptions(a);
+  const double P2 = number(a, "ppsi2");
+  GainWindow w;
+  windowAxis(a, "py", w.x_lo, w.x_hi);
+  windowAxis(a, "ppsi1", w.y_lo, w.y_hi);
+  const std::string outFile = a.get("out");
+  const TrailerStability m = model(a);
+  const auto t0 = std::chrono::steady_clock::now();
+  TrailerBoundary b;
+  try {
+    b = trailerBoundary(m, P2, o, w);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("boundary: ") + e.what());
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  writeBoundaryCsv(outFile, b.curves);
+  if (a.json) {
+    out << "{" << boundaryJson(b.curves, b.regions)
+        << ", \"singular_points\": " << b.stats.singular_points
+        << ", \"branch_ends\": " << b.stats.branch_ends
+        << ", \"omega_max\": " << jnum(b.stats.omega_max)
+        << ", \"evaluations\": " << b.stats.evaluations << ", \"seconds\": " << jnum(secs)
+        << ", \"out\": " << jstr(outFile) << ", \"window\": {\"PY\": [" << jnum(w.x_lo) << ", "
+        << jnum(w.x_hi) << "], \"Ppsi1\": [" << jnum(w.y_lo) << ", " << jnum(w.y_hi)
+        << "]}, \"Ppsi2\": " << jnum(P2) << ", " << loopJson(m.speed(), o) << "}\n";
+  } else {
+    long pts = 0;
+    for (const auto& c : b.curves) pts += static_cast<long>(c.points.size());
+    int stable = 0;
+    for (const auto& r : b.regions) stable += r.unstable_roots == 0;
+    err << "boundary: " << b.curves.size() << " curves, " << pts << " points, " << b.regions.size()
+        << " regions (" << stable << " stable) in " << secs << " s -> " << outFile << "\n";
+  }
+  return 0;
+}
+
+int cmdDelayMargin(const Args& a, std::ostream& out) {
+  const LoopOptions o = loopOptions(a);
+  const std::vector<double> g = numberList(a, "gains", 3);
+  const TrailerStability m = model(a);
+  const DelayMarginResult r = trailerDelayMargin(m, {g[0], g[1], g[2]}, o);
+  if (a.json) {
+    out << "{\"tau_margin\": " << jnum(r.tau_margin) << ", \"omega\": " << jnum(r.omega)
+        << ", \"method\": " << jstr(r.method) << ", \"crossing_omegas\": [";
+    for (std::size_t i = 0; i < r.crossing_omegas.size(); ++i)
+      out << (i ? ", " : "") << jnum(r.crossing_omegas[i]);
+    out << "], \"max_re_0\": " << jnum(r.max_re_0)
+        << ", \"stable_without_delay\": " << (r.max_re_0 < 0 ? "true" : "false")
+        << ", \"PY\": " << jnum(g[0]) << ", \"Ppsi1\": " << jnum(g[1])
+        << ", \"Ppsi2\": " << jnum(g[2]) << ", \"speed\": " << jnum(m.speed())
+        << ", \"filter\": " << jnum(o.T_f) << ", \"lag\": " << jnum(o.T_a) << "}\n";
+  } else {
+    out << std::setprecision(12);
+    if (r.tau_margin == 0.0)
+      out << "unstable without delay (max_re " << r.max_re_0 << ")\n";
+    else if (std::isinf(r.tau_margin))
+      out << "stable for every delay\n";
+    else
+      out << "tau_margin " << r.tau_margin << " s at omega " << r.omega << " rad/s (" << r.method
+          << ")\n";
+  }
+  return 0;
+}
+
+std::vector<double> levelList(const Args& a) {
+  std::vector<double> v;
+  if (!a.has("levels")) return v;
+  std::stringstream ss(a.get("levels"));
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::size_t pos = 0;
+    double x = 0;
+    try {
+      x = std::stod(item, &pos);
+    } catch (const std::exception&) {
+      pos = 0;
+    }
+    if (pos == 0 || pos != item.size() || !std::isfinite(x) || !(x > 0.0) || x > 100.0)
+      throw UsageError("flag --levels = '" + a.get("levels") + "': '" + item +
+                       "' is not a delay in (0, 100] s");
+    v.push_back(x);
+  }
+  return v;
+}
+
+int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
+  LoopOptions o = loopOptions(a);
+  const double P2 = number(a, "ppsi2");
+  const GridAxis py = gridAxis(a, "py"), p1 = gridAxis(a, "ppsi1");
+  const std::vector<double> levels = levelList(a);
+  const std::string outFile = a.get("out");
+  const int threads = threadsFlag(a);
+  const TrailerStability m = model(a);
+  std::vector<double> xs, ys;
+  for (int i = 0; i < py.n; ++i) xs.push_back(py.at(i));
+  for (int j = 0; j < p1.n; ++j) ys.push_back(p1.at(j));
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last = t0;
+  const MarginMap map(trailerAffineLoop(m, P2, o));
+  const std::vector<MarginPoint> pts = map.grid(xs, ys, threads, [&](long done, long total) {
+    const auto now = std::chrono::steady_clock::now();
+    if (done < total && now - last < std::chrono::milliseconds(1000)) return;
+    last = now;
+    const double el = std::chrono::duration<double>(now - t0).count();
+    err << "margin-chart: " << done << "/" << total << " points, elapsed " << el << " s, ETA "
+        << (done > 0 ? el * (total - done) / done : 0.0) << " s\n";
+  });
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  try {
+    writeMarginCsv(outFile, pts);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(std::string("flag --out: ") + e.what());
+  }
+  int rc = 0;
+  if (a.has("png")) {
+    std::string script = std::string(TRAILER_CONTROL_SCRIPTS_DIR) + "/plot_margin.py";
+    if (const char* env = std::getenv("TRAILER_MARGIN_PLOT")) script = env;
+    std::ostringstream title;
+    title << "delay margin: V = " << m.speed() << " m/s, P_psi2 = " << P2 << ", T_f = " << o.T_f
+          << " s, T_a = " << o.T_a << " s";
+    std::string lv;
+    for (double l : levels) lv += (lv.empty() ? "" : ",") + jnum(l);
+    const std::string cmd = "/usr/bin/python3 " + shellQuote(script) + " --csv " +
+                            shellQuote(outFile) + " --png " + shellQuote(a.get("png")) +
+                            " --title " + shellQuote(title.str()) +
+                            (lv.empty() ? "" : " --levels " + lv) + " 1>&2";
+    if (std::system(cmd.c_str()) != 0) {
+      err << "trailer_stability: plotting failed: " << cmd << "\n";
+      rc = 1;
+    }
+  }
+  if (a.json) {
+    out << "{" << marginJson(pts, levels) << ", \"seconds\": " << jnum(secs)
+        << ", \"threads\": " << threads << ", \"out\": " << jstr(outFile)
+        << ", \"Ppsi2\": " << jnum(P2) << ", \"speed\": " << jnum(m.speed())
+        << ", \"filter\": " << jnum(o.T_f) << ", \"lag\": " << jnum(o.T_a) << "}\n";
+  } else {
+    err << "margin-chart: " << pts.size() << " points in " << secs << " s -> " << outFile << "\n";
+  }
+  return rc;
+}
+
 }  // namespace
 
 int runTrailerStability(int argc, char** argv, std::ostream& out, std::ostream& err) {
   try {
     const Args a = parse(argc, argv);
+    if (a.command == "help") {
+      out << kUsage;
+      return 0;
+    }
     if (a.command == "roots") return cmdRoots(a, out);
     if (a.command == "optimize") return cmdOptimize(a, out, err);
+    if (a.command == "boundary") return cmdBoundary(a, out, err);
+    if (a.command == "delay-margin") return cmdDelayMargin(a, out);
+    if (a.command == "margin-chart") return cmdMarginChart(a, out, err);
     return cmdChart(a, out, err);
   } catch (const UsageError& e) {
     err << "trailer_stability: " << e.what() << "\n" << kUsage;

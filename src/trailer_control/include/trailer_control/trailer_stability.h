@@ -10,6 +10,8 @@
 //   sampled:      m_j = (k^T x or u_f)(j T_s), delta(t) = m_j on [j T_s + tau, (j+1) T_s + tau);
 //                 exact discrete-time map of the state and the held samples; a multiplier mu of
 //                 the map is reported as the exponent lambda = ln(mu) / T_s (principal branch).
+//   actuator lag: T_a delta' = cmd(t) - delta, cmd the delayed (held) command: one more state
+//                 between the delayed scalar and the plant.
 #pragma once
 
 #include <complex>
@@ -33,10 +35,11 @@ struct LoopOptions {
   double tau = 0.0;  // feedback delay [s], >= 0
   double T_f = 0.0;  // measurement filter time constant [s], 0 = no filter
   double T_s = 0.0;  // sample-and-hold period [s], 0 = continuous controller
+  double T_a = 0.0;  // first-order steering-actuator lag [s], 0 = none: T_a delta' = cmd - delta
 };
 
-// Throws trailer_dynamics::ParamError naming "delay", "filter" or "sample" when a value is not
-// finite or negative (or absurdly large: > 100 s).
+// Throws trailer_dynamics::ParamError naming "delay", "filter", "sample" or "lag" when a value is
+// not finite or negative (or absurdly large: > 100 s).
 void validate(const LoopOptions& o);
 void validate(const TrailerGains& g);  // finite; ParamError "P_Y", "P_psi1", "P_psi2"
 
@@ -47,6 +50,10 @@ struct Spectrum {
   bool converged = true;                    // root engine self-check
   int nodes_used = 0;                       // Chebyshev nodes (0: no delay or sampled)
 };
+
+// The loop with a first-order lag T > 0 [s] between the delayed scalar and the input b (one more
+// state, last): T d' = u(t - tau) - d, x' = A x + b d.
+RankOneDde withInputLag(const RankOneDde& sys, double T);
 
 // Spectrum of the exact sample-and-hold map of a continuous rank-one loop (delay sys.tau).
 Spectrum sampledSpectrum(const RankOneDde& sys, double T_s, int count = 6);
@@ -62,7 +69,8 @@ class TrailerStability {
   double speed() const { return V_; }
   const trailer_dynamics::Linearisation& linearisation() const { return lin_; }
 
-  // The continuous rank-one loop (with the filter state when T_f > 0; the delay o.tau).
+  // The continuous rank-one loop (with the filter state when T_f > 0, the actuator state when
+  // T_a > 0; the delay o.tau).
   RankOneDde closedLoop(const TrailerGains& g, const LoopOptions& o) const;
 
   // Rightmost `count` roots, max_re and the unstable count (continuous or sampled).

@@ -1,0 +1,39 @@
+// Files of the exact boundaries and margin maps (generic: no vehicle knowledge; written by both
+// stability tools and read by the plot scripts).
+//
+//   boundary CSV:  curve,kind,omega,<x>,<y>        one row per point (kind static|hopf|sampled)
+//   regions CSV:   region,unstable_roots,ring,<x>,<y>   ring 0 = outer boundary, 1.. = holes
+//   margin CSV:    <x>,<y>,tau_margin,omega,delay_helps   (tau_margin inf = every tau stable)
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "trailer_control/d_boundary.h"
+#include "trailer_control/delay_margin.h"
+
+namespace trailer_control {
+
+// Throws std::runtime_error when the file cannot be written.
+void writeBoundaryCsv(const std::string& path, const std::vector<BoundaryCurve>& curves,
+                      const std::string& x = "PY", const std::string& y = "Ppsi1");
+void writeRegionsCsv(const std::string& path, const std::vector<Region>& regions,
+                     const std::string& x = "PY", const std::string& y = "Ppsi1");
+void writeMarginCsv(const std::string& path, const std::vector<MarginPoint>& pts,
+                    const std::string& x = "PY", const std::string& y = "Ppsi1");
+
+// JSON fragments: `"curves": [...], "points": N, "regions": [...]` (without braces).
+std::string boundaryJson(const std::vector<BoundaryCurve>& curves,
+                         const std::vector<Region>& regions);
+// `"points": .., "stable_at_zero": .., "stable_every_tau": .., "delay_helps": {...}`.
+std::string marginJson(const std::vector<MarginPoint>& pts, const std::vector<double>& levels);
+
+// "out.csv" -> "out<suffix>" (or out + suffix when there is no .csv).
+std::string sidecarName(const std::string& out, const std::string& suffix);
+// Single-quoted for /bin/sh.
+std::string shellQuote(const std::string& s);
+// Number for JSON (null when not finite).
+std::string jsonNumber(double v);
+
+}  // namespace trailer_control
