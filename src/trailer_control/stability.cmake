@@ -32,7 +32,7 @@ install(TARGETS ${PROJECT_NAME}_stability ${PROJECT_NAME}_stability_cli
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
 install(TARGETS trailer_stability RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-catkin_install_python(PROGRAMS scripts/plot_chart.py scripts/stability_figures.py
+catkin_install_python(PROGRAMS scripts/plot_chart.py scripts/plot_margin.py scripts/stability_figures.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Benchmarks (Google Benchmark), printed figures; built when the library is found

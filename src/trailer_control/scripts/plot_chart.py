@@ -6,7 +6,11 @@ domain), the static boundary P_Y = 0 (a zero root: Y is not fed back) in red and
 boundary (max_re = 0 away from P_Y = 0, a complex pair on the imaginary axis) in black.
 
     /usr/bin/python3 plot_chart.py --csv chart.csv --png chart.png [--title T]
-                                   [--mark PY,Ppsi1[,label]] ...
+                                   [--boundary B.csv --regions R.csv] [--mark PY,Ppsi1[,label]]
+
+With --boundary/--regions (written by `trailer_stability chart --png` and `boundary`), the
+stable domain and its edges are drawn from the exact D-subdivision curves and region polygons;
+the decay-rate levels stay from the grid.
 
 The C++ tool computes; this script only draws. Also imported by stability_figures.py.
 """
@@ -53,11 +57,84 @@ def decay_levels(mre, stable, n=6):
     return sorted(-step * k for k in range(1, n + 1))
 
 
-def draw(ax, path, label=None, color="tab:blue", fill=True, levels=True, boundary_color="k"):
-    """Draws one chart into ax. Returns the (PY, Ppsi1, max_re, unstable) arrays."""
+def read_boundary(path):
+    """Returns a list of (kind, [x...], [y...]) curves of a boundary CSV."""
+    curves = {}
+    with open(path, newline="") as f:
+        r = csv.reader(f)
+        header = next(r)
+        if header[:3] != ["curve", "kind", "omega"] or len(header) < 5:
+            raise ValueError("%s: unexpected header %s" % (path, header))
+        for row in r:
+            if not row:
+                continue
+            c = curves.setdefault(int(row[0]), (row[1], [], []))
+            c[1].append(float(row[3]))
+            c[2].append(float(row[4]))
+    return [curves[k] for k in sorted(curves)]
+
+
+def read_regions(path):
+    """Returns a list of (unstable_roots, [rings]) with rings as (xs, ys); ring 0 is outer."""
+    regions = {}
+    with open(path, newline="") as f:
+        r = csv.reader(f)
+        header = next(r)
+        if header[:3] != ["region", "unstable_roots", "ring"] or len(header) < 5:
+            raise ValueError("%s: unexpected header %s" % (path, header))
+        for row in r:
+            if not row:
+                continue
+            g = regions.setdefault(int(row[0]), (int(row[1]), {}))
+            ring = g[1].setdefault(int(row[2]), ([], []))
+            ring[0].append(float(row[3]))
+            ring[1].append(float(row[4]))
+    return [(regions[k][0], [regions[k][1][i] for i in sorted(regions[k][1])])
+            for k in sorted(regions)]
+
+
+def draw_exact(ax, boundary, regions, color="tab:blue", fill=True, boundary_color="k"):
+    """The exact stable domain (regions with no unstable root) and boundary curves."""
+    from matplotlib.path import Path
+    from matplotlib.patches import PathPatch
+    if fill:
+        for n, rings in read_regions(regions):
+            if n != 0:
+                continue
+            verts, codes = [], []
+            for xs, ys in rings:
+                pts = list(zip(xs, ys))
+                verts += pts + [pts[0]]
+                codes += [Path.MOVETO] + [Path.LINETO] * (len(pts) - 1) + [Path.CLOSEPOLY]
+            ax.add_patch(PathPatch(Path(verts, codes), facecolor=color, alpha=0.35,
+                                   edgecolor="none"))
+    for kind, xs, ys in read_boundary(boundary):
+        if kind == "static":
+            ax.plot(xs, ys, color="r", linewidth=1.5)
+        else:
+            ax.plot(xs, ys, color=boundary_color, linewidth=1.2)
+
+
+def draw(ax, path, label=None, color="tab:blue", fill=True, levels=True, boundary_color="k",
+         boundary=None, regions=None):
+    """Draws one chart into ax. Returns the (PY, Ppsi1, max_re, unstable) arrays. With
+    boundary/regions files the domain and its edges are the exact ones."""
     py, p1, mre, uns = read_chart(path)
     X, Y = np.meshgrid(py, p1, indexing="ij")
     stable = (uns == 0) & (mre < 0)
+    if boundary and regions:
+        draw_exact(ax, boundary, regions, color=color, fill=fill, boundary_color=boundary_color)
+        if levels:
+            lv = decay_levels(mre, stable)
+            if lv:
+                masked = np.where(stable, mre, np.nan)
+                cs = ax.contour(X, Y, masked, levels=lv, colors=color, linewidths=0.6, alpha=0.9)
+                ax.clabel(cs, fmt="%.2f", fontsize=6)
+        ax.set_xlabel("$P_Y$ [rad/m]")
+        ax.set_ylabel(r"$P_{\psi_1}$ [-]")
+        ax.set_xlim(py.min(), py.max())
+        ax.set_ylim(p1.min(), p1.max())
+        return py, p1, mre, uns
     if fill:
         ax.contourf(X, Y, stable.astype(float), levels=[0.5, 1.5], colors=[color], alpha=0.35)
     if levels:
@@ -86,10 +163,12 @@ def main(argv=None):
     ap.add_argument("--png", required=True)
     ap.add_argument("--title", default="")
     ap.add_argument("--mark", action="append", default=[], help="PY,Ppsi1[,label]")
+    ap.add_argument("--boundary", help="exact boundary CSV (curve,kind,omega,PY,Ppsi1)")
+    ap.add_argument("--regions", help="region polygons CSV (region,unstable_roots,ring,PY,Ppsi1)")
     a = ap.parse_args(argv)
     try:
         fig, ax = plt.subplots(figsize=(5.5, 4.5))
-        draw(ax, a.csv)
+        draw(ax, a.csv, boundary=a.boundary, regions=a.regions)
         for m in a.mark:
             parts = m.split(",")
             ax.plot(float(parts[0]), float(parts[1]), "ko", markersize=4)

@@ -21,7 +21,12 @@
 #include "vsc_delay/delayed_simulation.h"
 #include "vsc_delay/gain_chart.h"
 #include "vsc_delay/linear_analysis.h"
+#include "vsc_delay/vsc_margin.h"
+#include "trailer_control/boundary_io.h"
 
+#ifndef MARGIN_PLOT_SCRIPT
+#define MARGIN_PLOT_SCRIPT "plot_margin.py"
+#endif
 #ifndef VSC_SCRIPTS_DIR
 #define VSC_SCRIPTS_DIR "."
 #endif
@@ -51,7 +56,13 @@ std::string csv(double v) {
 const char* kUsage =
     "usage: vsc_stability COMMAND --params FILE --speed U [options]\n"
     "commands: linear, equilibria, roots, zeta-max, chart, dcurves, zeta-curve, phase-plane,\n"
-    "          global-map, simulate (see the package README)\n";
+    "          global-map, simulate, delay-margin, margin-chart (see the package README)\n"
+    "  vsc_stability delay-margin --params F --speed U [--steer D] [--linear] --gains KV,KR\n"
+    "                             [--json]\n"
+    "  vsc_stability margin-chart --params F --speed U [--steer D] [--linear] --kv A:B:N\n"
+    "                             --kr A:B:N [--levels t1,t2,...] --out m.csv [--png P]\n"
+    "                             [--threads T] [--json]\n"
+    "--help (-h) prints this.\n";
 
 struct Command {
   std::set<std::string> values, flags, required;
@@ -89,6 +100,11 @@ const std::map<std::string, Command>& commands() {
        {with({"delay", "kv", "kr", "out", "png", "threads"}),
         {"json", "linear"},
         {"params", "speed", "delay", "kv", "kr", "out"}}},
+      {"delay-margin", {with({"gains"}), {"json", "linear"}, {"params", "speed", "gains"}}},
+      {"margin-chart",
+       {with({"kv", "kr", "levels", "out", "png", "threads"}),
+        {"json", "linear"},
+        {"params", "speed", "kv", "kr", "out"}}},
       {"simulate",
        {with({"gains", "delay", "history", "initial", "duration", "dt", "out", "png"}),
         {"json", "linear"},
@@ -115,6 +131,11 @@ Args parse(int argc, char** argv) {
   if (argc < 2) throw UsageError(std::string("missing command\n") + kUsage);
   Args a;
   a.command = argv[1];
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      a.command = "help";
+      return a;
+    }
   const auto it = commands().find(a.command);
   if (it == commands().end()) throw UsageError("unknown command '" + a.command + "'\n" + kUsage);
   const Command& c = it->second;
@@ -326,6 +347,74 @@ std::string eqJson(const Equilibrium& e) {
          "\", \"alpha_f\": " + num(e.alpha_f) + ", \"alpha_r\": " + num(e.alpha_r) + "}";
 }
 
+int cmdDelayMargin(const Args& a, const Setup& s, std::ostream& out) {
+  const auto g = list(a, "gains", 2);
+  const trailer_control::DelayMarginResult r = vscDelayMargin(s.M, g[0], g[1]);
+  if (a.flag("json")) {
+    out << "{\"tau_margin\": " << num(r.tau_margin) << ", \"omega\": " << num(r.omega)
+        << ", \"method\": \"" << r.method << "\", \"crossing_omegas\": [";
+    for (std::size_t i = 0; i < r.crossing_omegas.size(); ++i)
+      out << (i ? ", " : "") << num(r.crossing_omegas[i]);
+    out << "], \"max_re_0\": " << num(r.max_re_0)
+        << ", \"stable_without_delay\": " << (r.max_re_0 < 0 ? "true" : "false")
+        << ", \"kv\": " << num(g[0]) << ", \"kr\": " << num(g[1])
+        << ", \"model\": \"" << (s.linear ? "linear" : "pac2002") << "\", \"v0\": " << num(s.eq.v)
+        << ", \"r0\": " << num(s.eq.r) << "}\n";
+  } else if (r.tau_margin == 0.0) {
+    out << "unstable without delay (max_re " << r.max_re_0 << ")\n";
+  } else if (std::isinf(r.tau_margin)) {
+    out << "stable for every delay\n";
+  } else {
+    out << "tau_margin " << r.tau_margin << " s at omega " << r.omega << " rad/s (" << r.method
+        << ")\n";
+  }
+  return 0;
+}
+
+int cmdMarginChart(const Args& a, const Setup& s, std::ostream& out, std::ostream& err) {
+  const GridSpec kv = grid(a, "kv", true), kr = grid(a, "kr", true);
+  std::vector<double> levels;
+  if (a.has("levels"))
+    for (double l : list(a, "levels", 0)) {
+      if (!(l > 0.0) || l > 60.0)
+        throw UsageError("--levels: " + num(l) + " is not a delay in (0, 60] s");
+      levels.push_back(l);
+    }
+  const int threads = a.has("threads") ? integer(a, "threads", a.v.at("threads"), 1, 64) : 2;
+  std::vector<double> xs, ys;
+  for (int i = 0; i < kv.n; ++i) xs.push_back(kv.at(i));
+  for (int j = 0; j < kr.n; ++j) ys.push_back(kr.at(j));
+  ProgressBar pb(err, "margin-chart");
+  const auto t0 = std::chrono::steady_clock::now();
+  const trailer_control::MarginMap map(vscAffineLoop(s.M));
+  const auto pts = map.grid(xs, ys, threads, std::ref(pb));
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  try {
+    trailer_control::writeMarginCsv(a.v.at("out"), pts, "kv", "kr");
+  } catch (const std::runtime_error& e) {
+    throw UsageError(std::string("--out: ") + e.what());
+  }
+  if (a.flag("json"))
+    out << "{" << trailer_control::marginJson(pts, levels) << ", \"seconds\": " << num(secs)
+        << ", \"threads\": " << threads << ", \"out\": \"" << a.v.at("out") << "\"}\n";
+  if (!a.has("png")) return 0;
+  std::string lv;
+  for (double l : levels) lv += (lv.empty() ? "" : ",") + num(l);
+  const std::string title = "delay margin: u = " + num(s.u) + " m/s, delta = " + num(s.delta) +
+                            " rad, " + (s.linear ? "linear" : "PAC2002 Jacobian");
+  const std::string cmd = std::string("/usr/bin/python3 ") +
+                          trailer_control::shellQuote(MARGIN_PLOT_SCRIPT) + " --csv " +
+                          trailer_control::shellQuote(a.v.at("out")) + " --png " +
+                          trailer_control::shellQuote(a.v.at("png")) + " --title " +
+                          trailer_control::shellQuote(title) +
+                          (lv.empty() ? "" : " --levels " + lv) + " 1>&2";
+  if (std::system(cmd.c_str()) != 0) {
+    err << "vsc_stability: the plot script failed (" << cmd << ")\n";
+    return 1;
+  }
+  return 0;
+}
+
 int run(const Args& a, std::ostream& out, std::ostream& err) {
   const bool json = a.flag("json");
   const std::string& c = a.command;
@@ -370,6 +459,8 @@ int run(const Args& a, std::ostream& out, std::ostream& err) {
     }
     return 0;
   }
+  if (c == "delay-margin") return cmdDelayMargin(a, s, out);
+  if (c == "margin-chart") return cmdMarginChart(a, s, out, err);
   const double tau = delayArg(a);
   if (c == "roots") {
     const auto g = list(a, "gains", 2);
@@ -605,6 +696,10 @@ int run(const Args& a, std::ostream& out, std::ostream& err) {
 int runVscStability(int argc, char** argv, std::ostream& out, std::ostream& err) {
   try {
     const Args a = parse(argc, argv);
+    if (a.command == "help") {
+      out << kUsage;
+      return 0;
+    }
     return run(a, out, err);
   } catch (const UsageError& e) {
     err << "vsc_stability: " << e.what() << "\n";

@@ -1,0 +1,20 @@
+// Delay margins of the 2-state VSC loop (paper 003, eqs. 18-21): the VSC assembly of the generic
+// delay-margin engine (trailer_control/delay_margin.h). The plant matrix is the completely
+// linearised (13) or the Jacobian (35) at the equilibrium; the feedback B = [0 0; k_v -k_r] is
+// rank one (b = [0, 1], k = [k_v, -k_r]) and affine in (k_v, k_r).
+#pragma once
+
+#include "trailer_control/d_boundary.h"
+#include "trailer_control/delay_margin.h"
+#include "vsc_delay/linear_analysis.h"
+
+namespace vsc_delay {
+
+// x = k_v, y = k_r (tau = 0; the margin engines ignore it).
+trailer_control::AffineLoop vscAffineLoop(const PlantMatrix& M);
+
+trailer_control::DelayMarginResult vscDelayMargin(
+    const PlantMatrix& M, double kv, double kr,
+    const trailer_control::DelayMarginOptions& opt = {});
+
+}  // namespace vsc_delay
