@@ -54,3 +54,10 @@ if(CATKIN_ENABLE_TESTING)
     VEHICLE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config")
   target_link_libraries(test_trailer_stability ${PROJECT_NAME}_stability_cli gtest_main)
 endif()
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_d_boundary test/test_d_boundary.cpp)
+  target_compile_definitions(test_d_boundary PRIVATE
+    VEHICLE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config")
+  target_link_libraries(test_d_boundary ${PROJECT_NAME}_stability_cli gtest_main)
+endif()

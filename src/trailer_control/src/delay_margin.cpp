@@ -264,8 +264,9 @@ DelayMarginResult delayMargin(const RankOneDde& sys_in, const DelayMarginOptions
     RankOneDde s = sys;
     s.tau = r.tau_margin * (1.0 - 1e-6);
     ok = rightmostRoots(s, ro).max_re < 0.0;
-    s.tau = r.tau_margin;
-    ok = ok && scaledResidual(s, cd(0.0, r.omega)) < 1e-8;
+    // D / p = 1 - e^{-i w tau} G(i w) vanishes at the crossing.
+    const cd e = std::exp(cd(0.0, -r.omega * r.tau_margin));
+    ok = ok && std::abs(1.0 - e * loopGain(sys, r.omega)) < 1e-8;
   } else {
     for (double t : {0.01, 0.1, 1.0, 10.0}) {
       RankOneDde s = sys;

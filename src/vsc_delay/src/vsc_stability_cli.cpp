@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "trailer_control/boundary_io.h"
 #include "trailer_control/dde_roots.h"
 #include "trailer_dynamics/param_file.h"
 #include "vsc_delay/bicycle_model.h"
@@ -22,7 +23,6 @@
 #include "vsc_delay/gain_chart.h"
 #include "vsc_delay/linear_analysis.h"
 #include "vsc_delay/vsc_margin.h"
-#include "trailer_control/boundary_io.h"
 
 #ifndef MARGIN_PLOT_SCRIPT
 #define MARGIN_PLOT_SCRIPT "plot_margin.py"
@@ -357,8 +357,8 @@ int cmdDelayMargin(const Args& a, const Setup& s, std::ostream& out) {
       out << (i ? ", " : "") << num(r.crossing_omegas[i]);
     out << "], \"max_re_0\": " << num(r.max_re_0)
         << ", \"stable_without_delay\": " << (r.max_re_0 < 0 ? "true" : "false")
-        << ", \"kv\": " << num(g[0]) << ", \"kr\": " << num(g[1])
-        << ", \"model\": \"" << (s.linear ? "linear" : "pac2002") << "\", \"v0\": " << num(s.eq.v)
+        << ", \"kv\": " << num(g[0]) << ", \"kr\": " << num(g[1]) << ", \"model\": \""
+        << (s.linear ? "linear" : "pac2002") << "\", \"v0\": " << num(s.eq.v)
         << ", \"r0\": " << num(s.eq.r) << "}\n";
   } else if (r.tau_margin == 0.0) {
     out << "unstable without delay (max_re " << r.max_re_0 << ")\n";
@@ -402,12 +402,11 @@ int cmdMarginChart(const Args& a, const Setup& s, std::ostream& out, std::ostrea
   for (double l : levels) lv += (lv.empty() ? "" : ",") + num(l);
   const std::string title = "delay margin: u = " + num(s.u) + " m/s, delta = " + num(s.delta) +
                             " rad, " + (s.linear ? "linear" : "PAC2002 Jacobian");
-  const std::string cmd = std::string("/usr/bin/python3 ") +
-                          trailer_control::shellQuote(MARGIN_PLOT_SCRIPT) + " --csv " +
-                          trailer_control::shellQuote(a.v.at("out")) + " --png " +
-                          trailer_control::shellQuote(a.v.at("png")) + " --title " +
-                          trailer_control::shellQuote(title) +
-                          (lv.empty() ? "" : " --levels " + lv) + " 1>&2";
+  const std::string cmd =
+      std::string("/usr/bin/python3 ") + trailer_control::shellQuote(MARGIN_PLOT_SCRIPT) +
+      " --csv " + trailer_control::shellQuote(a.v.at("out")) + " --png " +
+      trailer_control::shellQuote(a.v.at("png")) + " --title " +
+      trailer_control::shellQuote(title) + (lv.empty() ? "" : " --levels " + lv) + " 1>&2";
   if (std::system(cmd.c_str()) != 0) {
     err << "vsc_stability: the plot script failed (" << cmd << ")\n";
     return 1;
