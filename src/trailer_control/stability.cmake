@@ -42,7 +42,9 @@ if(benchmark_FOUND)
   target_link_libraries(bench_dde_roots ${PROJECT_NAME}_stability benchmark::benchmark)
   add_executable(bench_stability_chart benchmark/bench_stability_chart.cpp)
   target_link_libraries(bench_stability_chart ${PROJECT_NAME}_stability benchmark::benchmark)
-  install(TARGETS bench_dde_roots bench_stability_chart
+  add_executable(bench_boundary benchmark/bench_boundary.cpp)
+  target_link_libraries(bench_boundary ${PROJECT_NAME}_stability benchmark::benchmark)
+  install(TARGETS bench_dde_roots bench_stability_chart bench_boundary
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 

@@ -94,11 +94,18 @@ def read_regions(path):
 
 
 def draw_exact(ax, boundary, regions, color="tab:blue", fill=True, boundary_color="k"):
-    """The exact stable domain (regions with no unstable root) and boundary curves."""
+    """The exact stable domain (regions with no unstable root) and boundary curves. `regions`
+    is a regions CSV path or the JSON list of `trailer_stability boundary`."""
     from matplotlib.path import Path
     from matplotlib.patches import PathPatch
     if fill:
-        for n, rings in read_regions(regions):
+        if isinstance(regions, str):
+            regions = read_regions(regions)
+        else:  # the "regions" list of `trailer_stability boundary --json`
+            regions = [(r["unstable_roots"],
+                        [([v[0] for v in ring], [v[1] for v in ring])
+                         for ring in [r["vertices"]] + r["holes"]]) for r in regions]
+        for n, rings in regions:
             if n != 0:
                 continue
             verts, codes = [], []
@@ -122,7 +129,7 @@ def draw(ax, path, label=None, color="tab:blue", fill=True, levels=True, boundar
     py, p1, mre, uns = read_chart(path)
     X, Y = np.meshgrid(py, p1, indexing="ij")
     stable = (uns == 0) & (mre < 0)
-    if boundary and regions:
+    if boundary and regions is not None:
         draw_exact(ax, boundary, regions, color=color, fill=fill, boundary_color=boundary_color)
         if levels:
             lv = decay_levels(mre, stable)

@@ -7,6 +7,11 @@
   fig5_rig.png      the 1:10 rig (Table 2), V = -0.3 m/s, P_psi2 = 10 (Fig. 5) without and with
                     feedback delay and measurement filter.
   delay_full.png    full-scale vehicle, V = -1 m/s, P_psi2 = 10, growing delay.
+  margin_full.png   full-scale vehicle, V = -1 m/s, P_psi2 = 10: delay-margin map with level
+                    lines and the "delay helps" region.
+
+Stable domains and their edges are the exact D-subdivision boundaries (`boundary`); the
+decay-rate levels come from the grid charts.
 
     /usr/bin/python3 stability_figures.py --tool PATH/trailer_stability --config DIR --out DIR
                                           [--n 160]
@@ -43,12 +48,29 @@ def run(tool, args):
 
 
 def chart(tool, params, speed, ppsi2, py, p1, n, out, delay=0.0, filt=0.0, sample=0.0):
+    """Grid chart (decay-rate levels) and the exact boundary of its window. Returns
+    (chart CSV, boundary CSV, regions list)."""
+    loop = ["--delay", str(delay), "--filter", str(filt), "--sample", str(sample)]
     if not os.path.exists(out):
         run(tool, ["chart", "--params", params, "--speed", str(speed), "--ppsi2", str(ppsi2),
                    "--py", "%g:%g:%d" % (py[0], py[1], n), "--ppsi1", "%g:%g:%d" % (p1[0], p1[1], n),
-                   "--delay", str(delay), "--filter", str(filt), "--sample", str(sample),
-                   "--out", out, "--json"])
-    return out
+                   "--out", out, "--json"] + loop)
+    bcsv = out[:-4] + "_boundary.csv"
+    bjson = out[:-4] + "_boundary.json"
+    if not os.path.exists(bjson):
+        text = run(tool, ["boundary", "--params", params, "--speed", str(speed), "--ppsi2",
+                          str(ppsi2), "--py", "%g:%g" % py, "--ppsi1", "%g:%g" % p1,
+                          "--out", bcsv, "--json"] + loop)
+        with open(bjson, "w") as f:
+            f.write(text)
+    with open(bjson) as f:
+        regions = json.load(f)["regions"]
+    return out, bcsv, regions
+
+
+def draw(ax, c, **kw):
+    f, bcsv, regions = c
+    return plot_chart.draw(ax, f, boundary=bcsv, regions=regions, **kw)
 
 
 def optimum(tool, params, speed, ppsi2, delay=0.0, filt=0.0):
@@ -79,7 +101,7 @@ def main():
         for k, (v, c) in enumerate(zip(speeds, colors)):
             f = chart(a.tool, full, v, p2, FULL_PY, FULL_P1, a.n,
                       os.path.join(csvdir, "full_v%g_p%g.csv" % (v, p2)))
-            plot_chart.draw(ax, f, color=c, fill=True, levels=(k == 0), boundary_color=c)
+            draw(ax, f, color=c, fill=True, levels=(k == 0), boundary_color=c)
         ax.set_title(r"$P_{\psi_2}$ = %g; V = %s m/s" % (p2, ", ".join("%g" % v for v in speeds)),
                      fontsize=9)
     opt = optimum(a.tool, full, -1.0, 10.0)
@@ -100,10 +122,11 @@ def main():
     for ax, (tau, tf) in zip(axes.flat, cases):
         f = chart(a.tool, rig, -0.3, 10.0, RIG_PY, RIG_P1, a.n,
                   os.path.join(csvdir, "rig_tau%g_tf%g.csv" % (tau, tf)), delay=tau, filt=tf)
-        plot_chart.draw(ax, f)
+        draw(ax, f)
         if (tau, tf) != (0.0, 0.0):
-            base = os.path.join(csvdir, "rig_tau0_tf0.csv")
-            plot_chart.draw(ax, base, fill=False, levels=False, boundary_color="0.5")
+            base = chart(a.tool, rig, -0.3, 10.0, RIG_PY, RIG_P1, a.n,
+                         os.path.join(csvdir, "rig_tau0_tf0.csv"))
+            draw(ax, base, fill=False, levels=False, boundary_color="0.5")
         ax.set_title(r"rig, V = -0.3 m/s, $P_{\psi_2}$ = 10, $\tau$ = %g s, $T_f$ = %g s" % (tau, tf),
                      fontsize=9)
     fig.suptitle("1:10 rig (Table 2): delay and filter shrink the stable domain (grey: no delay)",
@@ -117,14 +140,20 @@ def main():
     for tau, c in zip([0.0, 0.1, 0.2, 0.3], ["tab:blue", "tab:green", "tab:orange", "tab:red"]):
         f = chart(a.tool, full, -1.0, 10.0, FULL_PY, FULL_P1, a.n,
                   os.path.join(csvdir, "full_delay%g.csv" % tau), delay=tau)
-        plot_chart.draw(ax, f, color=c, fill=(tau == 0.0), levels=False, boundary_color=c)
+        draw(ax, f, color=c, fill=(tau == 0.0), levels=False, boundary_color=c)
         ax.plot([], [], color=c, label=r"$\tau$ = %g s" % tau)
     ax.legend(fontsize=8)
     ax.set_title(r"Table 1, V = -1 m/s, $P_{\psi_2}$ = 10: dynamic boundary vs delay", fontsize=9)
     fig.tight_layout()
     fig.savefig(os.path.join(a.out, "delay_full.png"), dpi=110)
     plt.close(fig)
-    print(json.dumps({"optimum_v-1_p10": opt}))
+    # Delay-margin map.
+    mjson = json.loads(run(a.tool, ["margin-chart", "--params", full, "--speed", "-1", "--ppsi2",
+                                    "10", "--py", "-2.5:0:%d" % (2 * a.n),
+                                    "--ppsi1", "-1:12:%d" % (2 * a.n), "--levels", "0.05,0.1,0.3",
+                                    "--out", os.path.join(csvdir, "margin_full.csv"), "--png",
+                                    os.path.join(a.out, "margin_full.png"), "--json"]))
+    print(json.dumps({"optimum_v-1_p10": opt, "margin_full": mjson}))
     return 0
 
 
