@@ -262,8 +262,32 @@ def plot_decay(run, summary, path):
 
 
 def draw_chart(ax, chart, title=""):
-    """Stable domain (max_re < 0, shaded) and its boundary max_re = 0 on (P_Y, P_psi1)."""
+    """Stable domain (max_re < 0, shaded) and its boundary max_re = 0 on (P_Y, P_psi1): the
+    exact D-subdivision curves and regions when the chart has them, else the grid's."""
     PY, P1, M = chart["PY"], chart["Ppsi1"], chart["max_re"]
+    if chart.get("boundary") is not None and chart.get("regions") is not None:
+        from matplotlib.path import Path
+        from matplotlib.patches import PathPatch
+        for n, rings in chart["regions"]:
+            if n != 0 or not rings or not rings[0]:
+                continue
+            verts, codes = [], []
+            for ring in rings:
+                pts = [tuple(v) for v in ring]
+                verts += pts + [pts[0]]
+                codes += [Path.MOVETO] + [Path.LINETO] * (len(pts) - 1) + [Path.CLOSEPOLY]
+            ax.add_patch(PathPatch(Path(verts, codes), facecolor="#cfe3ff", edgecolor="none"))
+        for kind, xs, ys in chart["boundary"]:
+            if kind == "static":
+                ax.plot(xs, ys, color="r", lw=0.8, ls="--")
+            else:
+                ax.plot(xs, ys, color="b", lw=1.5)
+        ax.set_xlim(PY.min(), PY.max())
+        ax.set_ylim(P1.min(), P1.max())
+        ax.set_xlabel("P_Y [rad/m]")
+        ax.set_ylabel("P_psi1 [-]")
+        ax.set_title(title)
+        return
     X, Yg = np.meshgrid(PY, P1)
     stable = np.where(np.isfinite(M), (M < 0).astype(float), np.nan)
     ax.contourf(X, Yg, stable, levels=[0.5, 1.5], colors=["#cfe3ff"])

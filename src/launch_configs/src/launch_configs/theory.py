@@ -88,7 +88,32 @@ def chart(params_file, V, P_psi2, py_range, ppsi1_range, out_csv, tau=0.0, T_f=0
     _run(cmd, timeout)
     res = read_chart_csv(out_csv)
     res["command"] = " ".join(shlex.quote(c) for c in cmd)
+    # The exact boundaries of the same window (D-subdivision); the grid stays for the levels.
+    win = lambda r: "%r:%r" % (float(r[0]), float(r[1]))  # noqa: E731
+    bcsv = (out_csv[:-4] if out_csv.endswith(".csv") else out_csv) + "_boundary.csv"
+    bcmd = tool_command(tool) + ["boundary", "--params", params_file, "--speed", repr(float(V)),
+                                 "--ppsi2", repr(float(P_psi2)), "--py", win(py_range),
+                                 "--ppsi1", win(ppsi1_range), "--out", bcsv, "--json"] + \
+        _loop_flags(tau, T_f, T_s)
+    try:
+        j = json.loads(_run(bcmd, timeout).stdout)
+        res["regions"] = [(int(g["unstable_roots"]), [g["vertices"]] + list(g["holes"]))
+                          for g in j["regions"]]
+        res["boundary"] = read_boundary_csv(bcsv)
+    except (TheoryError, ValueError, KeyError, TypeError) as e:
+        res["boundary_error"] = str(e)
     return res
+
+
+def read_boundary_csv(path):
+    """Curves of a `trailer_stability boundary` CSV: list of (kind, [PY...], [Ppsi1...])."""
+    curves = {}
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            c = curves.setdefault(int(r["curve"]), (r["kind"], [], []))
+            c[1].append(float(r["PY"]))
+            c[2].append(float(r["Ppsi1"]))
+    return [curves[k] for k in sorted(curves)]
 
 
 def read_chart_csv(path):
