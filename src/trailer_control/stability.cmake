@@ -44,7 +44,7 @@ if(benchmark_FOUND)
   target_link_libraries(bench_stability_chart ${PROJECT_NAME}_stability benchmark::benchmark)
   add_executable(bench_boundary benchmark/bench_boundary.cpp)
   target_link_libraries(bench_boundary ${PROJECT_NAME}_stability benchmark::benchmark)
-  install(TARGETS bench_dde_roots bench_stability_chart bench_boundary
+  install(TARGETS bench_boundary bench_dde_roots bench_stability_chart
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 

@@ -42,8 +42,8 @@ add_library(${PROJECT_NAME}_core
   src/gain_chart.cpp
   src/linear_analysis.cpp
   src/tyre.cpp
-  src/vsc_params.cpp
   src/vsc_margin.cpp
+  src/vsc_params.cpp
   src/vsc_plant.cpp
   src/yaw_moment_controller.cpp
 )

@@ -99,7 +99,16 @@ std::string boundaryJson(const std::vector<BoundaryCurve>& curves,
       << ", \"omega_last\": " << jsonNumber(k.points.back().omega)
       << ", \"crossing_roots\": " << k.crossing_roots << ", \"unstable_side\": \"" << side << "\"}";
   }
-  s << "], \"points\": " << points << ", \"regions\": [";
+  s << "], \"point_count\": " << points << ", \"points\": [";
+  bool first = true;
+  for (std::size_t c = 0; c < curves.size(); ++c)
+    for (const CurvePoint& p : curves[c].points) {
+      s << (first ? "" : ", ") << "{\"curve\": " << c << ", \"kind\": \""
+        << crossingKindName(curves[c].kind) << "\", \"omega\": " << jsonNumber(p.omega)
+        << ", \"x\": " << jsonNumber(p.x) << ", \"y\": " << jsonNumber(p.y) << "}";
+      first = false;
+    }
+  s << "], \"regions\": [";
   for (std::size_t r = 0; r < regions.size(); ++r) {
     const Region& g = regions[r];
     s << (r ? ", " : "") << "{\"vertices\": " << ring(g.vertices) << ", \"holes\": [";

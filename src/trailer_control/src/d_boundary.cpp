@@ -114,6 +114,33 @@ void validateWindow(const GainWindow& w) {
 
 namespace {
 
+// Liang-Barsky clip of p + t (q - p), t in [0, 1], to the box [lo, hi]^2.
+bool clipBox(const Eigen::Vector2d& p, const Eigen::Vector2d& q, double lo, double hi, double& t0,
+             double& t1) {
+  t0 = 0.0;
+  t1 = 1.0;
+  const Eigen::Vector2d d = q - p;
+  const double P[4] = {-d[0], d[0], -d[1], d[1]};
+  const double Q[4] = {p[0] - lo, hi - p[0], p[1] - lo, hi - p[1]};
+  for (int i = 0; i < 4; ++i) {
+    if (P[i] == 0.0) {
+      if (Q[i] < 0.0) return false;
+    } else {
+      const double r = Q[i] / P[i];
+      if (P[i] < 0.0)
+        t0 = std::max(t0, r);
+      else
+        t1 = std::min(t1, r);
+      if (t0 > t1) return false;
+    }
+  }
+  return true;
+}
+
+bool clipUnit(const Eigen::Vector2d& p, const Eigen::Vector2d& q, double& t0, double& t1) {
+  return clipBox(p, q, 0.0, 1.0, t0, t1);
+}
+
 struct Sample {
   double t = 0.0;           // omega (continuous) or theta (discrete)
   double u = 0.0, v = 0.0;  // normalised gains (window = [0, 1]^2)
@@ -158,24 +185,8 @@ class Tracer {
 
   // Does the segment a-b come near the window (box [-0.25, 1.25]^2)?
   static bool near(const Sample& a, const Sample& b) {
-    const double lo = -0.25, hi = 1.25;
-    double t0 = 0.0, t1 = 1.0;
-    const double du = b.u - a.u, dv = b.v - a.v;
-    const double p[4] = {-du, du, -dv, dv};
-    const double q[4] = {a.u - lo, hi - a.u, a.v - lo, hi - a.v};
-    for (int i = 0; i < 4; ++i) {
-      if (p[i] == 0.0) {
-        if (q[i] < 0.0) return false;
-      } else {
-        const double r = q[i] / p[i];
-        if (p[i] < 0.0)
-          t0 = std::max(t0, r);
-        else
-          t1 = std::min(t1, r);
-        if (t0 > t1) return false;
-      }
-    }
-    return true;
+    double t0, t1;
+    return clipBox(Eigen::Vector2d(a.u, a.v), Eigen::Vector2d(b.u, b.v), -0.25, 1.25, t0, t1);
   }
 
   // Appends the refined points after a, up to and including b, to the current branch (or
@@ -330,28 +341,6 @@ class Tracer {
   std::vector<Sample> cur_;
   std::vector<std::vector<Sample>> branches_;
 };
-
-// Liang-Barsky clip of p + t (q - p), t in [0, 1], to [0, 1]^2.
-bool clipUnit(const Eigen::Vector2d& p, const Eigen::Vector2d& q, double& t0, double& t1) {
-  t0 = 0.0;
-  t1 = 1.0;
-  const Eigen::Vector2d d = q - p;
-  const double P[4] = {-d[0], d[0], -d[1], d[1]};
-  const double Q[4] = {p[0], 1.0 - p[0], p[1], 1.0 - p[1]};
-  for (int i = 0; i < 4; ++i) {
-    if (P[i] == 0.0) {
-      if (Q[i] < 0.0) return false;
-    } else {
-      const double r = Q[i] / P[i];
-      if (P[i] < 0.0)
-        t0 = std::max(t0, r);
-      else
-        t1 = std::min(t1, r);
-      if (t0 > t1) return false;
-    }
-  }
-  return true;
-}
 
 // The line d1 x + d2 y + d0 = 0 (real coefficients) clipped to the window.
 bool lineInWindow(double d0, double d1, double d2, const GainWindow& w, CurvePoint& a,

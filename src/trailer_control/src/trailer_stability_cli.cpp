@@ -167,7 +167,7 @@ std::vector<double> numberList(const Args& a, const std::string& flag, std::size
                        "' is not a finite number");
     v.push_back(x);
   }
-  if (v.size() != n) {
+  if (n > 0 && v.size() != n) {  // n = 0: any number of values
     std::ostringstream m;
     m << "flag --" << flag << " = '" << a.get(flag) << "' needs " << n
       << " comma-separated values (PY,Ppsi1,Ppsi2)";
@@ -508,23 +508,12 @@ int cmdDelayMargin(const Args& a, std::ostream& out) {
 }
 
 std::vector<double> levelList(const Args& a) {
-  std::vector<double> v;
-  if (!a.has("levels")) return v;
-  std::stringstream ss(a.get("levels"));
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t pos = 0;
-    double x = 0;
-    try {
-      x = std::stod(item, &pos);
-    } catch (const std::exception&) {
-      pos = 0;
-    }
-    if (pos == 0 || pos != item.size() || !std::isfinite(x) || !(x > 0.0) || x > 100.0)
-      throw UsageError("flag --levels = '" + a.get("levels") + "': '" + item +
-                       "' is not a delay in (0, 100] s");
-    v.push_back(x);
-  }
+  if (!a.has("levels")) return {};
+  const std::vector<double> v = numberList(a, "levels", 0);
+  for (double x : v)
+    if (!(x > 0.0) || x > 100.0)
+      throw UsageError("flag --levels = '" + a.get("levels") + "': " + jnum(x) +
+                       " is not a delay in (0, 100] s");
   return v;
 }
 

@@ -483,6 +483,8 @@ TEST(BoundaryCli, CsvJsonAndErrors) {
                   "--ppsi1", "-5:30", "--delay", "0.1", "--lag", "0.02", "--out", out, "--json"});
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("\"curves\": ["), std::string::npos);
+  EXPECT_NE(r.out.find("\"points\": [{\"curve\": 0, \"kind\": \"static\", \"omega\": 0, \"x\": "),
+            std::string::npos);
   EXPECT_NE(r.out.find("\"regions\": [{\"vertices\": [["), std::string::npos);
   EXPECT_NE(r.out.find("\"unstable_roots\": 0"), std::string::npos);
   EXPECT_NE(r.out.find("\"lag\": 0.02"), std::string::npos);

@@ -23,7 +23,8 @@ void writeRegionsCsv(const std::string& path, const std::vector<Region>& regions
 void writeMarginCsv(const std::string& path, const std::vector<MarginPoint>& pts,
                     const std::string& x = "PY", const std::string& y = "Ppsi1");
 
-// JSON fragments: `"curves": [...], "points": N, "regions": [...]` (without braces).
+// JSON fragments: `"curves": [...], "point_count": N, "points": [{curve, kind, omega, x, y}],
+// "regions": [...]` (without braces; x, y are the two gains, as in the CSV).
 std::string boundaryJson(const std::vector<BoundaryCurve>& curves,
                          const std::vector<Region>& regions);
 // `"points": .., "stable_at_zero": .., "stable_every_tau": .., "delay_helps": {...}`.
