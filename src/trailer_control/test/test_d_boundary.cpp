@@ -241,6 +241,39 @@ TEST(DBoundary, RegionsCarryTheEngineCount) {
   }
 }
 
+// Crossing direction: stepping off a curve to its unstable side adds the crossing roots (2 for a
+// Hopf or sampled pair, 1 for the static line), by the engine's count on both sides.
+TEST(DBoundary, CrossingDirectionMatchesTheEngineCount) {
+  const TrailerStability m = vehicle(kFull, -1.0);
+  int checked = 0;
+  for (const LoopOptions& o :
+       {LoopOptions{}, LoopOptions{0.1, 0.0, 0.0, 0.0}, LoopOptions{0.0, 0.0, 0.05, 0.0}}) {
+    const TrailerBoundary b = trailerBoundary(m, 10.0, o, kFullWindow, false);
+    for (const BoundaryCurve& c : b.curves) {
+      if (c.unstable_side == 0) continue;
+      for (std::size_t i = 1; i + 2 < c.points.size();
+           i += std::max<std::size_t>(1, c.points.size() / 5)) {
+        const CurvePoint &p = c.points[i], &q = c.points[i + 1];
+        // Normal in window-scaled coordinates, left of the direction of travel.
+        const double W = 3.5, H = 35.0;
+        const Eigen::Vector2d d((q.x - p.x) / W, (q.y - p.y) / H);
+        if (d.norm() < 1e-9) continue;
+        const Eigen::Vector2d nl = Eigen::Vector2d(-d[1], d[0]).normalized() * 2e-4;
+        const double mx = 0.5 * (p.x + q.x), my = 0.5 * (p.y + q.y);
+        // Not next to the static line P_Y = 0 (the step would cross it as well).
+        if (c.kind != CrossingKind::kStatic && std::abs(mx) < 1e-3 * W) continue;
+        const double s = c.unstable_side;
+        const int nu = m.spectrum({mx + s * nl[0] * W, my + s * nl[1] * H, 10.0}, o, 1).unstable;
+        const int ns = m.spectrum({mx - s * nl[0] * W, my - s * nl[1] * H, 10.0}, o, 1).unstable;
+        EXPECT_EQ(nu - ns, c.crossing_roots)
+            << crossingKindName(c.kind) << " at " << mx << ", " << my << " tau " << o.tau;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 10);
+}
+
 // The static line P_Y = 0 (a zero root: Y is not fed back otherwise) bounds the stable region.
 TEST(DBoundary, StaticLineBoundsTheStableRegion) {
   const TrailerStability m = vehicle(kFull, -1.0);
