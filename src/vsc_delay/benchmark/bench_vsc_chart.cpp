@@ -6,6 +6,7 @@
 #include "vsc_delay/bicycle_model.h"
 #include "vsc_delay/gain_chart.h"
 #include "vsc_delay/linear_analysis.h"
+#include "vsc_delay/vsc_margin.h"
 
 using namespace vsc_delay;
 
@@ -43,6 +44,24 @@ BENCHMARK(BM_Chart400_OversteerLinear_tau02)
     ->UseRealTime()
     ->Iterations(3);
 BENCHMARK(BM_Chart400_UndersteerPac2002_tau02)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Iterations(3);
+// 400 x 400 delay-margin map of the 2-state loop (linear oversteer, 35 m/s), 2 threads.
+static void BM_MarginMap400_OversteerLinear(benchmark::State& st) {
+  const trailer_control::MarginMap map(vscAffineLoop(plant("vsc_oversteer.yaml", true)));
+  std::vector<double> kv, kr;
+  for (int i = 0; i < 400; ++i) {
+    kv.push_back(-1.0 + 4.0 * i / 399.0);
+    kr.push_back(-10.0 + 40.0 * i / 399.0);
+  }
+  for (auto _ : st) {
+    auto m = map.grid(kv, kr, 2);
+    benchmark::DoNotOptimize(m.data());
+  }
+}
+BENCHMARK(BM_MarginMap400_OversteerLinear)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime()
