@@ -360,7 +360,7 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
   if (unconverged)
     err << "chart: warning: " << unconverged << " points did not pass the self-check\n";
   int rc = 0;
-  std::string boundaryFiles;
+  std::string boundaryFiles, boundaryJsonFields;
   if (a.has("png")) {
     // The exact boundaries of the chart window (the decay-rate levels stay from the grid).
     const GainWindow w{py.lo, py.hi, p1.lo, p1.hi};
@@ -372,6 +372,7 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
         writeBoundaryCsv(bc, b.curves);
         writeRegionsCsv(rc2, b.regions);
         boundaryFiles = " --boundary " + shellQuote(bc) + " --regions " + shellQuote(rc2);
+        boundaryJsonFields = ", \"boundary\": " + jstr(bc) + ", \"regions\": " + jstr(rc2);
       } catch (const std::invalid_argument& e) {
         err << "chart: no exact boundary (" << e.what() << "); drawing the grid edges\n";
       }
@@ -400,7 +401,7 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
   if (a.json) {
     out << "{\"points\": " << pts.size() << ", \"stable_points\": " << stable
         << ", \"unconverged_points\": " << unconverged << ", \"seconds\": " << jnum(secs)
-        << ", \"threads\": " << threads << ", \"out\": " << jstr(outFile)
+        << ", \"threads\": " << threads << ", \"out\": " << jstr(outFile) << boundaryJsonFields
         << ", \"Ppsi2\": " << jnum(P2) << ", " << loopJson(m.speed(), o) << "}\n";
   } else {
     err << "chart: " << pts.size() << " points in " << secs << " s -> " << outFile << "\n";

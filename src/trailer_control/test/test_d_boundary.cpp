@@ -597,3 +597,30 @@ TEST(BoundaryCli, DelayMarginAndMarginChart) {
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("--levels"), std::string::npos);
 }
+
+// chart --png writes and draws the exact boundary of its window.
+TEST(BoundaryCli, ChartPngDrawsTheExactBoundary) {
+  const std::string out = "/tmp/trailer_boundary_test_c.csv",
+                    png = "/tmp/trailer_boundary_test_c.png";
+  std::remove(png.c_str());
+  const CliRun r =
+      cli({"chart", "--params", kRig, "--speed", "-0.3", "--ppsi2", "10", "--py", "-15:1:21",
+           "--ppsi1", "-3:25:21", "--delay", "0.03", "--out", out, "--png", png, "--json"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("\"boundary\": \"/tmp/trailer_boundary_test_c_boundary.csv\""),
+            std::string::npos);
+  EXPECT_TRUE(std::ifstream(png).good());
+  std::ifstream reg("/tmp/trailer_boundary_test_c_regions.csv");
+  std::string line;
+  std::getline(reg, line);
+  EXPECT_EQ(line, "region,unstable_roots,ring,PY,Ppsi1");
+  bool stable = false;
+  while (std::getline(reg, line)) {
+    std::stringstream ss(line);
+    std::string region, roots;
+    std::getline(ss, region, ',');
+    std::getline(ss, roots, ',');
+    stable = stable || roots == "0";
+  }
+  EXPECT_TRUE(stable);
+}
