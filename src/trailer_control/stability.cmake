@@ -6,7 +6,11 @@
 set(TRAILER_STABILITY_DEP_LIBS ${catkin_LIBRARIES})
 list(FILTER TRAILER_STABILITY_DEP_LIBS INCLUDE REGEX "trailer_dynamics_(core|params)")
 add_library(${PROJECT_NAME}_stability
+  src/boundary_io.cpp
+  src/d_boundary.cpp
   src/dde_roots.cpp
+  src/delay_margin.cpp
+  src/trailer_boundary.cpp
   src/trailer_stability.cpp
 )
 target_link_libraries(${PROJECT_NAME}_stability ${TRAILER_STABILITY_DEP_LIBS})
@@ -28,7 +32,7 @@ install(TARGETS ${PROJECT_NAME}_stability ${PROJECT_NAME}_stability_cli
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
 install(TARGETS trailer_stability RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-catkin_install_python(PROGRAMS scripts/plot_chart.py scripts/stability_figures.py
+catkin_install_python(PROGRAMS scripts/plot_chart.py scripts/plot_margin.py scripts/stability_figures.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Benchmarks (Google Benchmark), printed figures; built when the library is found
@@ -38,7 +42,9 @@ if(benchmark_FOUND)
   target_link_libraries(bench_dde_roots ${PROJECT_NAME}_stability benchmark::benchmark)
   add_executable(bench_stability_chart benchmark/bench_stability_chart.cpp)
   target_link_libraries(bench_stability_chart ${PROJECT_NAME}_stability benchmark::benchmark)
-  install(TARGETS bench_dde_roots bench_stability_chart
+  add_executable(bench_boundary benchmark/bench_boundary.cpp)
+  target_link_libraries(bench_boundary ${PROJECT_NAME}_stability benchmark::benchmark)
+  install(TARGETS bench_boundary bench_dde_roots bench_stability_chart
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
@@ -49,4 +55,11 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_trailer_stability PRIVATE
     VEHICLE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config")
   target_link_libraries(test_trailer_stability ${PROJECT_NAME}_stability_cli gtest_main)
+endif()
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_d_boundary test/test_d_boundary.cpp)
+  target_compile_definitions(test_d_boundary PRIVATE
+    VEHICLE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config")
+  target_link_libraries(test_d_boundary ${PROJECT_NAME}_stability_cli gtest_main)
 endif()
