@@ -22,7 +22,7 @@ generate_dynamic_reconfigure_options(cfg/Controller.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_stability
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_stability ${PROJECT_NAME}_batch
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure nodelet roscpp
                  trailer_dynamics trailer_msgs
   DEPENDS EIGEN3
@@ -111,3 +111,4 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 include(${PROJECT_SOURCE_DIR}/stability.cmake)
+include(${PROJECT_SOURCE_DIR}/batch.cmake)

@@ -1,0 +1,52 @@
+# Closed-loop batch runs without ROS (ClosedLoop, run metrics and early stop, sweeps, Monte
+# Carlo, shards, merge) and the trailer_batch tool. Included from CMakeLists.txt after
+# stability.cmake.
+
+# The git revision baked into the sidecars, refreshed at every build.
+set(TRAILER_CONTROL_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_target(${PROJECT_NAME}_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
+          -DOUT=${TRAILER_CONTROL_GEN_DIR}/trailer_control/git_revision.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${TRAILER_CONTROL_GEN_DIR}/trailer_control/git_revision.h
+  COMMENT "trailer_control: git revision for trailer_batch")
+
+add_library(${PROJECT_NAME}_batch src/closed_loop.cpp src/run_metrics.cpp src/batch.cpp)
+target_include_directories(${PROJECT_NAME}_batch PRIVATE ${TRAILER_CONTROL_GEN_DIR})
+add_dependencies(${PROJECT_NAME}_batch ${PROJECT_NAME}_git_revision)
+target_link_libraries(${PROJECT_NAME}_batch ${PROJECT_NAME}_core ${PROJECT_NAME}_stability
+  ${TRAILER_STABILITY_DEP_LIBS} Threads::Threads)
+
+add_library(${PROJECT_NAME}_batch_cli src/trailer_batch_cli.cpp)
+target_link_libraries(${PROJECT_NAME}_batch_cli ${PROJECT_NAME}_batch)
+target_compile_definitions(${PROJECT_NAME}_batch_cli PRIVATE
+  TRAILER_CONTROL_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+add_executable(trailer_batch tools/trailer_batch.cpp)
+target_link_libraries(trailer_batch ${PROJECT_NAME}_batch_cli)
+
+install(TARGETS ${PROJECT_NAME}_batch ${PROJECT_NAME}_batch_cli
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS trailer_batch RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/plot_batch.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(benchmark_FOUND)
+  add_executable(bench_closed_loop_batch benchmark/bench_closed_loop_batch.cpp)
+  target_link_libraries(bench_closed_loop_batch ${PROJECT_NAME}_batch benchmark::benchmark)
+  target_compile_definitions(bench_closed_loop_batch PRIVATE
+    VEHICLE_FILE="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config/car_trailer_full.yaml")
+  install(TARGETS bench_closed_loop_batch RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_closed_loop_batch test/test_closed_loop_batch.cpp)
+  target_compile_definitions(test_closed_loop_batch PRIVATE
+    VEHICLE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config")
+  target_link_libraries(test_closed_loop_batch ${PROJECT_NAME}_batch gtest_main)
+  catkin_add_gtest(test_batch test/test_batch.cpp)
+  target_compile_definitions(test_batch PRIVATE
+    VEHICLE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config")
+  target_link_libraries(test_batch ${PROJECT_NAME}_batch_cli gtest_main)
+endif()

@@ -1,0 +1,544 @@
+#include "trailer_control/batch.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <random>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "trailer_control/git_revision.h"
+#include "trailer_dynamics/car_trailer_params.h"
+
+namespace trailer_control {
+
+using trailer_dynamics::ParamError;
+using trailer_dynamics::ParamMap;
+
+// ---- points ----
+
+const std::vector<std::string>& sweepVariableNames() {
+  static const std::vector<std::string> names = {"PY",    "Ppsi1",  "Ppsi2", "speed",
+                                                 "delay", "filter", "sample"};
+  return names;
+}
+
+bool isSweepVariable(const std::string& name) {
+  const auto& n = sweepVariableNames();
+  return std::find(n.begin(), n.end(), name) != n.end();
+}
+
+void setVariable(LoopParamMaps& m, const std::string& name, double v) {
+  auto set = [](ParamMap& map, const std::string& key, double value) {
+    map.numbers[key] = value;
+    map.text.erase(key);
+  };
+  if (name == "PY") {
+    set(m.controller, "P_Y", v);
+  } else if (name == "Ppsi1") {
+    set(m.controller, "P_psi1", v);
+  } else if (name == "Ppsi2") {
+    set(m.controller, "P_psi2", v);
+  } else if (name == "speed") {
+    set(m.plant, "V", v);
+    set(m.controller, "V", v);
+  } else if (name == "delay") {
+    set(m.controller, "tau", v);
+  } else if (name == "filter") {
+    set(m.controller, "T_f", v);
+  } else if (name == "sample") {
+    set(m.controller, "T_s", v);
+  } else {
+    std::string list;
+    for (const auto& s : sweepVariableNames()) list += (list.empty() ? "" : ", ") + s;
+    throw ParamError(name, "unknown variable '" + name + "'; allowed: " + list);
+  }
+}
+
+long sweepRows(const std::vector<SweepAxis>& axes) {
+  long n = 1;
+  for (const auto& a : axes) n *= a.axis.n;
+  return axes.empty() ? 0 : n;
+}
+
+std::vector<double> sweepValues(const std::vector<SweepAxis>& axes, long row) {
+  std::vector<double> v(axes.size());
+  for (std::size_t j = axes.size(); j-- > 0;) {  // last axis innermost
+    const long n = axes[j].axis.n;
+    v[j] = axes[j].axis.at(static_cast<int>(row % n));
+    row /= n;
+  }
+  return v;
+}
+
+RowRange shardRange(long rows, int K, int N) {
+  if (N < 1 || K < 1 || K > N) {
+    throw std::invalid_argument("shard " + std::to_string(K) + "/" + std::to_string(N) +
+                                " is out of range: K must be in 1.." + std::to_string(N));
+  }
+  RowRange r;
+  r.begin = static_cast<long>((static_cast<long long>(K - 1) * rows) / N);
+  r.end = static_cast<long>((static_cast<long long>(K) * rows) / N);
+  return r;
+}
+
+const char* toString(Distribution d) { return d == Distribution::kUniform ? "uniform" : "normal"; }
+
+bool isVehicleKey(const std::string& key) {
+  for (const char* const* k = trailer_dynamics::carTrailerParamKeys(); *k; ++k)
+    if (key == *k) return true;
+  return false;
+}
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+McSample drawSample(std::uint64_t seed, long i, const std::vector<Perturbation>& ps,
+                    const std::vector<double>& nominal, Distribution dist) {
+  std::mt19937_64 gen(splitmix64(splitmix64(seed) + static_cast<std::uint64_t>(i)));
+  auto unit = [&gen] { return static_cast<double>(gen() >> 11) * 0x1.0p-53; };  // [0, 1)
+  McSample s;
+  s.values.resize(ps.size());
+  for (std::size_t j = 0; j < ps.size(); ++j) {
+    for (long attempt = 0;; ++attempt) {
+      double x;
+      if (dist == Distribution::kUniform) {
+        x = 2.0 * unit() - 1.0;
+      } else {
+        const double u1 = 1.0 - unit();  // (0, 1]
+        const double u2 = unit();
+        x = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+      }
+      const double v = nominal[j] * (1.0 + ps[j].rel * x);
+      if (v > 0.0 && std::isfinite(v)) {
+        s.values[j] = v;
+        break;
+      }
+      ++s.redraws;
+      if (attempt > 1000000) {
+        throw std::runtime_error("montecarlo: key '" + ps[j].key +
+                                 "' stays <= 0 after 1e6 redraws (relative spread too large)");
+      }
+    }
+  }
+  return s;
+}
+
+Interval wilson95(long k, long n) {
+  if (n <= 0) return {0.0, 1.0};
+  const double z = 1.959963984540054, z2 = z * z, nn = static_cast<double>(n);
+  const double p = static_cast<double>(k) / nn;
+  const double denom = 1.0 + z2 / nn;
+  const double centre = (p + z2 / (2.0 * nn)) / denom;
+  const double half = z / denom * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+// ---- one run ----
+
+PointResult evaluatePoint(const LoopParamMaps& maps, const EarlyStopOptions& es) {
+  const ClosedLoopConfig cfg = closedLoopConfig(maps);
+  PointResult r;
+  const ControlSettings& s = cfg.controller.settings;
+  const TrailerStability lin(cfg.plant.vehicle, cfg.plant.sim.V);
+  LoopOptions lo;
+  lo.tau = s.tau;
+  lo.T_f = s.T_f;
+  lo.T_s = s.T_s;
+  const Spectrum sp = lin.spectrum({s.P_Y, s.P_psi1, s.P_psi2}, lo, 1);
+  r.max_re = sp.max_re;
+  r.linear_stable = sp.max_re < 0.0 && sp.unstable == 0;
+  ClosedLoop loop(cfg);
+  r.metrics = runMetrics(loop, es, sp.converged ? sp.max_re : RunMetrics::kNone);
+  return r;
+}
+
+// ---- CSV ----
+
+const std::vector<std::string>& metricColumns() {
+  static const std::vector<std::string> c = {"verdict",        "decay_rate", "peak_psi2",
+                                             "jackknife_time", "lane_error", "lane_overshoot",
+                                             "stop_reason",    "t_end",      "max_re"};
+  return c;
+}
+
+std::string formatNumber(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string metricCells(const PointResult& r) {
+  const RunMetrics& m = r.metrics;
+  return m.verdict + "," + formatNumber(m.decay_rate) + "," + formatNumber(m.peak_psi2) + "," +
+         formatNumber(m.jackknife_time) + "," + formatNumber(m.lane_error) + "," +
+         formatNumber(m.lane_overshoot) + "," + toString(m.stop_reason) + "," +
+         formatNumber(m.t_end) + "," + formatNumber(r.max_re);
+}
+
+// ---- definition ----
+
+long BatchDefinition::rows() const { return command == "sweep" ? sweepRows(axes) : runs; }
+
+std::string BatchDefinition::header() const {
+  std::string h;
+  if (command == "sweep") {
+    for (const auto& a : axes) h += a.name + ",";
+  } else {
+    h = "run,";
+    for (const auto& p : perturbations) h += p.key + ",";
+  }
+  for (std::size_t i = 0; i < metricColumns().size(); ++i) h += (i ? "," : "") + metricColumns()[i];
+  if (command == "montecarlo") h += ",linear_verdict";
+  return h;
+}
+
+namespace {
+
+std::string jstr(const std::string& v) {
+  std::string o = "\"";
+  for (char c : v) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", c);
+      o += b;
+    } else {
+      o += c;
+    }
+  }
+  return o + "\"";
+}
+
+std::string exact(double v) {  // round-trip text of a double
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string canonicalMap(const ParamMap& m) {
+  std::string s;
+  for (const auto& kv : m.numbers) s += kv.first + "=" + exact(kv.second) + "\n";
+  for (const auto& kv : m.text) s += kv.first + "='" + kv.second + "'\n";
+  return s;
+}
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+}  // namespace
+
+std::string BatchDefinition::definitionJson() const {
+  std::ostringstream o;
+  if (command == "sweep") {
+    o << "{\"vary\": [";
+    for (std::size_t i = 0; i < axes.size(); ++i) {
+      o << (i ? ", " : "") << "{\"name\": " << jstr(axes[i].name)
+        << ", \"from\": " << exact(axes[i].axis.lo) << ", \"to\": " << exact(axes[i].axis.hi)
+        << ", \"n\": " << axes[i].axis.n << "}";
+    }
+    o << "]}";
+  } else {
+    o << "{\"runs\": " << runs << ", \"seed\": " << seed << ", \"dist\": " << jstr(toString(dist))
+      << ", \"perturb\": [";
+    for (std::size_t i = 0; i < perturbations.size(); ++i) {
+      o << (i ? ", " : "") << "{\"key\": " << jstr(perturbations[i].key)
+        << ", \"rel\": " << exact(perturbations[i].rel) << "}";
+    }
+    o << "]}";
+  }
+  return o.str();
+}
+
+std::string BatchDefinition::parameterHash() const {
+  std::string s = "command=" + command + "\n[plant]\n" + canonicalMap(base.plant) +
+                  "[controller]\n" + canonicalMap(base.controller) + "[early_stop]\n" +
+                  "enabled=" + (early_stop.enabled ? "1" : "0") +
+                  "\nsettle_fraction=" + exact(early_stop.settle_fraction) +
+                  "\nsettle_dwell=" + exact(early_stop.settle_dwell) +
+                  "\ndivergence_factor=" + exact(early_stop.divergence_factor) +
+                  "\nfit_spacing=" + exact(early_stop.fit_spacing) + "\n[definition]\n" +
+                  definitionJson() + "\n";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%016" PRIx64, fnv1a(s));
+  return buf;
+}
+
+// ---- rows ----
+
+namespace {
+
+RowResult runRow(const BatchDefinition& def, long row, const std::vector<double>& nominal) {
+  RowResult rr;
+  LoopParamMaps maps = def.base;
+  std::string lead;
+  if (def.command == "sweep") {
+    const std::vector<double> v = sweepValues(def.axes, row);
+    for (std::size_t j = 0; j < v.size(); ++j) {
+      setVariable(maps, def.axes[j].name, v[j]);
+      lead += formatNumber(v[j]) + ",";
+    }
+  } else {
+    const McSample s = drawSample(def.seed, row, def.perturbations, nominal, def.dist);
+    rr.redraws = s.redraws;
+    lead = std::to_string(row) + ",";
+    for (std::size_t j = 0; j < s.values.size(); ++j) {
+      maps.plant.numbers[def.perturbations[j].key] = s.values[j];
+      lead += formatNumber(s.values[j]) + ",";
+    }
+  }
+  rr.point = evaluatePoint(maps, def.early_stop);
+  rr.line = lead + metricCells(rr.point);
+  if (def.command == "montecarlo") rr.line += rr.point.linear_stable ? ",stable" : ",unstable";
+  return rr;
+}
+
+}  // namespace
+
+std::vector<RowResult> runRows(const BatchDefinition& def, RowRange range, int threads,
+                               const BatchProgress& progress) {
+  std::vector<double> nominal;
+  for (const auto& p : def.perturbations) {
+    auto it = def.base.plant.numbers.find(p.key);
+    if (it == def.base.plant.numbers.end())
+      throw ParamError(p.key, "perturbed key '" + p.key + "' is not in the vehicle file");
+    nominal.push_back(it->second);
+  }
+  const long n = std::max(0L, range.end - range.begin);
+  std::vector<RowResult> out(static_cast<std::size_t>(n));
+  std::atomic<long> next{0}, done{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr first;
+  std::mutex mutex;
+  auto work = [&] {
+    while (!failed) {
+      const long i = next++;
+      if (i >= n) break;
+      try {
+        out[static_cast<std::size_t>(i)] = runRow(def, range.begin + i, nominal);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!first) first = std::current_exception();
+        failed = true;
+        break;
+      }
+      const long d = ++done;
+      if (progress.callback) {
+        std::lock_guard<std::mutex> lock(mutex);
+        progress.callback(d, n);
+      }
+    }
+  };
+  const int t = std::max(1, std::min<int>(threads, static_cast<int>(std::max(1L, n))));
+  std::vector<std::thread> pool;
+  for (int k = 1; k < t; ++k) pool.emplace_back(work);
+  work();
+  for (auto& th : pool) th.join();
+  if (first) std::rethrow_exception(first);
+  return out;
+}
+
+// ---- sidecar ----
+
+std::string metaJson(const BatchDefinition& def, int K, int N, RowRange range,
+                     const std::string& git_revision) {
+  std::ostringstream o;
+  o << "{\n"
+    << "  \"format\": \"trailer_batch/1\",\n"
+    << "  \"command\": " << jstr(def.command) << ",\n"
+    << "  \"definition\": " << def.definitionJson() << ",\n"
+    << "  \"parameter_hash\": " << jstr(def.parameterHash()) << ",\n"
+    << "  \"header\": " << jstr(def.header()) << ",\n"
+    << "  \"rows\": " << def.rows() << ",\n"
+    << "  \"git_revision\": " << jstr(git_revision) << ",\n"
+    << "  \"shard\": {\"K\": " << K << ", \"N\": " << N << ", \"begin\": " << range.begin
+    << ", \"end\": " << range.end << "}\n"
+    << "}\n";
+  return o.str();
+}
+
+std::string gitRevision() { return TRAILER_CONTROL_GIT_REVISION; }
+
+// ---- files ----
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read '" + path + "'");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void writeFileAtomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw std::runtime_error("cannot write '" + tmp + "'");
+    f << text;
+    f.close();
+    if (!f) throw std::runtime_error("writing '" + tmp + "' failed");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "'");
+}
+
+// ---- merge ----
+
+namespace {
+
+struct ShardInfo {
+  std::string path;
+  std::string common;  // every sidecar line but the shard line
+  int K = 0, N = 0;
+  long begin = 0, end = 0;
+  std::string header;
+  std::vector<std::string> lines;  // data lines, each with its newline
+};
+
+ShardInfo readShard(const std::string& path) {
+  ShardInfo s;
+  s.path = path;
+  const std::string meta_path = path + ".meta.json";
+  std::string meta;
+  try {
+    meta = readFile(meta_path);
+  } catch (const std::exception&) {
+    throw std::runtime_error("shard '" + path + "' has no sidecar '" + meta_path +
+                             "' (was it written by trailer_batch --shard?)");
+  }
+  std::istringstream ml(meta);
+  std::string line;
+  bool have_shard = false, have_format = false;
+  while (std::getline(ml, line)) {
+    if (line.rfind("  \"shard\": ", 0) == 0) {
+      if (std::sscanf(line.c_str(),
+                      "  \"shard\": {\"K\": %d, \"N\": %d, \"begin\": %ld, \"end\": %ld}", &s.K,
+                      &s.N, &s.begin, &s.end) != 4)
+        throw std::runtime_error("sidecar '" + meta_path + "': unreadable shard line");
+      have_shard = true;
+    } else {
+      if (line == "  \"format\": \"trailer_batch/1\",") have_format = true;
+      s.common += line + "\n";
+    }
+  }
+  if (!have_shard || !have_format)
+    throw std::runtime_error("sidecar '" + meta_path + "' is not a trailer_batch/1 sidecar");
+  const std::string csv = readFile(path);
+  std::size_t pos = 0;
+  bool first = true;
+  while (pos < csv.size()) {
+    std::size_t nl = csv.find('\n', pos);
+    if (nl == std::string::npos)
+      throw std::runtime_error("shard '" + path + "' is truncated (last line has no newline)");
+    const std::string l = csv.substr(pos, nl + 1 - pos);
+    if (first) {
+      s.header = l;
+      first = false;
+    } else {
+      s.lines.push_back(l);
+    }
+    pos = nl + 1;
+  }
+  if (first) throw std::runtime_error("shard '" + path + "' is empty (no header)");
+  if (static_cast<long>(s.lines.size()) != s.end - s.begin) {
+    throw std::runtime_error("shard '" + path + "' (K = " + std::to_string(s.K) + ") has " +
+                             std::to_string(s.lines.size()) + " rows, its sidecar says " +
+                             std::to_string(s.end - s.begin));
+  }
+  return s;
+}
+
+}  // namespace
+
+Merged mergeShards(const std::vector<std::string>& paths) {
+  if (paths.empty()) throw std::runtime_error("no shard files given");
+  std::vector<ShardInfo> shards;
+  for (const auto& p : paths) shards.push_back(readShard(p));
+  const ShardInfo& ref = shards.front();
+  for (const auto& s : shards) {
+    if (s.common != ref.common || s.header != ref.header) {
+      throw std::runtime_error("shards '" + ref.path + "' and '" + s.path +
+                               "' do not belong together (their sidecars differ in the "
+                               "definition, parameter hash, header, rows or revision)");
+    }
+    if (s.N != ref.N) {
+      throw std::runtime_error("shards '" + ref.path + "' (N = " + std::to_string(ref.N) +
+                               ") and '" + s.path + "' (N = " + std::to_string(s.N) +
+                               ") are of different splits");
+    }
+  }
+  const int N = ref.N;
+  std::map<int, const ShardInfo*> byK;
+  for (const auto& s : shards) {
+    if (s.K < 1 || s.K > N)
+      throw std::runtime_error("shard '" + s.path + "' has K = " + std::to_string(s.K) +
+                               " outside 1.." + std::to_string(N));
+    auto it = byK.find(s.K);
+    if (it != byK.end())
+      throw std::runtime_error("shard " + std::to_string(s.K) + "/" + std::to_string(N) +
+                               " given twice: '" + it->second->path + "' and '" + s.path + "'");
+    byK[s.K] = &s;
+  }
+  std::string missing;
+  for (int k = 1; k <= N; ++k)
+    if (!byK.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
+  if (!missing.empty())
+    throw std::runtime_error("shards missing: " + missing + " of 1.." + std::to_string(N));
+  long rows = -1;
+  {
+    const std::string key = "  \"rows\": ";
+    const std::size_t p = ref.common.find(key);
+    if (p != std::string::npos) rows = std::atol(ref.common.c_str() + p + key.size());
+  }
+  Merged m;
+  m.csv = ref.header;
+  long expect = 0;
+  for (const auto& kv : byK) {
+    const ShardInfo& s = *kv.second;
+    const RowRange r = shardRange(rows, s.K, N);
+    if (s.begin != r.begin || s.end != r.end || s.begin != expect) {
+      throw std::runtime_error("shard '" + s.path + "' covers rows " + std::to_string(s.begin) +
+                               ".." + std::to_string(s.end) + ", expected " +
+                               std::to_string(r.begin) + ".." + std::to_string(r.end));
+    }
+    expect = s.end;
+    for (const auto& l : s.lines) m.csv += l;
+    m.rows += static_cast<long>(s.lines.size());
+  }
+  // The merged sidecar: the common lines with the shard line K = N = 1 put back in place.
+  std::string meta;
+  std::istringstream cl(ref.common);
+  std::string line;
+  while (std::getline(cl, line)) {
+    if (line == "}") {
+      meta += "  \"shard\": {\"K\": 1, \"N\": 1, \"begin\": 0, \"end\": " + std::to_string(rows) +
+              "}\n";
+    }
+    meta += line + "\n";
+  }
+  m.meta = meta;
+  return m;
+}
+
+}  // namespace trailer_control
