@@ -39,7 +39,8 @@ void SimLoop::stop() {
 void SimLoop::notifyCommand(const ros::Time& state_stamp) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (state_stamp > last_ack_) last_ack_ = state_stamp;
+    if (!acked_ || state_stamp > last_ack_) last_ack_ = state_stamp;
+    acked_ = true;
   }
 }
 
@@ -77,7 +78,7 @@ void SimLoop::waitForCommand(const ros::Time& stamp) {
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(opt_.lockstep_timeout);
   auto answered = [&] {
     std::lock_guard<std::mutex> lock(mutex_);
-    return !running_ || last_ack_ >= stamp;
+    return !running_ || (acked_ && last_ack_ >= stamp);
   };
   // The command callback runs here, in this thread; the queue wakes this wait when it arrives.
   command_queue_.callAvailable();
@@ -122,6 +123,7 @@ void SimLoop::run() {
         t0_ = sim_time_ ? pending_t0_ : now_.toSec();
         step_index_ = 0;
         last_ack_ = ros::Time();
+        acked_ = false;
       }
       t = ros::Time(t0_ + static_cast<double>(step_index_) * opt_.dt);
       now_ = t;

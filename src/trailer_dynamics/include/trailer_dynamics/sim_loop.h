@@ -94,6 +94,7 @@ class SimLoop {
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   ros::Time last_ack_;   // newest state_stamp acknowledged by a command
+  bool acked_ = false;   // a command arrived since the time base (the state at t = 0 waits too)
   long step_index_ = 0;  // steps since the time base
   double t0_ = 0.0;      // time base [s]
   double pending_t0_ = 0.0;
