@@ -61,4 +61,18 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/lane_change.test)
   add_rostest(test/delayed_filtered.test)
   add_rostest(test/run_info.test)
+  # sim.launch in lockstep against the batch run of the same scenario (trailer_control's
+  # ClosedLoop), every state bit-identical. Lives here because it starts this package's launch
+  # files (trailer_control must not depend on launch_configs).
+  find_package(trailer_control REQUIRED)
+  find_package(trailer_msgs REQUIRED)
+  add_executable(test_batch_lockstep EXCLUDE_FROM_ALL test/test_batch_lockstep.cpp)
+  add_dependencies(tests test_batch_lockstep)
+  add_dependencies(test_batch_lockstep ${trailer_msgs_EXPORTED_TARGETS})
+  target_include_directories(test_batch_lockstep SYSTEM PRIVATE ${trailer_control_INCLUDE_DIRS}
+    ${trailer_msgs_INCLUDE_DIRS})
+  target_link_libraries(test_batch_lockstep ${trailer_control_LIBRARIES} ${catkin_LIBRARIES}
+    ${GTEST_LIBRARIES})
+  add_rostest(test/batch_lockstep.test DEPENDENCIES test_batch_lockstep)
+  add_rostest(test/batch_lockstep_lane_change.test DEPENDENCIES test_batch_lockstep)
 endif()

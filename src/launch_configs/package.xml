@@ -31,6 +31,8 @@
   <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>roslaunch</test_depend>
+  <test_depend>trailer_control</test_depend>
+  <test_depend>trailer_msgs</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>python3-nose</test_depend>

@@ -30,6 +30,7 @@
   <arg name="description"/>
   <arg name="required"/>
   <arg name="nodelets"/>
+  <arg name="start_after" default=""/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -75,7 +76,7 @@
     <param name="scenario_file" value="$(arg scenario_file)"/>
     <param name="namespaces" value="trailer_plant trailer_controller"/>
     <param name="start_when_subscribed"
-           value="$(eval 'trailer_controller recorder' if record else 'trailer_controller')"/>
+           value="$(eval ('trailer_controller recorder' if record else 'trailer_controller') + ' ' + start_after)"/>
     <param name="unpause_service" value="trailer_plant/pause"/>
     <rosparam subst_value="true">
       args: {speed: '$(arg speed)', P_Y: '$(arg P_Y)', P_psi1: '$(arg P_psi1)',
