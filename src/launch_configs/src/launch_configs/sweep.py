@@ -3,14 +3,19 @@ lockstep (as fast as the loop goes), record each run, summarise it with the bag 
 draw the simulated stable/unstable map over the linear stability boundary computed by
 trailer_stability for the same delay and filter (the prediction paper 000 left open).
 
-Each run is a separate `roslaunch -p PORT launch_configs sim.launch ...` with its own master on a
-free port and its own ROS_HOME, so sweeps do not collide with each other or with tests.
+Two paths:
+- run_batch_sweep (the default of gain_sweep): `trailer_batch sweep`, the same closed loop (the
+  nodes' objects in lockstep order, bit-identical to sim.launch) without ROS, in-process;
+- run_sweep (gain_sweep --ros, the cross-check): each run is a separate `roslaunch
+  launch_configs sim.launch ...` with its own master and its own ROS_HOME, so sweeps do not
+  collide with each other or with tests. The master is started the way rostest starts one: in
+  this process, on a port the OS chooses (port 0), and its URI is passed to roslaunch in
+  ROS_MASTER_URI (no "pick a free port, close it, hope").
 """
 import csv
 import json
 import os
 import shutil
-import socket
 import subprocess
 import sys
 import tempfile
@@ -22,12 +27,16 @@ from . import batch, report
 from .bag_io import BagError, read_run, run_parameters
 
 
-def free_port():
-    s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
+def start_master():
+    """A private ROS master on an OS-chosen port, in this process (as rostest does)."""
+    from rosmaster.master import Master
+
+    m = Master(port=0)
+    m.start()
+    deadline = time.time() + 10
+    while not m.ok() and time.time() < deadline:
+        time.sleep(0.01)
+    return m
 
 
 def grid(rng):
@@ -37,13 +46,19 @@ def grid(rng):
 
 def run_point(out_bag, launch_args, timeout, log_path):
     """One closed-loop run; returns (ok, message)."""
-    port = free_port()
+    master = start_master()
+    try:
+        return _run_point(master.uri, out_bag, launch_args, timeout, log_path)
+    finally:
+        master.stop()
+
+
+def _run_point(master_uri, out_bag, launch_args, timeout, log_path):
     home = tempfile.mkdtemp(prefix="sweep_ros_")
     env = dict(os.environ)
-    env.update(ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_HOME=home,
-               ROS_LOG_DIR=os.path.join(home, "log"))
+    env.update(ROS_MASTER_URI=master_uri, ROS_HOME=home, ROS_LOG_DIR=os.path.join(home, "log"))
     env.pop("DISPLAY", None)
-    cmd = ["roslaunch", "-p", str(port), "--no-summary", "launch_configs", "sim.launch",
+    cmd = ["roslaunch", "--no-summary", "launch_configs", "sim.launch",
            "record:=true", "bag:=%s" % out_bag, "rviz:=false", "required:=true",
            "record_topics:=state run_info"] + \
         ["%s:=%s" % kv for kv in launch_args.items()]
@@ -157,3 +172,62 @@ def run_sweep(out_dir, py_range, ppsi1_range, fixed, jobs=1, timeout=600, keep_b
     with open(os.path.join(out_dir, "sweep.md"), "w") as f:
         f.write("\n".join(L) + "\n")
     return {"points": len(points), "results": results, "failures": failures, "chart": info}
+
+
+def batch_tool():
+    """The trailer_batch command: $TRAILER_BATCH, or rosrun trailer_control trailer_batch."""
+    env = os.environ.get("TRAILER_BATCH")
+    return env.split() if env else ["rosrun", "trailer_control", "trailer_batch"]
+
+
+def package_file(*parts):
+    import rospkg
+
+    return os.path.join(rospkg.RosPack().get_path("launch_configs"), *parts)
+
+
+def run_batch_sweep(out_dir, py_range, ppsi1_range, fixed, threads=2, progress=True):
+    """The sweep by trailer_batch (no ROS): out_dir/sweep.csv (+ .meta.json), sweep.png (verdicts
+    over the linear boundary), sweep.md. fixed: as run_sweep's. Returns the summary dict."""
+    vehicle = fixed.get("vehicle") or package_file("config", "car_trailer_full.yaml")
+    scenario = package_file("config", "scenarios", fixed["scenario"] + ".yaml")
+    csv_path = os.path.join(out_dir, "sweep.csv")
+    png = os.path.join(out_dir, "sweep.png")
+    cmd = batch_tool() + [
+        "sweep", "--params", vehicle, "--scenario", scenario, "--speed", fixed["speed"],
+        "--gains", "%s,%s,%s" % (repr(float(py_range[0])), repr(float(ppsi1_range[0])),
+                                 fixed["P_psi2"]),
+        "--vary", "PY=%r:%r:%d" % (float(py_range[0]), float(py_range[1]), int(py_range[2])),
+        "--vary", "Ppsi1=%r:%r:%d" % (float(ppsi1_range[0]), float(ppsi1_range[1]),
+                                      int(ppsi1_range[2])),
+        "--delay", fixed["delay"], "--filter", fixed["filter"], "--sample", fixed["sample"],
+        "--duration", fixed["duration"], "--psi2-0", fixed["psi2_0"],
+        "--threads", str(int(threads)), "--out", csv_path, "--png", png, "--json"]
+    t0 = time.time()
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=None if progress else subprocess.PIPE,
+                       text=True)
+    if r.returncode != 0:
+        return {"points": int(py_range[2]) * int(ppsi1_range[2]), "results": [],
+                "failures": [("trailer_batch", "exit %d: %s" % (r.returncode, " ".join(cmd)))],
+                "chart": None, "rc": r.returncode}
+    with open(csv_path) as f:
+        rows = list(csv.DictReader(f))
+    results = []
+    agree = 0
+    for row in rows:
+        theory = "stable" if row["max_re"] and float(row["max_re"]) < 0 else "unstable"
+        verdict = "stable" if row["verdict"] == "stable" else "unstable"
+        agree += theory == verdict
+        results.append({"verdict": verdict, "simulated": row["verdict"], "row": row})
+    L = ["# Gain sweep (trailer_batch)\n",
+         "%d points (P_Y %g ... %g, P_psi1 %g ... %g); fixed: %s\n" % (
+             len(rows), py_range[0], py_range[1], ppsi1_range[0], ppsi1_range[1],
+             ", ".join("%s=%s" % kv for kv in sorted(fixed.items()))),
+         "wall time %.1f s (the closed loop of sim.launch without ROS; `gain_sweep --ros` runs "
+         "every point through roslaunch as a cross-check).\n" % (time.time() - t0),
+         "simulated verdict equals the linear theory at %d of %d points.\n" % (agree, len(rows)),
+         "![sweep](sweep.png)\n"]
+    with open(os.path.join(out_dir, "sweep.md"), "w") as f:
+        f.write("\n".join(L) + "\n")
+    return {"points": len(rows), "results": results, "failures": [],
+            "chart": {"agree": agree, "error": None, "n": len(rows)}, "rc": 0}
