@@ -49,4 +49,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_batch PRIVATE
     VEHICLE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config")
   target_link_libraries(test_batch ${PROJECT_NAME}_batch_cli gtest_main)
+  # A real one-node Slurm cluster (root only; skipped with the reason otherwise): submit
+  # --shards 4 --wait, merged result byte-identical to the unsharded sweep.
+  catkin_add_nosetests(test/test_slurm_submit.py TIMEOUT 900 DEPENDENCIES trailer_batch)
 endif()
