@@ -53,3 +53,6 @@ if(CATKIN_ENABLE_TESTING)
   # --shards 4 --wait, merged result byte-identical to the unsharded sweep.
   catkin_add_nosetests(test/test_slurm_submit.py TIMEOUT 900 DEPENDENCIES trailer_batch)
 endif()
+install(PROGRAMS benchmark/bench_trailer_batch.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+file(COPY benchmark/bench_trailer_batch.py
+  DESTINATION ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
