@@ -6,12 +6,14 @@
 set(TRAILER_CONTROL_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_custom_target(${PROJECT_NAME}_git_revision
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
-          -DOUT=${TRAILER_CONTROL_GEN_DIR}/trailer_control/git_revision.h
+          -DOUT=${TRAILER_CONTROL_GEN_DIR}/${PROJECT_NAME}/git_revision.h
           -P ${PROJECT_SOURCE_DIR}/cmake/git_revision.cmake
-  BYPRODUCTS ${TRAILER_CONTROL_GEN_DIR}/trailer_control/git_revision.h
-  COMMENT "trailer_control: git revision for trailer_batch")
+  BYPRODUCTS ${TRAILER_CONTROL_GEN_DIR}/${PROJECT_NAME}/git_revision.h
+  COMMENT "${PROJECT_NAME}: git revision for trailer_batch")
 
-add_library(${PROJECT_NAME}_batch src/closed_loop.cpp src/run_metrics.cpp src/batch.cpp)
+add_library(${PROJECT_NAME}_batch src/batch.cpp src/closed_loop.cpp src/run_metrics.cpp)
+# The directory is made at build time by the target above.
+#catkin_lint: ignore_once missing_directory
 target_include_directories(${PROJECT_NAME}_batch PRIVATE ${TRAILER_CONTROL_GEN_DIR})
 add_dependencies(${PROJECT_NAME}_batch ${PROJECT_NAME}_git_revision)
 target_link_libraries(${PROJECT_NAME}_batch ${PROJECT_NAME}_core ${PROJECT_NAME}_stability

@@ -48,7 +48,7 @@ TEST(BatchLockstep, EveryStateBitIdentical) {
   trailer_control::LoopParamMaps maps = trailer_control::loopParamMaps(vehicle, scenario);
   maps.plant.numbers["duration"] = duration;
   const std::pair<const char*, const char*> args[] = {
-      {"speed", "speed"}, {"P_Y", "PY"},     {"P_psi1", "Ppsi1"}, {"P_psi2", "Ppsi2"},
+      {"speed", "speed"}, {"P_Y", "PY"},        {"P_psi1", "Ppsi1"}, {"P_psi2", "Ppsi2"},
       {"delay", "delay"}, {"filter", "filter"}, {"sample", "sample"}};
   for (const auto& a : args) {
     double v;
@@ -74,15 +74,14 @@ TEST(BatchLockstep, EveryStateBitIdentical) {
       if (!g_states.empty() && g_states.back().header.stamp.toSec() >= t_last) break;
     }
     ASSERT_LT(ros::WallTime::now(), deadline)
-        << "the launched run did not reach t = " << t_last << " s within " << timeout
-        << " s wall (" << g_states.size() << " states so far)";
+        << "the launched run did not reach t = " << t_last << " s within " << timeout << " s wall ("
+        << g_states.size() << " states so far)";
     ros::WallDuration(0.05).sleep();
   }
   ros::WallDuration(0.5).sleep();  // nothing after the last state should come
   std::lock_guard<std::mutex> lock(g_mutex);
-  ASSERT_EQ(g_states.size(), batch.size())
-      << "the launched run published " << g_states.size() << " states, the batch run "
-      << batch.size();
+  ASSERT_EQ(g_states.size(), batch.size()) << "the launched run published " << g_states.size()
+                                           << " states, the batch run " << batch.size();
   long mismatches = 0;
   double worst = 0.0;
   for (std::size_t i = 0; i < batch.size(); ++i) {
@@ -106,8 +105,8 @@ TEST(BatchLockstep, EveryStateBitIdentical) {
     EXPECT_EQ(static_cast<bool>(m.jackknifed), b.jackknifed) << "state " << i;
   }
   EXPECT_EQ(mismatches, 0) << "largest difference " << worst;
-  std::printf("batch_lockstep: %zu states compared, %ld values differ (largest %g)\n",
-              batch.size(), mismatches, worst);
+  std::printf("batch_lockstep: %zu states compared, %ld values differ (largest %g)\n", batch.size(),
+              mismatches, worst);
 }
 
 }  // namespace
