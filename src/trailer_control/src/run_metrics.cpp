@@ -114,6 +114,7 @@ RunMetrics runMetrics(ClosedLoop& loop, const EarlyStopOptions& o, double max_re
   const double t_ref_end = lane ? ref.start + ref.duration : 0.0;
   const double dwell = o.settle_dwell + 2.0 * (cs.tau + cs.T_s) + 5.0 * cs.T_f;
   const bool may_settle = o.enabled && std::isfinite(max_re) && max_re < 0.0;
+  const bool linear_unstable = o.enabled && std::isfinite(max_re) && max_re > 0.0;
   const double dt = cfg.plant.sim.dt;
   const long fit_every = std::max(1L, std::lround(o.fit_spacing / dt));
   const double h = static_cast<double>(fit_every) * dt;
@@ -122,6 +123,10 @@ RunMetrics runMetrics(ClosedLoop& loop, const EarlyStopOptions& o, double max_re
   double e = deviation(loop.state(), Yt);
   double e_peak = e;
   const double e_scale = std::max({e, lane ? std::fabs(ref.width) : 0.0, 1e-3});
+  // Linearly unstable: the positions (Y - Y_target [1 m], psi1, psi2) grew to 10 e_scale and to
+  // the jackknife limit, so that a run on its way to a jackknife still reaches it first.
+  const double unstable_limit =
+      std::max(o.unstable_growth_factor * e_scale, cfg.plant.sim.jackknife_limit);
   double quiet_since = e <= 0.0 ? loop.time() : -1.0;  // start of the run of small e
   double overshoot = 0.0;
   bool reached_lane = false;
@@ -153,7 +158,9 @@ RunMetrics runMetrics(ClosedLoop& loop, const EarlyStopOptions& o, double max_re
     }
     e = deviation(x, Yt);
     const bool finite = std::isfinite(x.sum());  // NaN or inf anywhere makes the sum so
-    if (!finite || !(e <= o.divergence_factor * e_scale)) {
+    const double g = std::max({std::fabs(x[kY] - Yt), std::fabs(x[kPsi1]), std::fabs(x[kPsi2])});
+    if (!finite || !(e <= o.divergence_factor * e_scale) ||
+        (linear_unstable && !(g <= unstable_limit))) {
       if (!finite || o.enabled) {
         m.stop_reason = StopReason::kDiverged;
         break;

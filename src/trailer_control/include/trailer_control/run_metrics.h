@@ -9,7 +9,12 @@
 //   jackknife  the simulator raised its jackknife event (|psi2| > jackknife_limit):
 //              verdict jackknife, jackknife_time = the stamp of the first state beyond it;
 //   diverged   a state value is not finite, or e > divergence_factor * e_scale with
-//              e_scale = max(e(0), |lane width|, 1e-3): verdict unstable;
+//              e_scale = max(e(0), |lane width|, 1e-3), or, when the linear theory of the
+//              point says unstable (max_re > 0: the equilibrium is unstable by Lyapunov's
+//              indirect method), max(|Y - Y_target| / 1 m, |psi1|, |psi2|) >
+//              max(unstable_growth_factor * e_scale, jackknife_limit) (the observed growth
+//              confirms it; a run heading for a jackknife still gets there first): verdict
+//              unstable;
 //   settled    ALL of: (a) the linear theory of the same point says the equilibrium is locally
 //              asymptotically stable (max_re < 0, given and finite; Lyapunov's indirect method);
 //              (b) the reference has reached its final lane (t >= lane-change end);
@@ -17,15 +22,16 @@
 //              the last settle_dwell + 2 (tau + T_s) + 5 T_f seconds, so the whole delay history,
 //              the held sample and the filter state are that small too: verdict stable.
 //              A run that is unstable in the linear sense (max_re >= 0, however slowly it grows
-//              and however small it is) is never stopped as settled: it runs to the duration and
-//              gets its verdict from the fit below. And with max_re < 0 a run is only stopped
-//              after its observed deviation fell by the factor settle_fraction (1e-3) below its
-//              peak and stayed there for the dwell, which a run outside the basin of attraction
-//              does not do (from the small perturbations of a sweep, 0.01 rad, that is 1e-5 rad:
-//              deep in the range where the linearisation holds).
+//              and however small it is) is never stopped as settled: it runs to the duration
+//              (or until the growth rule of diverged) and gets its verdict from the fit below. And
+//              with max_re < 0 a run is only stopped after its observed deviation fell by the
+//              factor settle_fraction (1e-2) below its peak and stayed there for the dwell, which a
+//              run outside the basin of attraction does not do (from the small perturbations of a
+//              sweep, 0.01 rad, that is 1e-4 rad: deep in the range where the linearisation holds).
 //   duration   none of the above before the duration: the verdict comes from the fitted decay
-//              rate on the analysis window (stable when the rate is > 0 and the deviation at the
-//              end of the window is smaller than at its start; unstable otherwise).
+//              rate on the analysis window (stable when the rate is > 0, unstable otherwise; no
+//              fit: stable when the deviation at the end of the window is below 10 % of its
+//              start).
 //
 // decay_rate: Prony fit (least-squares linear prediction of order 6 over Y - Y_target, psi1,
 // psi2 sampled every 0.02 s) on the analysis window [max(lane-change end, t_stop / 2), t_stop],
@@ -42,11 +48,12 @@
 namespace trailer_control {
 
 struct EarlyStopOptions {
-  bool enabled = true;             // false: every run goes to the duration (jackknife too)
-  double settle_fraction = 1e-3;   // [-]
-  double settle_dwell = 1.0;       // [s], plus 2 (tau + T_s) + 5 T_f
-  double divergence_factor = 1e3;  // [-]
-  double fit_spacing = 0.02;       // decimation of the fit samples [s]
+  bool enabled = true;                   // false: every run goes to the duration (jackknife too)
+  double settle_fraction = 1e-2;         // [-]
+  double settle_dwell = 1.0;             // [s], plus 2 (tau + T_s) + 5 T_f
+  double divergence_factor = 1e3;        // [-]
+  double unstable_growth_factor = 10.0;  // [-], when the linear theory says unstable
+  double fit_spacing = 0.02;             // decimation of the fit samples [s]
 };
 
 enum class StopReason { kDuration, kSettled, kDiverged, kJackknife };
