@@ -1,8 +1,8 @@
-#include "rig_driver/protocol.h"
+#include "rig_rt/protocol.h"
 
-#include "rig_driver/crc32.h"
+#include "rig_rt/crc32.h"
 
-namespace rig_driver {
+namespace rig_rt {
 
 using namespace wire;
 
@@ -93,4 +93,4 @@ DecodeStatus decode(const std::uint8_t* d, std::size_t n, CommandPacket& out) {
   return s;
 }
 
-}  // namespace rig_driver
+}  // namespace rig_rt

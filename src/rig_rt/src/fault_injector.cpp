@@ -1,34 +1,36 @@
-#include "rig_driver/fault_injector.h"
+#include "rig_rt/fault_injector.h"
 
 #include <algorithm>
 #include <cstring>
 #include <limits>
 
-namespace rig_driver {
+namespace rig_rt {
 
-using trailer_dynamics::checkedParam;
-using trailer_dynamics::checkValue;
-using trailer_dynamics::Range;
+namespace {
+void checkProbability(const char* key, double v, double hi = 1.0) {
+  if (!(v >= 0.0 && v <= hi))
+    throw ConfigError(key, rangeMessage(key, std::to_string(v), 0.0, hi));
+}
+}  // namespace
 
 void validate(const FaultConfig& c) {
-  checkValue("fault/loss", c.loss, Range::closed(0.0, 1.0));
-  checkValue("fault/duplicate", c.duplicate, Range::closed(0.0, 1.0));
-  checkValue("fault/reorder", c.reorder, Range::closed(0.0, 1.0));
-  checkValue("fault/corrupt", c.corrupt, Range::closed(0.0, 1.0));
-  checkValue("fault/extra_delay", c.extra_delay, Range::closed(0.0, 1.0));
-  checkValue("fault/jitter", c.jitter, Range::closed(0.0, 1.0));
+  checkProbability("fault/loss", c.loss);
+  checkProbability("fault/duplicate", c.duplicate);
+  checkProbability("fault/reorder", c.reorder);
+  checkProbability("fault/corrupt", c.corrupt);
+  checkProbability("fault/extra_delay", c.extra_delay);
+  checkProbability("fault/jitter", c.jitter);
 }
 
-FaultConfig faultConfigFromMap(const trailer_dynamics::ParamMap& m, const std::string& p) {
+FaultConfig faultConfigFrom(Config& m, const std::string& p) {
   FaultConfig c;
-  const Range prob = Range::closed(0.0, 1.0);
-  c.loss = checkedParam(m, p + "loss", prob, c.loss);
-  c.duplicate = checkedParam(m, p + "duplicate", prob, c.duplicate);
-  c.reorder = checkedParam(m, p + "reorder", prob, c.reorder);
-  c.corrupt = checkedParam(m, p + "corrupt", prob, c.corrupt);
-  c.extra_delay = checkedParam(m, p + "extra_delay", Range::closed(0.0, 1.0), c.extra_delay);
-  c.jitter = checkedParam(m, p + "jitter", Range::closed(0.0, 1.0), c.jitter);
-  c.link_drop = checkedParam(m, p + "link_drop", Range::closed(0.0, 1.0), 0.0) != 0.0;
+  c.loss = m.number(p + "loss", c.loss, 0.0, 1.0);
+  c.duplicate = m.number(p + "duplicate", c.duplicate, 0.0, 1.0);
+  c.reorder = m.number(p + "reorder", c.reorder, 0.0, 1.0);
+  c.corrupt = m.number(p + "corrupt", c.corrupt, 0.0, 1.0);
+  c.extra_delay = m.number(p + "extra_delay", c.extra_delay, 0.0, 1.0);  // [s]
+  c.jitter = m.number(p + "jitter", c.jitter, 0.0, 1.0);                 // [s]
+  c.link_drop = m.flag(p + "link_drop", false);
   return c;
 }
 
@@ -108,4 +110,4 @@ std::size_t FaultInjector::pop(double t, std::uint8_t* out) {
   return best->n;
 }
 
-}  // namespace rig_driver
+}  // namespace rig_rt

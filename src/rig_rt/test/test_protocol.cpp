@@ -4,10 +4,10 @@
 #include <cstring>
 #include <vector>
 
-#include "rig_driver/crc32.h"
-#include "rig_driver/protocol.h"
+#include "rig_rt/crc32.h"
+#include "rig_rt/protocol.h"
 
-using namespace rig_driver;
+using namespace rig_rt;
 
 namespace {
 MeasurementPacket sampleMeasurement() {

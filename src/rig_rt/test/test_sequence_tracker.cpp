@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "rig_driver/sequence_tracker.h"
+#include "rig_rt/sequence_tracker.h"
 
-using rig_driver::SequenceTracker;
+using rig_rt::SequenceTracker;
 using R = SequenceTracker::Result;
 
 TEST(SequenceTracker, InOrderStream) {

@@ -1,4 +1,4 @@
-// Fault injection on a datagram stream (used by the emulator): loss, duplication, reordering,
+// Fault injection on a datagram stream (used by the simulated rig): loss, duplication, reordering,
 // extra delay with jitter, corrupted bytes, link drop. Seeded, so a run is repeatable. Time [s]
 // is passed in. Fixed capacity, no allocation after construction.
 #pragma once
@@ -9,10 +9,10 @@
 #include <random>
 #include <string>
 
-#include "rig_driver/protocol.h"
-#include "trailer_dynamics/param_map.h"
+#include "rig_rt/config.h"
+#include "rig_rt/protocol.h"
 
-namespace rig_driver {
+namespace rig_rt {
 
 struct FaultConfig {
   double loss = 0.0;         // probability that a datagram is dropped [0, 1]
@@ -25,8 +25,9 @@ struct FaultConfig {
 };
 
 // Keys with the given prefix (e.g. "fault/"): loss, duplicate, reorder, corrupt, extra_delay,
-// jitter, link_drop (0/1). Throws ParamError.
-FaultConfig faultConfigFromMap(const trailer_dynamics::ParamMap& map, const std::string& prefix);
+// jitter, link_drop (0/1). Throws ConfigError naming the key.
+FaultConfig faultConfigFrom(Config& config, const std::string& prefix);
+// Throws ConfigError naming the field (with the prefix "fault/").
 void validate(const FaultConfig& c);
 
 class FaultInjector {
@@ -71,4 +72,4 @@ class FaultInjector {
   std::uint64_t dropped_ = 0, duplicated_ = 0, reordered_ = 0, corrupted_ = 0, overflows_ = 0;
 };
 
-}  // namespace rig_driver
+}  // namespace rig_rt

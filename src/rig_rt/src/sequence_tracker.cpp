@@ -1,6 +1,6 @@
-#include "rig_driver/sequence_tracker.h"
+#include "rig_rt/sequence_tracker.h"
 
-namespace rig_driver {
+namespace rig_rt {
 
 void SequenceTracker::reset() {
   started_ = false;
@@ -64,4 +64,4 @@ SequenceTracker::Result SequenceTracker::update(std::uint32_t seq) {
   return Result::kOutOfOrder;
 }
 
-}  // namespace rig_driver
+}  // namespace rig_rt

@@ -1,14 +1,16 @@
-#include "rig_driver/udp_socket.h"
+#include "rig_rt/udp_socket.h"
 
 #include <arpa/inet.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 
-namespace rig_driver {
+namespace rig_rt {
 
 sockaddr_in makeAddress(const std::string& host, int port, const std::string& what) {
   sockaddr_in a{};
@@ -62,21 +64,41 @@ UdpSocket::Datagram UdpSocket::receive(std::uint8_t* buf, std::size_t cap, int t
     if (::poll(&p, 1, timeout_ms) <= 0) return d;
   }
   sockaddr_in from{};
-  socklen_t len = sizeof from;
-  const ssize_t n =
-      ::recvfrom(fd_, buf, cap, MSG_DONTWAIT | MSG_TRUNC, reinterpret_cast<sockaddr*>(&from), &len);
+  iovec iov{buf, cap};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
+  msghdr m{};
+  m.msg_name = &from;
+  m.msg_namelen = sizeof from;
+  m.msg_iov = &iov;
+  m.msg_iovlen = 1;
+  m.msg_control = control;
+  m.msg_controllen = sizeof control;
+  const ssize_t n = ::recvmsg(fd_, &m, MSG_DONTWAIT | MSG_TRUNC);
   if (n <= 0) return d;
   // A datagram longer than the buffer is reported with its true length (MSG_TRUNC) so that the
   // decoder rejects it as the wrong size.
   d.size = static_cast<std::size_t>(n);
-  d.from_peer = len == sizeof from && from.sin_family == AF_INET &&
+  d.from = from;
+  d.from_peer = m.msg_namelen == sizeof from && from.sin_family == AF_INET &&
                 from.sin_addr.s_addr == peer_.sin_addr.s_addr && from.sin_port == peer_.sin_port;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&m); c != nullptr; c = CMSG_NXTHDR(&m, c)) {
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
+      timespec ts;
+      std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+      d.rx_ns = static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+    }
+  }
   return d;
 }
 
+bool UdpSocket::enableTimestamps() {
+  const int on = 1;
+  return ::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) == 0;
+}
+
 bool UdpSocket::send(const std::uint8_t* data, std::size_t n) {
-  return ::sendto(fd_, data, n, 0, reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_) ==
+  return ::sendto(fd_, data, n, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_) ==
          static_cast<ssize_t>(n);
 }
 
-}  // namespace rig_driver
+}  // namespace rig_rt

@@ -1,0 +1,164 @@
+cmake_minimum_required(VERSION 3.10)
+project(rig_rt)
+
+# Two builds of one source tree:
+# - in the catkin workspace (default): a normal package; the simulated rig is built against
+#   trailer_dynamics' model core;
+# - standalone, for the rig's computer (cRIO) or any Linux box, with ROS not sourced:
+#     cmake -S src/rig_rt -B build_rt -DRIG_RT_STANDALONE=ON && cmake --build build_rt
+#     (cd build_rt && ctest)
+#   The portable core needs C++17 and POSIX only. The simulated rig is added when
+#   trailer_dynamics' model sources (RIG_RT_TRAILER_DYNAMICS_DIR) and Eigen are found; a cRIO
+#   cross build (cmake/nilrt-*.cmake) normally leaves it out.
+# NiFpgaHal is built when NIFPGA_DIR (holding NiFpga.h and NiFpga.c) and NIFPGA_BITFILE_HEADER
+# (the header the FPGA Interface C API Generator wrote for the VI) are given.
+option(RIG_RT_STANDALONE "build without catkin (rig computer, cross builds)" OFF)
+option(RIG_RT_STATIC_LIBSTDCXX "link libstdc++ and libgcc statically (older runtime on the target)" OFF)
+set(NIFPGA_DIR "" CACHE PATH "directory with NiFpga.h and NiFpga.c (FPGA Interface C API)")
+set(NIFPGA_BITFILE_HEADER "" CACHE FILEPATH "generated NiFpga_<VI>.h of the rig's FPGA VI")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+set(RIG_RT_HAVE_SIM OFF)
+if(NOT RIG_RT_STANDALONE)
+  find_package(catkin REQUIRED COMPONENTS trailer_dynamics)
+  find_package(Eigen3 REQUIRED)
+  catkin_package(
+    INCLUDE_DIRS include
+    LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_sim
+    CATKIN_DEPENDS trailer_dynamics
+    DEPENDS EIGEN3
+  )
+  include_directories(include)
+  include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+  # The simulated rig links trailer_dynamics' core only (no ROS library).
+  set(RIG_RT_TD_CORE "")
+  foreach(lib ${trailer_dynamics_LIBRARIES})
+    if(lib MATCHES "trailer_dynamics_core")
+      set(RIG_RT_TD_CORE ${lib})
+    endif()
+  endforeach()
+  set(RIG_RT_HAVE_SIM ON)
+else()
+  include_directories(include)
+  set(RIG_RT_TRAILER_DYNAMICS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../trailer_dynamics" CACHE PATH
+    "trailer_dynamics sources, for the simulated rig")
+  find_package(Eigen3 QUIET NO_MODULE)
+  set(RIG_RT_TD_SOURCES)
+  foreach(f car_trailer_model car_trailer_params car_trailer_simulator param_map)
+    list(APPEND RIG_RT_TD_SOURCES ${RIG_RT_TRAILER_DYNAMICS_DIR}/src/${f}.cpp)
+  endforeach()
+  set(RIG_RT_TD_FOUND ON)
+  foreach(f ${RIG_RT_TD_SOURCES})
+    if(NOT EXISTS ${f})
+      set(RIG_RT_TD_FOUND OFF)
+    endif()
+  endforeach()
+  if(RIG_RT_TD_FOUND AND Eigen3_FOUND)
+    add_library(rig_rt_model STATIC ${RIG_RT_TD_SOURCES})
+    target_include_directories(rig_rt_model PUBLIC ${RIG_RT_TRAILER_DYNAMICS_DIR}/include)
+    target_link_libraries(rig_rt_model PUBLIC Eigen3::Eigen)
+    set(RIG_RT_TD_CORE rig_rt_model)
+    set(RIG_RT_HAVE_SIM ON)
+  else()
+    message(STATUS "rig_rt: trailer_dynamics sources or Eigen not found: no simulated rig "
+                   "(--hal sim) in this build")
+  endif()
+endif()
+
+if(RIG_RT_STATIC_LIBSTDCXX)
+  set(CMAKE_EXE_LINKER_FLAGS "${CMAKE_EXE_LINKER_FLAGS} -static-libstdc++ -static-libgcc")
+endif()
+
+# Portable core: protocol codec, sequence tracking, RigController, the runtime tick, statistics,
+# configuration, UDP socket, the simulated rig's control socket. C++17 + POSIX.
+add_library(${PROJECT_NAME}_core
+  src/config.cpp
+  src/fault_injector.cpp
+  src/loop_stats.cpp
+  src/protocol.cpp
+  src/rig_controller.cpp
+  src/rig_runtime.cpp
+  src/sequence_tracker.cpp
+  src/sim_control.cpp
+  src/udp_socket.cpp
+)
+set_target_properties(${PROJECT_NAME}_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+set(RIG_RT_PROGRAM_LIBS ${PROJECT_NAME}_core)
+set(RIG_RT_DEFS)
+if(RIG_RT_HAVE_SIM)
+  add_library(${PROJECT_NAME}_sim src/simulated_rig.cpp)
+  target_link_libraries(${PROJECT_NAME}_sim ${PROJECT_NAME}_core ${RIG_RT_TD_CORE})
+  list(APPEND RIG_RT_PROGRAM_LIBS ${PROJECT_NAME}_sim)
+  list(APPEND RIG_RT_DEFS RIG_RT_HAVE_SIM)
+endif()
+
+set(RIG_RT_PROGRAM_SOURCES src/main.cpp src/rt_program.cpp)
+if(NIFPGA_DIR AND NIFPGA_BITFILE_HEADER)
+  get_filename_component(RIG_RT_NIFPGA_HDR_NAME ${NIFPGA_BITFILE_HEADER} NAME)
+  get_filename_component(RIG_RT_NIFPGA_HDR_DIR ${NIFPGA_BITFILE_HEADER} DIRECTORY)
+  get_filename_component(RIG_RT_NIFPGA_PREFIX ${NIFPGA_BITFILE_HEADER} NAME_WE)
+  add_library(${PROJECT_NAME}_nifpga src/ni_fpga_hal.cpp ${NIFPGA_DIR}/NiFpga.c)
+  target_include_directories(${PROJECT_NAME}_nifpga PRIVATE ${NIFPGA_DIR} ${RIG_RT_NIFPGA_HDR_DIR})
+  target_compile_definitions(${PROJECT_NAME}_nifpga PRIVATE
+    RIG_RT_NIFPGA_HEADER="${RIG_RT_NIFPGA_HDR_NAME}" RIG_RT_NIFPGA_PREFIX=${RIG_RT_NIFPGA_PREFIX})
+  target_link_libraries(${PROJECT_NAME}_nifpga ${PROJECT_NAME}_core ${CMAKE_DL_LIBS})
+  list(APPEND RIG_RT_PROGRAM_LIBS ${PROJECT_NAME}_nifpga)
+  list(APPEND RIG_RT_DEFS RIG_RT_HAVE_NIFPGA)
+  message(STATUS "rig_rt: NiFpgaHal with ${NIFPGA_BITFILE_HEADER}")
+endif()
+
+add_executable(${PROJECT_NAME}_program ${RIG_RT_PROGRAM_SOURCES})
+set_target_properties(${PROJECT_NAME}_program PROPERTIES OUTPUT_NAME rig_rt)
+target_compile_definitions(${PROJECT_NAME}_program PRIVATE ${RIG_RT_DEFS})
+target_link_libraries(${PROJECT_NAME}_program ${RIG_RT_PROGRAM_LIBS})
+
+# Tests: gtest under catkin, ctest standalone.
+set(RIG_RT_TESTS config loop_stats protocol rig_controller sequence_tracker)
+if(RIG_RT_HAVE_SIM)
+  list(APPEND RIG_RT_TESTS simulated_rig)
+endif()
+
+if(NOT RIG_RT_STANDALONE)
+  install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_sim ${PROJECT_NAME}_program
+    ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+  )
+  install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+  install(DIRECTORY cmake config doc DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+  if(CATKIN_ENABLE_TESTING)
+    foreach(t ${RIG_RT_TESTS})
+      catkin_add_gtest(test_rig_rt_${t} test/test_${t}.cpp)
+      target_link_libraries(test_rig_rt_${t} ${RIG_RT_PROGRAM_LIBS} gtest_main)
+    endforeach()
+    catkin_add_gtest(test_rig_rt_program test/test_program.cpp)
+    target_link_libraries(test_rig_rt_program ${PROJECT_NAME}_core gtest_main)
+    add_dependencies(test_rig_rt_program ${PROJECT_NAME}_program)
+    target_compile_definitions(test_rig_rt_program PRIVATE
+      RIG_RT_BIN="$<TARGET_FILE:${PROJECT_NAME}_program>"
+      RIG_RT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" ${RIG_RT_DEFS})
+    include(${PROJECT_SOURCE_DIR}/test/extra_tests.cmake)
+  endif()
+else()
+  enable_testing()
+  find_package(GTest REQUIRED)
+  foreach(t ${RIG_RT_TESTS})
+    add_executable(test_rig_rt_${t} test/test_${t}.cpp)
+    target_link_libraries(test_rig_rt_${t} ${RIG_RT_PROGRAM_LIBS} GTest::gtest GTest::gtest_main
+      pthread)
+    add_test(NAME ${t} COMMAND test_rig_rt_${t})
+  endforeach()
+  add_executable(test_rig_rt_program test/test_program.cpp)
+  target_link_libraries(test_rig_rt_program ${PROJECT_NAME}_core GTest::gtest GTest::gtest_main
+    pthread)
+  target_compile_definitions(test_rig_rt_program PRIVATE
+    RIG_RT_BIN="$<TARGET_FILE:${PROJECT_NAME}_program>"
+    RIG_RT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" ${RIG_RT_DEFS})
+  add_test(NAME program COMMAND test_rig_rt_program)
+  install(TARGETS ${PROJECT_NAME}_program RUNTIME DESTINATION bin)
+  install(DIRECTORY config/ DESTINATION share/rig_rt/config)
+endif()

@@ -1,0 +1,1 @@
+# extra catkin-only tests (fuzzer, standalone build, load)

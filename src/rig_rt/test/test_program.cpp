@@ -1,0 +1,148 @@
+// The rig_rt program as a user runs it: --help, bad options and configuration (exit 2, the key
+// named), and (with the simulated rig) a real run on loopback: port 0 and --port-file, commands
+// in, measurements out, statistics on stderr at SIGTERM.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "rig_rt/protocol.h"
+#include "rig_rt/udp_socket.h"
+
+using namespace rig_rt;
+
+namespace {
+std::string tmpPath(const std::string& what) {
+  return "/tmp/rig_rt_test_" + what + "_" + std::to_string(::getpid());
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+Result run(const std::string& args) {
+  const std::string o = tmpPath("out"), e = tmpPath("err");
+  Result r;
+  r.status = std::system((std::string(RIG_RT_BIN) + " " + args + " >" + o + " 2>" + e).c_str());
+  r.out = slurp(o);
+  r.err = slurp(e);
+  std::remove(o.c_str());
+  std::remove(e.c_str());
+  return r;
+}
+
+int exitCode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; }
+}  // namespace
+
+TEST(Program, HelpExitsZero) {
+  for (const char* h : {"--help", "-h"}) {
+    const Result r = run(h);
+    EXPECT_EQ(exitCode(r.status), 0);
+    EXPECT_NE(r.out.find("usage: rig_rt --hal sim|nifpga --config FILE"), std::string::npos);
+    EXPECT_NE(r.out.find("--rt-priority"), std::string::npos);
+  }
+}
+
+TEST(Program, BadOptionsExitTwo) {
+  EXPECT_EQ(exitCode(run("").status), 2);
+  const Result r = run("--hal gpu --config x");
+  EXPECT_EQ(exitCode(r.status), 2);
+  EXPECT_NE(r.err.find("--hal 'gpu': allowed sim, nifpga"), std::string::npos) << r.err;
+  EXPECT_EQ(exitCode(run("--hal sim --config x --rt-priority 100").status), 2);
+  EXPECT_EQ(exitCode(run("--hal sim --config x --frobnicate").status), 2);
+}
+
+TEST(Program, BadConfigNamesTheKeyAndExitsTwo) {
+  const std::string cfg = tmpPath("bad.conf");
+  std::ofstream(cfg) << "servo_max_pulse: 2000\nservo_min_pulse: 2100\n";
+  Result r = run("--hal sim --config " + cfg);
+  EXPECT_EQ(exitCode(r.status), 2);
+  EXPECT_NE(r.err.find("servo_max_pulse"), std::string::npos) << r.err;
+  std::ofstream(cfg) << "comand_timeout: 0.1\n";  // misspelt
+  r = run("--hal sim --config " + cfg);
+  EXPECT_EQ(exitCode(r.status), 2);
+  EXPECT_NE(r.err.find("'comand_timeout' is not known"), std::string::npos) << r.err;
+  r = run("--hal sim --config /nonexistent.conf");
+  EXPECT_EQ(exitCode(r.status), 2);
+  EXPECT_NE(r.err.find("/nonexistent.conf"), std::string::npos) << r.err;
+  std::ofstream(cfg) << "rig_host: 10.1.2.3\nrig_port: 0\n";
+  r = run("--hal sim --config " + cfg);
+  EXPECT_EQ(exitCode(r.status), 2);
+  EXPECT_NE(r.err.find("rig_host"), std::string::npos) << r.err;
+  std::remove(cfg.c_str());
+}
+
+#ifdef RIG_RT_HAVE_SIM
+TEST(Program, SimulatedRigOnAnOsChosenPort) {
+  const std::string port_file = tmpPath("port"), err = tmpPath("run_err");
+  std::remove(port_file.c_str());
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    freopen(err.c_str(), "w", stderr);
+    execl(RIG_RT_BIN, "rig_rt", "--hal", "sim", "--config", RIG_RT_CONFIG_DIR "/sim.conf",
+          "--set", "report_period=0.5", "--port-file", port_file.c_str(), "--duration", "20",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int port = 0;
+  for (int i = 0; i < 500 && port == 0; ++i) {
+    std::ifstream f(port_file);
+    if (!(f >> port)) port = 0;
+    if (port == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_GT(port, 0) << slurp(err);
+  UdpSocket pc(makeAddress("127.0.0.1", 0, "local"), makeAddress("127.0.0.1", port, "rig"));
+  std::uint8_t buf[kMaxDatagram], cmd[kCommandSize];
+  int measurements = 0, armed = 0;
+  std::uint32_t seq = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(2)) {
+    CommandPacket c;
+    c.sequence = ++seq;
+    c.heartbeat = seq;
+    c.flags = kFlagArm;
+    c.servo_pulse = 15500;
+    encode(c, cmd);
+    pc.send(cmd, sizeof cmd);
+    const UdpSocket::Datagram d = pc.receive(buf, sizeof buf, 5);
+    MeasurementPacket m;
+    if (d.size > 0 && d.from_peer && decode(buf, d.size, m) == DecodeStatus::kOk) {
+      ++measurements;
+      // Armed: the pulse ramps from neutral at servo_max_rate to the command.
+      EXPECT_GE(m.servo_pulse, 15000);
+      EXPECT_LE(m.servo_pulse, 15500);
+      if ((m.status & kStatusArmed) && m.servo_pulse == 15500) ++armed;
+    }
+  }
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const std::string e = slurp(err);
+  EXPECT_EQ(exitCode(status), 0) << e;
+  EXPECT_GT(measurements, 100) << e;
+  EXPECT_GT(armed, 50) << e;
+  EXPECT_NE(e.find("bound 127.0.0.1:" + std::to_string(port)), std::string::npos) << e;
+  EXPECT_NE(e.find("last period: loop jitter p50"), std::string::npos) << e;  // periodic
+  EXPECT_NE(e.find("at exit (signal): loop jitter p50"), std::string::npos) << e;
+  EXPECT_NE(e.find("round trip p50"), std::string::npos) << e;
+  std::ifstream gone(port_file);
+  EXPECT_FALSE(gone.good()) << "the port file is removed at exit";
+  std::remove(err.c_str());
+}
+#endif
