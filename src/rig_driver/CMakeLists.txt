@@ -10,6 +10,7 @@ find_package(catkin REQUIRED COMPONENTS
   dynamic_reconfigure
   geometry_msgs
   nav_msgs
+  rig_rt
   roscpp
   sensor_msgs
   std_msgs
@@ -24,9 +25,9 @@ generate_dynamic_reconfigure_options(cfg/DriverReconfigure.cfg cfg/EmulatorRecon
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_udp
+  LIBRARIES ${PROJECT_NAME}_core
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure geometry_msgs nav_msgs
-    roscpp sensor_msgs std_msgs std_srvs tf2_ros trailer_dynamics trailer_msgs
+    rig_rt roscpp sensor_msgs std_msgs std_srvs tf2_ros trailer_dynamics trailer_msgs
   DEPENDS EIGEN3
 )
 
@@ -43,43 +44,42 @@ foreach(lib ${trailer_dynamics_LIBRARIES})
   endif()
 endforeach()
 
-# Core: protocol codec, calibration, limits, watchdogs, estimator, emulator, node parameter
-# structs. Eigen and std only.
+# rig_rt's portable library (protocol codec, sequence tracking, UDP socket, the simulated rig's
+# control socket) and the simulated rig, without rig_rt's other catkin exports.
+set(RIG_DRIVER_RT_LIBS "")
+foreach(lib ${rig_rt_LIBRARIES})
+  if(lib MATCHES "rig_rt_core|rig_rt_sim")
+    list(APPEND RIG_DRIVER_RT_LIBS ${lib})
+  endif()
+endforeach()
+
+# Core: calibration, limits, watchdogs, estimator, node parameter structs, on rig_rt's protocol
+# codec. Eigen and std only.
 add_library(${PROJECT_NAME}_core
   src/calibration.cpp
   src/command_limiter.cpp
-  src/fault_injector.cpp
   src/node_params.cpp
-  src/protocol.cpp
   src/rig_driver_core.cpp
-  src/rig_emulator.cpp
   src/safety_supervisor.cpp
-  src/sequence_tracker.cpp
   src/state_estimator.cpp
 )
-target_link_libraries(${PROJECT_NAME}_core ${RIG_DRIVER_TD_CORE})
-
-# POSIX UDP socket (no ROS).
-add_library(${PROJECT_NAME}_udp src/udp_socket.cpp)
+target_link_libraries(${PROJECT_NAME}_core ${RIG_DRIVER_RT_LIBS} ${RIG_DRIVER_TD_CORE})
 
 # Nodes (executables rig_driver and rig_emulator).
 add_executable(${PROJECT_NAME}_node src/rig_driver_node.cpp)
 set_target_properties(${PROJECT_NAME}_node PROPERTIES OUTPUT_NAME ${PROJECT_NAME} PREFIX "")
-target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_core ${PROJECT_NAME}_udp
-  ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
 add_executable(${PROJECT_NAME}_emulator_node src/rig_emulator_node.cpp)
 set_target_properties(${PROJECT_NAME}_emulator_node PROPERTIES OUTPUT_NAME rig_emulator PREFIX "")
-target_link_libraries(${PROJECT_NAME}_emulator_node ${PROJECT_NAME}_core ${PROJECT_NAME}_udp
-  ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_emulator_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_emulator_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
 catkin_install_python(PROGRAMS scripts/rig_calibrate
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_emulator_node ${PROJECT_NAME}_node
-  ${PROJECT_NAME}_udp
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -94,8 +94,7 @@ if(benchmark_FOUND)
   add_executable(bench_rig_codec benchmark/bench_rig_codec.cpp)
   target_link_libraries(bench_rig_codec ${PROJECT_NAME}_core benchmark::benchmark)
   add_executable(bench_rig_round_trip benchmark/bench_rig_round_trip.cpp)
-  target_link_libraries(bench_rig_round_trip ${PROJECT_NAME}_core ${PROJECT_NAME}_udp
-    benchmark::benchmark pthread)
+  target_link_libraries(bench_rig_round_trip ${PROJECT_NAME}_core benchmark::benchmark pthread)
   install(TARGETS bench_rig_codec bench_rig_round_trip
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
@@ -103,7 +102,7 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   find_package(rostest REQUIRED)
-  foreach(t calibration closed_loop emulator protocol rig_gains safety sequence_tracker)
+  foreach(t calibration closed_loop rig_gains safety)
     catkin_add_gtest(test_rig_${t} test/test_${t}.cpp)
     target_link_libraries(test_rig_${t} ${PROJECT_NAME}_core gtest_main)
   endforeach()
@@ -120,6 +119,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rig_link_drop.test)
   add_rostest(test/rig_loss.test)
   add_rostest(test/rig_shutdown.test)
+  add_rostest(test/rig_rt_link.test)
   # The same closed loop with the real controller node, when it is in the workspace.
   find_package(trailer_control QUIET)
   if(trailer_control_FOUND)

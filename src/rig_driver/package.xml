@@ -2,10 +2,10 @@
 <package format="2">
   <name>rig_driver</name>
   <version>0.1.0</version>
-  <description>Driver for the 1:10 car-trailer treadmill rig of paper 000, section 4: UDP protocol
-    codec for the rig's real-time controller, driver node (calibration, command limiting, arming,
-    latching e-stop, watchdogs, diagnostics) and an emulator of the rig's controller with fault
-    injection.</description>
+  <description>Driver for the 1:10 car-trailer treadmill rig of paper 000, section 4: UDP link to the
+    rig's real-time controller (protocol codec shared with rig_rt), driver node (calibration, command limiting, arming,
+    latching e-stop, watchdogs, diagnostics), and the ROS side of the emulated rig (rig_rt's
+    simulated rig: services and fault settings forwarded to it).</description>
   <maintainer email="maintainers@trailer-suite.org">Trailer suite maintainers</maintainer>
   <license>BSD-3-Clause</license>
 
@@ -18,6 +18,7 @@
   <depend>dynamic_reconfigure</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
+  <depend>rig_rt</depend>
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>
   <depend>std_srvs</depend>

@@ -19,6 +19,9 @@
   <arg name="filter" default="" doc="measurement filter T_f [s]"/>
   <arg name="sample" default="" doc="sample-and-hold T_s [s]"/>
   <arg name="driver" default="true" doc="start rig_driver (false: it runs elsewhere)"/>
+  <arg name="rig_port" default="9871" doc="the rig's fixed UDP port (0: from rig_port_file)"/>
+  <arg name="local_port" default="9870" doc="the driver's fixed UDP port (0: OS-chosen)"/>
+  <arg name="rig_port_file" default="" doc="file with the rig's port (an emulated rig)"/>
   <arg name="record" default="false"/>
   <arg name="bag" default=""/>
   <arg name="bag_dir" default="$(optenv HOME /tmp)"/>
@@ -26,7 +29,11 @@
 
   <param name="/use_sim_time" value="false"/>
 
-  <include if="$(arg driver)" file="$(find rig_driver)/launch/driver.launch"/>
+  <include if="$(arg driver)" file="$(find rig_driver)/launch/driver.launch">
+    <arg name="rig_port" value="$(arg rig_port)"/>
+    <arg name="local_port" value="$(arg local_port)"/>
+    <arg name="rig_port_file" value="$(arg rig_port_file)"/>
+  </include>
 
   <!-- the vehicle, so that the bag carries it (the rig has no plant node to hold it) -->
   <rosparam ns="vehicle" command="load" file="$(arg vehicle)"/>

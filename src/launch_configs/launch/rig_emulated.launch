@@ -1,7 +1,9 @@
 <?xml version="1.0"?>
-<!-- rig.launch against the rig emulator (rig_driver's software model of the rig's real-time
-     controller: Table 2 at 1 kHz, sensor quantisation and noise, exponential filtering, servo
-     lag) on loopback. No hardware needed; otherwise identical to a rig run.
+<!-- rig.launch against the emulated rig: the rig's real-time program rig_rt with its simulated
+     rig (Table 2 at 1 kHz, sensor quantisation and noise, exponential filtering, servo lag) as
+     its own process on loopback. No hardware needed; otherwise identical to a rig run. The link
+     uses OS-chosen ports (rig_rt writes its port to port_file for the driver), so two emulated
+     rigs run side by side (each in its own namespace or with its own master).
        roslaunch launch_configs rig_emulated.launch record:=true bag:=/tmp/emulated.bag -->
 <launch>
   <arg name="scenario" default="rig_straight"/>
@@ -15,8 +17,11 @@
   <arg name="record" default="false"/>
   <arg name="bag" default=""/>
   <arg name="rviz" default="false"/>
+  <arg name="port_file" default="$(optenv ROS_HOME /tmp)/rig_rt_$(anon rig_emulated).port"/>
 
-  <include file="$(find rig_driver)/launch/emulator.launch"/>
+  <include file="$(find rig_driver)/launch/emulator.launch">
+    <arg name="port_file" value="$(arg port_file)"/>
+  </include>
   <include file="$(find launch_configs)/launch/rig.launch">
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="speed" value="$(arg speed)"/>
@@ -29,5 +34,8 @@
     <arg name="record" value="$(arg record)"/>
     <arg name="bag" value="$(arg bag)"/>
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="rig_port" value="0"/>
+    <arg name="local_port" value="0"/>
+    <arg name="rig_port_file" value="$(arg port_file)"/>
   </include>
 </launch>

@@ -1,4 +1,4 @@
-// Round trip on loopback: the emulator core produces a measurement and sends it over UDP; a
+// Round trip on loopback: the emulated rig (rig_rt's RigRuntime on the simulated rig) produces a measurement and sends it over UDP; a
 // driver thread (blocking on its socket, as the node's I/O loop) decodes it, takes a steering
 // command, runs the watchdogs and limiter and sends the command back; the emulator side receives
 // and feeds it to the emulator core. Reported: median and p99 of the wall time from the
@@ -13,7 +13,8 @@
 #include <vector>
 
 #include "rig_driver/rig_driver_core.h"
-#include "rig_driver/rig_emulator.h"
+#include "rig_rt/rig_runtime.h"
+#include "rig_rt/simulated_rig.h"
 #include "rig_driver/udp_socket.h"
 
 using namespace rig_driver;
@@ -43,15 +44,19 @@ static void BM_LoopbackRoundTrip(benchmark::State& state) {
     }
   });
 
-  EmulatorConfig ec;
-  ec.measurement_every = 1;
-  RigEmulator emu(ec);
+  rig_rt::SimulatedRigConfig ec;
+  rig_rt::SimulatedRig hal(ec);
+  rig_rt::RigControllerConfig rc;
+  rc.measurement_every = 1;
+  rig_rt::RigRuntime emu(rc, hal);
+  double t_emu = 0.0;
   std::vector<double> samples;
   samples.reserve(1 << 20);
   std::uint8_t out[FaultInjector::kMaxBytes], in[kMaxDatagram];
   for (auto _ : state) {
-    emu.step();
-    const std::size_t n = emu.popOutgoing(emu.time(), out);
+    t_emu += rc.period;
+    emu.tick(t_emu);
+    const std::size_t n = emu.popOutgoing(t_emu, out);
     const auto t0 = Clock::now();
     emu_sock.send(out, n);
     UdpSocket::Datagram d;
@@ -63,7 +68,7 @@ static void BM_LoopbackRoundTrip(benchmark::State& state) {
       state.SkipWithError("no command within 500 ms");
       break;
     }
-    emu.onDatagram(emu.time(), in, d.size);
+    emu.onDatagram(t_emu, in, d.size);
     state.SetIterationTime(dt);
     samples.push_back(dt);
   }
@@ -77,7 +82,7 @@ static void BM_LoopbackRoundTrip(benchmark::State& state) {
     state.counters["median_us"] = 1e6 * q(0.5);
     state.counters["p99_us"] = 1e6 * q(0.99);
     state.counters["max_us"] = 1e6 * samples.back();
-    state.counters["accepted_cmds"] = static_cast<double>(emu.commandsAccepted());
+    state.counters["accepted_cmds"] = static_cast<double>(emu.controller().stats().accepted);
   }
 }
 BENCHMARK(BM_LoopbackRoundTrip)->UseManualTime()->Iterations(20000)->Unit(benchmark::kMicrosecond);

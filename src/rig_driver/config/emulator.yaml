@@ -1,6 +1,7 @@
-# The emulated rig's hardware (rig_driver/rig_emulator). Sensor offsets are "as mounted": the
-# driver has to know them (config/rig_calibration.yaml) or find them (~calibrate).
-dt: 0.001                 # controller and model step [s] (1 kHz)
+# The emulated rig (rig_rt --hal sim, started by launch/emulator.launch): flat `key: value`,
+# rig_rt's keys (rig_rt/doc/rig_rt.md). Sensor offsets are "as mounted": the driver has to know
+# them (config/rig_calibration.yaml) or find them (~calibrate).
+period: 0.001             # controller and model step [s] (1 kHz)
 measurement_every: 4      # measurement packet every 4 steps (250 Hz)
 steering_limit: 0.5       # mechanical steering stop [rad]
 counts_per_metre: 100000  # linear encoder [counts/m] (10 um)
@@ -20,4 +21,7 @@ servo_sign: 1
 servo_tau: 0.03           # servo first-order lag [s]
 servo_rate: 6.0           # servo rate limit [rad/s]
 servo_deadband: 0.002     # [rad]
+servo_min_pulse: 1000     # the rig clamps every pulse to [min, max] [us]
+servo_max_pulse: 2000     # [us]
+servo_max_rate: 8000      # and its rate of change [us/s]
 command_timeout: 0.1      # the controller's own command watchdog [s]

@@ -15,13 +15,15 @@ if(RIG_CLANGXX)
   endif()
 endif()
 
-# trailer_dynamics' param_map.cpp is compiled in from its source tree (same workspace).
-if(RIG_CLANGXX AND EXISTS "${RIG_FUZZ_RT}" AND EXISTS "${trailer_dynamics_SOURCE_PREFIX}/src/param_map.cpp")
+# trailer_dynamics' param_map.cpp and rig_rt's codec are compiled in from their source trees (same
+# workspace).
+if(RIG_CLANGXX AND EXISTS "${RIG_FUZZ_RT}" AND EXISTS "${trailer_dynamics_SOURCE_PREFIX}/src/param_map.cpp"
+   AND EXISTS "${rig_rt_SOURCE_PREFIX}/src/protocol.cpp")
   set(RIG_FUZZ_BIN ${CMAKE_CURRENT_BINARY_DIR}/fuzz_decoder)
   set(RIG_FUZZ_SOURCES
     ${PROJECT_SOURCE_DIR}/fuzz/fuzz_decoder.cpp
-    ${PROJECT_SOURCE_DIR}/src/protocol.cpp
-    ${PROJECT_SOURCE_DIR}/src/sequence_tracker.cpp
+    ${rig_rt_SOURCE_PREFIX}/src/protocol.cpp
+    ${rig_rt_SOURCE_PREFIX}/src/sequence_tracker.cpp
     ${PROJECT_SOURCE_DIR}/src/calibration.cpp
     ${PROJECT_SOURCE_DIR}/src/command_limiter.cpp
     ${PROJECT_SOURCE_DIR}/src/safety_supervisor.cpp
@@ -29,7 +31,7 @@ if(RIG_CLANGXX AND EXISTS "${RIG_FUZZ_RT}" AND EXISTS "${trailer_dynamics_SOURCE
     ${PROJECT_SOURCE_DIR}/src/${PROJECT_NAME}_core.cpp
     ${trailer_dynamics_SOURCE_PREFIX}/src/param_map.cpp)
   set(RIG_FUZZ_INCLUDES)
-  foreach(dir ${PROJECT_SOURCE_DIR}/include ${trailer_dynamics_INCLUDE_DIRS})
+  foreach(dir ${PROJECT_SOURCE_DIR}/include ${rig_rt_SOURCE_PREFIX}/include ${trailer_dynamics_INCLUDE_DIRS})
     list(APPEND RIG_FUZZ_INCLUDES -I${dir})
   endforeach()
   add_custom_command(OUTPUT ${RIG_FUZZ_BIN}
@@ -40,7 +42,7 @@ if(RIG_CLANGXX AND EXISTS "${RIG_FUZZ_RT}" AND EXISTS "${trailer_dynamics_SOURCE
     VERBATIM)
   add_custom_target(rig_fuzz_decoder DEPENDS ${RIG_FUZZ_BIN})
 
-  catkin_add_gtest(test_rig_fuzz_decoder test/test_fuzz_decoder.cpp)
+  catkin_add_gtest(test_rig_fuzz_decoder ${rig_rt_SOURCE_PREFIX}/fuzz/fuzz_runner_test.cpp)
   target_link_libraries(test_rig_fuzz_decoder gtest_main)
   add_dependencies(test_rig_fuzz_decoder rig_fuzz_decoder)
   target_compile_definitions(test_rig_fuzz_decoder PRIVATE

@@ -8,9 +8,10 @@
        </include> -->
 <launch>
   <arg name="rig_host" default="127.0.0.1" doc="the rig's controller (only source accepted)"/>
-  <arg name="rig_port" default="9871"/>
+  <arg name="rig_port" default="9871" doc="0: read it from rig_port_file"/>
+  <arg name="rig_port_file" default="" doc="file with the rig's port (rig_rt --port-file)"/>
   <arg name="local_host" default="127.0.0.1" doc="address to bind (0.0.0.0 for a real rig)"/>
-  <arg name="local_port" default="9870"/>
+  <arg name="local_port" default="9870" doc="0: OS-chosen (set as ~bound_port)"/>
   <arg name="config" default="$(find rig_driver)/config/rig_calibration.yaml"
        doc="sensor calibration, servo calibration, limits and timeouts"/>
   <arg name="calibration_file" default="$(optenv HOME /tmp)/.ros/rig_calibration_offsets.yaml"
@@ -25,6 +26,7 @@
     <rosparam if="$(eval offsets != '')" command="load" file="$(arg offsets)"/>
     <param name="rig_host" value="$(arg rig_host)"/>
     <param name="rig_port" value="$(arg rig_port)"/>
+    <param name="rig_port_file" value="$(arg rig_port_file)"/>
     <param name="local_host" value="$(arg local_host)"/>
     <param name="local_port" value="$(arg local_port)"/>
     <param name="calibration_file" value="$(arg calibration_file)"/>

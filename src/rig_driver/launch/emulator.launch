@@ -1,30 +1,39 @@
 <?xml version="1.0"?>
-<!-- The rig emulator (rig_driver/rig_emulator): the rig's real-time controller in software on
-     loopback (Table 2 model at 1 kHz, V = -0.3 m/s, sensors, filter, servo, watchdog).
-     Its sensors are mounted with the offsets of config/emulator.yaml, which
-     config/rig_calibration.yaml (the driver's default) matches. Fault injection:
+<!-- The emulated rig: the rig's real-time program rig_rt (package rig_rt) with its simulated
+     rig (Table 2 model at 1 kHz, V = -0.3 m/s, sensors, servo) as its own process on loopback,
+     and rig_emulator, the ROS node that forwards the emulator services (~reset, ~link_drop,
+     ~estop_button, fault settings by dynamic_reconfigure) to rig_rt's control socket and
+     publishes ~truth. The sensors are mounted with the offsets of config/emulator.yaml, which
+     config/rig_calibration.yaml (the driver's default) matches.
+     Ports: OS-chosen by default (rig_port 0); rig_rt writes its port to port_file, which the
+     driver reads (driver.launch rig_port:=0 rig_port_file:=...), so two emulated rigs run side
+     by side. Fault injection:
        roslaunch rig_driver emulator.launch loss:=0.05
        rosrun dynamic_reconfigure dynparam set /rig_emulator link_drop true -->
 <launch>
   <arg name="config" default="$(find rig_driver)/config/emulator.yaml"/>
   <arg name="vehicle" default="$(find trailer_dynamics)/config/rig_1to10.yaml"/>
-  <arg name="rig_port" default="9871"/>
-  <arg name="driver_port" default="9870"/>
+  <arg name="rig_port" default="0" doc="rig_rt's UDP port, 0 = OS-chosen (see port_file)"/>
+  <arg name="driver_port" default="0" doc="the driver's port, 0 = that of its first valid command"/>
+  <arg name="port_file" default="$(optenv ROS_HOME /tmp)/rig_rt_$(anon emulated_rig).port"
+       doc="rig_rt writes its bound port here; its control socket is this path + .ctl"/>
   <arg name="V" default="-0.3" doc="signed speed: treadmill 0.3 m/s reversing"/>
   <arg name="loss" default="0.0" doc="measurement and command loss probability"/>
   <arg name="seed" default="1"/>
+  <arg name="rt_args" default="" doc="more rig_rt arguments, e.g. --set servo_max_rate=4000"/>
+  <arg name="respawn" default="false" doc="restart rig_rt when it dies"/>
   <arg name="output" default="screen"/>
 
+  <node pkg="rig_rt" type="rig_rt" name="rig_rt" output="$(arg output)" respawn="$(arg respawn)"
+        args="--hal sim --config $(arg vehicle) --config $(arg config)
+              --set rig_host=127.0.0.1 --set rig_port=$(arg rig_port)
+              --set driver_host=127.0.0.1 --set driver_port=$(arg driver_port)
+              --set V=$(arg V) --set seed=$(arg seed) --set control_socket=$(arg port_file).ctl
+              --port-file $(arg port_file) $(arg rt_args)"/>
   <node pkg="rig_driver" type="rig_emulator" name="rig_emulator" output="$(arg output)">
-    <rosparam command="load" file="$(arg vehicle)"/>
-    <rosparam command="load" file="$(arg config)"/>
-    <param name="rig_host" value="127.0.0.1"/>
-    <param name="rig_port" value="$(arg rig_port)"/>
-    <param name="driver_host" value="127.0.0.1"/>
-    <param name="driver_port" value="$(arg driver_port)"/>
-    <param name="V" value="$(arg V)"/>
+    <param name="control_socket" value="$(arg port_file).ctl"/>
+    <param name="port_file" value="$(arg port_file)"/>
     <param name="fault/loss" value="$(arg loss)"/>
     <param name="command_fault/loss" value="$(arg loss)"/>
-    <param name="seed" value="$(arg seed)"/>
   </node>
 </launch>

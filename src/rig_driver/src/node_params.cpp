@@ -1,5 +1,8 @@
 #include "rig_driver/node_params.h"
 
+#include <cstdio>
+#include <fstream>
+
 namespace rig_driver {
 
 using trailer_dynamics::checkedInt;
@@ -14,7 +17,12 @@ DriverNodeParams driverNodeParamsFromMap(const ParamMap& m) {
   p.local_host = textParam(m, "local_host", p.local_host);
   p.local_port = checkedInt(m, "local_port", 0, 65535, p.local_port);
   p.rig_host = textParam(m, "rig_host", p.rig_host);
-  p.rig_port = checkedInt(m, "rig_port", 1, 65535, p.rig_port);
+  p.rig_port = checkedInt(m, "rig_port", 0, 65535, p.rig_port);
+  p.rig_port_file = textParam(m, "rig_port_file", p.rig_port_file);
+  if (p.rig_port == 0 && p.rig_port_file.empty())
+    throw trailer_dynamics::ParamError(
+        "rig_port", "parameter 'rig_port' = 0: needs 'rig_port_file' (the file rig_rt writes "
+                    "with --port-file), or a port in [1, 65535]");
   p.keepalive_period =
       checkedParam(m, "keepalive_period", Range::closed(0.001, 0.1), p.keepalive_period);
   p.frame_id = textParam(m, "frame_id", p.frame_id);
@@ -30,14 +38,49 @@ DriverNodeParams driverNodeParamsFromMap(const ParamMap& m) {
   return p;
 }
 
+int readPortFile(const std::string& path) {
+  std::ifstream f(path);
+  long port = 0;
+  std::string rest;
+  if (!(f >> port) || (f >> rest) || port < 1 || port > 65535) return 0;
+  return static_cast<int>(port);
+}
+
+namespace {
+// The fault/* keys through rig_rt's one reader of them.
+FaultConfig faultsFromMap(const ParamMap& m, const std::string& prefix) {
+  rig_rt::Config c;
+  for (const auto& kv : m.numbers) {
+    if (kv.first.compare(0, prefix.size(), prefix) == 0) {
+      char b[64];
+      std::snprintf(b, sizeof b, "%.17g", kv.second);
+      c.setValue(kv.first, b);
+    }
+  }
+  for (const auto& kv : m.text)
+    if (kv.first.compare(0, prefix.size(), prefix) == 0) c.setValue(kv.first, kv.second);
+  try {
+    const FaultConfig f = rig_rt::faultConfigFrom(c, prefix);
+    c.checkAllUsed();
+    return f;
+  } catch (const rig_rt::ConfigError& e) {
+    throw trailer_dynamics::ParamError(e.key(), e.what());
+  }
+}
+}  // namespace
+
 EmulatorNodeParams emulatorNodeParamsFromMap(const ParamMap& m) {
   EmulatorNodeParams p;
-  p.core = emulatorConfigFromMap(m);
-  p.rig_host = textParam(m, "rig_host", p.rig_host);
-  p.rig_port = checkedInt(m, "rig_port", 1, 65535, p.rig_port);
-  p.driver_host = textParam(m, "driver_host", p.driver_host);
-  p.driver_port = checkedInt(m, "driver_port", 1, 65535, p.driver_port);
+  p.control_socket = textParam(m, "control_socket", p.control_socket);
+  if (p.control_socket.empty())
+    throw trailer_dynamics::ParamError("control_socket",
+                                       "parameter 'control_socket' is required: rig_rt's "
+                                       "control_socket path");
+  p.connect_timeout =
+      checkedParam(m, "connect_timeout", Range::closed(0.1, 600.0), p.connect_timeout);
   p.truth_every = checkedInt(m, "truth_every", 1, 100000, p.truth_every);
+  p.measurement_faults = faultsFromMap(m, "fault/");
+  p.command_faults = faultsFromMap(m, "command_fault/");
   return p;
 }
 

@@ -7,6 +7,8 @@
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 
+#include <arpa/inet.h>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -33,6 +35,19 @@ double monotonicNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// rig_port, or with rig_port 0 the port in rig_port_file, waited for (rig_rt writes it when it
+// has bound its socket).
+int rigPort(const DriverNodeParams& p) {
+  if (p.rig_port != 0) return p.rig_port;
+  for (int i = 0; ros::ok(); ++i) {
+    const int port = readPortFile(p.rig_port_file);
+    if (port != 0) return port;
+    if (i % 50 == 0) ROS_INFO("rig_driver: waiting for the rig's port file %s", p.rig_port_file.c_str());
+    ros::WallDuration(0.1).sleep();
+  }
+  return 0;
+}
+
 class DriverNode {
  public:
   DriverNode(ros::NodeHandle nh, ros::NodeHandle pnh)
@@ -41,7 +56,7 @@ class DriverNode {
         p_(driverNodeParamsFromMap(trailer_dynamics::loadParamMap(pnh))),
         core_(p_.core),
         socket_(makeAddress(p_.local_host, p_.local_port, "local"),
-                makeAddress(p_.rig_host, p_.rig_port, "rig")),
+                makeAddress(p_.rig_host, rigPort(p_), "rig")),
         outputs_(nh_, p_.child_frame_id, p_.publish_tf),
         updater_(nh, pnh, pnh.getNamespace()) {
     raw_pub_ = nh_.advertise<trailer_msgs::RigRaw>("rig_raw", 100);
@@ -75,6 +90,10 @@ class DriverNode {
       pending_safety_ = SafetyConfig{c.command_timeout, c.link_timeout};
     });
 
+    const int bound = ntohs(socket_.localAddress().sin_port);
+    pnh_.setParam("bound_port", bound);
+    std::fprintf(stderr, "rig_driver: bound %s (port %d)\n", toString(socket_.localAddress()).c_str(),
+                 bound);
     ROS_INFO(
         "rig_driver: bound %s, rig %s, command_timeout %g s, link_timeout %g s, "
         "max_steering %g rad, max_rate %g rad/s; disarmed until ~arm is called",
@@ -104,11 +123,24 @@ class DriverNode {
  private:
   void ioLoop() {
     std::uint8_t buf[kMaxDatagram], cmd[kCommandSize];
-    double last_send = 0.0;
+    double last_send = 0.0, last_port_check = 0.0;
     bool link_was_up = false;
     while (!stop_) {
       const UdpSocket::Datagram d = socket_.receive(buf, sizeof buf, 1);
       const double t = monotonicNow();
+      if (!link_was_up && !p_.rig_port_file.empty() && t - last_port_check > 0.5) {
+        // A rig that restarted on another OS-chosen port has written it again.
+        last_port_check = t;
+        const int port = readPortFile(p_.rig_port_file);
+        if (port != 0 && port != ntohs(socket_.peer().sin_port)) {
+          sockaddr_in peer = socket_.peer();
+          peer.sin_port = htons(static_cast<std::uint16_t>(port));
+          std::lock_guard<std::mutex> lock(mutex_);
+          socket_.setPeer(peer);
+          ROS_WARN("rig_driver: the rig is now at %s (port file %s)", toString(peer).c_str(),
+                   p_.rig_port_file.c_str());
+        }
+      }
       const ros::Time now = ros::Time::now();
       applyPending();
       std::optional<RigSample> sample;
@@ -230,6 +262,10 @@ class DriverNode {
   bool onEstop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     core_.estop("estop service");
+    // Tell the rig at once (not at the next measurement): it holds neutral from its next period.
+    std::uint8_t b[kCommandSize];
+    core_.makeCommand(monotonicNow(), b);
+    socket_.send(b, sizeof b);
     res.success = true;
     res.message = "e-stop latched: disarmed, neutral steering; reset_estop, then arm to resume";
     ROS_ERROR("rig_driver: E-STOP latched");

@@ -1,17 +1,24 @@
-// rig_emulator node: the rig's real-time controller in software, on loopback only. Runs
-// RigEmulator at its dt (1 kHz) paced by the monotonic clock, answers the driver over UDP
-// (protocol v1), publishes the true state on ~truth (delta = the servo's actual position).
-// Services: ~link_drop, ~estop_button (std_srvs/SetBool), ~reset (trailer_msgs/SetState).
-// dynamic_reconfigure: fault injection.
+// rig_emulator node: the ROS side of the emulated rig. The rig itself is the rig_rt program
+// (--hal sim, its own process, rig_driver's emulator.launch starts it): one implementation of
+// the rig's behaviour. This node forwards the emulator's services and fault settings to
+// rig_rt's control socket and publishes its telemetry:
+//   ~truth (trailer_msgs/CarTrailerState, delta = the servo's actual position), ~servo_target
+//   (std_msgs/Float64 [rad]), ~armed (std_msgs/Bool: the PC's arm flag as the rig holds it);
+//   services ~link_drop, ~estop_button (std_srvs/SetBool), ~reset (trailer_msgs/SetState);
+//   dynamic_reconfigure: fault injection (seeded with ~fault/*, ~command_fault/*).
+//   ~rig_port: the rig's UDP port, read from ~port_file when given.
+// A restarted rig_rt is found again (hello) and gets the fault settings again.
 #include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
 #include <std_msgs/Float64.h>
 #include <std_srvs/SetBool.h>
-#include <time.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <fstream>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -19,207 +26,233 @@
 
 #include "rig_driver/EmulatorReconfigureConfig.h"
 #include "rig_driver/node_params.h"
-#include "rig_driver/udp_socket.h"
+#include "rig_rt/sim_control.h"
 #include "trailer_dynamics/ros_params.h"
-#include "trailer_dynamics/state_outputs.h"
 #include "trailer_msgs/CarTrailerState.h"
 #include "trailer_msgs/SetState.h"
 
 namespace rig_driver {
 namespace {
 
-namespace td = trailer_dynamics;
+using Clock = std::chrono::steady_clock;
 
 class EmulatorNode {
  public:
   EmulatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : nh_(nh),
         pnh_(pnh),
-        p_(emulatorNodeParamsFromMap(td::loadParamMap(pnh))),
-        emu_(p_.core),
-        socket_(loopbackOnly(p_.rig_host, p_.rig_port, "rig"),
-                loopbackOnly(p_.driver_host, p_.driver_port, "driver")) {
+        p_(emulatorNodeParamsFromMap(trailer_dynamics::loadParamMap(pnh))),
+        client_(p_.control_socket),
+        meas_faults_(p_.measurement_faults),
+        cmd_faults_(p_.command_faults) {
     truth_pub_ = pnh_.advertise<trailer_msgs::CarTrailerState>("truth", 100);
     target_pub_ = pnh_.advertise<std_msgs::Float64>("servo_target", 100);
     armed_pub_ = pnh_.advertise<std_msgs::Bool>("armed", 100);
+    reader_ = std::thread([this] { readLoop(); });
+    // Wait for rig_rt (it may still be starting).
+    const auto end = Clock::now() + std::chrono::duration<double>(p_.connect_timeout);
+    std::string r;
+    while (!connected_ && Clock::now() < end && ros::ok()) {
+      hello();
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    if (!connected_)
+      throw std::runtime_error("no answer from rig_rt on its control socket '" +
+                               p_.control_socket + "' within " +
+                               std::to_string(p_.connect_timeout) + " s");
+    std::string port_file;
+    pnh_.param<std::string>("port_file", port_file, "");
+    if (!port_file.empty()) {
+      int port = 0;
+      std::ifstream f(port_file);
+      if (f >> port) pnh_.setParam("rig_port", port);
+    }
+
     srv_drop_ = pnh_.advertiseService("link_drop", &EmulatorNode::onLinkDrop, this);
     srv_estop_ = pnh_.advertiseService("estop_button", &EmulatorNode::onEstopButton, this);
     srv_reset_ = pnh_.advertiseService("reset", &EmulatorNode::onReset, this);
-
     reconfigure_ =
         std::make_unique<dynamic_reconfigure::Server<rig_driver::EmulatorReconfigureConfig>>(
             reconfigure_mutex_, pnh_);
-    const FaultConfig& f = p_.core.measurement_faults;
     rig_driver::EmulatorReconfigureConfig ec;
-    ec.loss = f.loss;
-    ec.duplicate = f.duplicate;
-    ec.reorder = f.reorder;
-    ec.corrupt = f.corrupt;
-    ec.extra_delay = f.extra_delay;
-    ec.jitter = f.jitter;
-    ec.command_loss = p_.core.command_faults.loss;
-    ec.link_drop = f.link_drop;
+    ec.loss = meas_faults_.loss;
+    ec.duplicate = meas_faults_.duplicate;
+    ec.reorder = meas_faults_.reorder;
+    ec.corrupt = meas_faults_.corrupt;
+    ec.extra_delay = meas_faults_.extra_delay;
+    ec.jitter = meas_faults_.jitter;
+    ec.command_loss = cmd_faults_.loss;
+    ec.link_drop = meas_faults_.link_drop;
     reconfigure_->updateConfig(ec);
     reconfigure_->setCallback([this](rig_driver::EmulatorReconfigureConfig& c, uint32_t) {
-      FaultConfig m = p_.core.measurement_faults, k = p_.core.command_faults;
-      m.loss = c.loss;
-      m.duplicate = c.duplicate;
-      m.reorder = c.reorder;
-      m.corrupt = c.corrupt;
-      m.extra_delay = c.extra_delay;
-      m.jitter = c.jitter;
-      k.loss = c.command_loss;
-      m.link_drop = k.link_drop = c.link_drop;
-      std::lock_guard<std::mutex> lock(pending_mutex_);
-      pending_faults_ = std::make_pair(m, k);
+      std::lock_guard<std::mutex> lock(faults_mutex_);
+      meas_faults_.loss = c.loss;
+      meas_faults_.duplicate = c.duplicate;
+      meas_faults_.reorder = c.reorder;
+      meas_faults_.corrupt = c.corrupt;
+      meas_faults_.extra_delay = c.extra_delay;
+      meas_faults_.jitter = c.jitter;
+      cmd_faults_.loss = c.command_loss;
+      meas_faults_.link_drop = cmd_faults_.link_drop = c.link_drop;
+      const std::string reply = call(formatFaults(meas_faults_, cmd_faults_));
+      if (reply != "ok faults") ROS_ERROR("rig_emulator: fault settings: %s", reply.c_str());
     });
-
-    ROS_INFO(
-        "rig_emulator: Table 2 model at %g Hz, V = %g m/s, measurements every %d steps, "
-        "bound %s, driver %s, loss %g, link_drop %d",
-        1.0 / p_.core.dt, p_.core.V, p_.core.measurement_every,
-        toString(socket_.localAddress()).c_str(), toString(socket_.peer()).c_str(), f.loss,
-        int(f.link_drop));
-    loop_ = std::thread([this] { run(); });
+    ROS_INFO("rig_emulator: forwarding to rig_rt at %s (V = %g m/s), loss %g, link_drop %d",
+             p_.control_socket.c_str(), V_.load(), meas_faults_.loss, int(meas_faults_.link_drop));
   }
 
   ~EmulatorNode() {
     stop_ = true;
-    if (loop_.joinable()) loop_.join();
+    if (reader_.joinable()) reader_.join();
   }
 
  private:
-  static sockaddr_in loopbackOnly(const std::string& host, int port, const std::string& what) {
-    const sockaddr_in a = makeAddress(host, port, what);
-    if (!isLoopback(a))
-      throw UdpError("parameter '" + what + "_host' = '" + host +
-                     "': the emulator only uses loopback addresses (127.0.0.0/8)");
-    return a;
+  void hello() { client_.send("hello"); }
+
+  // Sends one request and waits for its reply (or "error timeout").
+  std::string call(const std::string& msg) {
+    std::lock_guard<std::mutex> one(call_mutex_);
+    std::unique_lock<std::mutex> lock(reply_mutex_);
+    reply_.reset();
+    if (!client_.send(msg)) return "error rig_rt's control socket refused the message";
+    // The answer to this request: "ok <command>" or "error ..." (a late "ok faults" of a hello
+    // is not taken for it).
+    const std::string ok = "ok " + rig_rt::splitWords(msg).at(0);
+    const bool got = reply_cv_.wait_for(lock, std::chrono::seconds(2), [&] {
+      if (reply_ && reply_->compare(0, ok.size(), ok) != 0 && reply_->compare(0, 5, "error") != 0)
+        reply_.reset();
+      return reply_.has_value();
+    });
+    if (!got) return "error timeout: rig_rt did not answer";
+    return *reply_;
   }
 
-  void run() {
-    timespec next;
-    clock_gettime(CLOCK_MONOTONIC, &next);
-    const long step_ns = std::lround(p_.core.dt * 1e9);
-    std::uint8_t buf[kMaxDatagram];
-    long measurements = 0;
-    while (!stop_ && ros::ok()) {
-      next.tv_nsec += step_ns;
-      while (next.tv_nsec >= 1000000000L) {
-        next.tv_nsec -= 1000000000L;
-        ++next.tv_sec;
-      }
-      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
-      timespec now;
-      clock_gettime(CLOCK_MONOTONIC, &now);
-      const double behind = (now.tv_sec - next.tv_sec) + 1e-9 * (now.tv_nsec - next.tv_nsec);
-      if (behind > 0.05) {  // starved (loaded machine): resume from now instead of bursting
-        next = now;
-        ++overruns_;
-        ROS_WARN_THROTTLE(5.0, "rig_emulator: %.0f ms behind real time (%ld overruns)",
-                          1e3 * behind, overruns_);
-      }
-      std::optional<trailer_msgs::CarTrailerState> truth;
-      std_msgs::Float64 target;
-      std_msgs::Bool armed;
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        applyPending();
-        for (;;) {
-          const UdpSocket::Datagram d = socket_.receive(buf, sizeof buf, 0);
-          if (d.size == 0) break;
-          if (d.from_peer)
-            emu_.onDatagram(emu_.time(), buf, d.size);
-          else
-            ++foreign_;
+  void readLoop() {
+    std::string m;
+    auto last_tel = Clock::now();
+    long n = 0;
+    while (!stop_) {
+      if (client_.receive(m, 100)) {
+        if (m.compare(0, 6, "truth ") == 0) {
+          last_tel = Clock::now();
+          if (++n % p_.truth_every == 0) publishTruth(m);
+        } else if (m.compare(0, 8, "ok hello") == 0) {
+          onHello(m);
+        } else {
+          std::lock_guard<std::mutex> lock(reply_mutex_);
+          reply_ = m;
+          reply_cv_.notify_all();
         }
-        emu_.step();
-        for (std::size_t n; (n = emu_.popOutgoing(emu_.time(), buf)) != 0;) socket_.send(buf, n);
-        if (++steps_ % p_.core.measurement_every == 0 && ++measurements % p_.truth_every == 0)
-          truth = truthMessage();
-        target.data = emu_.servoTarget();
-        armed.data = emu_.armed();
       }
-      if (truth) {
-        truth_pub_.publish(*truth);
-        target_pub_.publish(target);
-        armed_pub_.publish(armed);
+      // rig_rt restarted (or not yet there): say hello again, then the faults follow.
+      if (connected_ && Clock::now() - last_tel > std::chrono::milliseconds(500)) {
+        hello();
+        last_tel = Clock::now();
       }
     }
   }
 
-  trailer_msgs::CarTrailerState truthMessage() const {
-    const td::State& x = emu_.state();
-    trailer_msgs::CarTrailerState m;
-    m.header.stamp = ros::Time::now();
-    m.header.frame_id = "odom";
-    m.X = x[td::kX];
-    m.Y = x[td::kY];
-    m.psi1 = x[td::kPsi1];
-    m.psi2 = x[td::kPsi2];
-    m.sigma1 = x[td::kSigma1];
-    m.sigma2 = x[td::kSigma2];
-    m.sigma3 = x[td::kSigma3];
-    m.delta = emu_.servoPosition();
-    m.V = p_.core.V;
-    m.jackknifed = std::abs(x[td::kPsi2]) > p_.core.jackknife_limit;
-    return m;
+  void onHello(const std::string& m) {
+    const std::vector<std::string> w = rig_rt::splitWords(m);
+    if (w.size() >= 8) {
+      V_ = std::atof(w[3].c_str());
+      jackknife_limit_ = std::atof(w[5].c_str());
+    }
+    const bool first = !connected_.exchange(true);
+    // The fault settings go to every (re)started rig_rt; the reply is consumed by readLoop.
+    std::string f;
+    {
+      std::lock_guard<std::mutex> lock(faults_mutex_);
+      f = formatFaults(meas_faults_, cmd_faults_);
+    }
+    client_.send(f);
+    if (!first) ROS_WARN("rig_emulator: rig_rt answered again (restarted?): fault settings sent");
   }
 
-  void applyPending() {
-    std::lock_guard<std::mutex> lock(pending_mutex_);
-    if (!pending_faults_) return;
-    emu_.setMeasurementFaults(pending_faults_->first);
-    emu_.setCommandFaults(pending_faults_->second);
-    pending_faults_.reset();
+  void publishTruth(const std::string& m) {
+    const std::vector<std::string> w = rig_rt::splitWords(m);
+    if (w.size() != 14) return;
+    double v[13];
+    for (int i = 0; i < 13; ++i) v[i] = std::atof(w[1 + i].c_str());
+    trailer_msgs::CarTrailerState s;
+    s.header.stamp = ros::Time::now();
+    s.header.frame_id = "odom";
+    s.X = v[1];
+    s.Y = v[2];
+    s.psi1 = v[3];
+    s.psi2 = v[4];
+    s.sigma1 = v[5];
+    s.sigma2 = v[6];
+    s.sigma3 = v[7];
+    s.delta = v[8];
+    s.V = V_;
+    s.jackknifed = v[11] != 0.0;
+    std_msgs::Float64 target;
+    target.data = v[9];
+    std_msgs::Bool armed;
+    armed.data = v[10] != 0.0;
+    truth_pub_.publish(s);
+    target_pub_.publish(target);
+    armed_pub_.publish(armed);
+  }
+
+  bool onSetBool(const char* what, bool on, std_srvs::SetBool::Response& res) {
+    const std::string r = call(std::string(what) + (on ? " 1" : " 0"));
+    res.success = r.compare(0, 2, "ok") == 0;
+    res.message = res.success ? std::string(what) + (on ? " on" : " off") : r;
+    return true;
   }
 
   bool onLinkDrop(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    emu_.setLinkDrop(req.data);
-    res.success = true;
-    res.message = req.data ? "link dropped (both directions)" : "link restored";
+    onSetBool("link_drop", req.data, res);
+    if (res.success) {
+      std::lock_guard<std::mutex> lock(faults_mutex_);
+      meas_faults_.link_drop = cmd_faults_.link_drop = req.data;
+      res.message = req.data ? "link dropped (both directions)" : "link restored";
+    }
     ROS_WARN("rig_emulator: %s", res.message.c_str());
     return true;
   }
 
   bool onEstopButton(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    emu_.setHardwareEstop(req.data);
-    res.success = true;
-    res.message = req.data ? "hardware e-stop pressed" : "hardware e-stop released";
+    onSetBool("estop_button", req.data, res);
+    if (res.success) res.message = req.data ? "hardware e-stop pressed" : "hardware e-stop released";
     return true;
   }
 
   bool onReset(trailer_msgs::SetState::Request& req, trailer_msgs::SetState::Response& res) {
-    const std::optional<td::State> x = td::toModelState(req.state);
-    if (!x) {
-      res.success = false;
-      res.message = "state has a non-finite value";
-      return true;
+    const auto& s = req.state;
+    for (double x : {s.X, s.Y, s.psi1, s.psi2, s.sigma1, s.sigma2, s.sigma3, s.delta}) {
+      if (!std::isfinite(x)) {
+        res.success = false;
+        res.message = "state has a non-finite value";
+        return true;
+      }
     }
-    std::lock_guard<std::mutex> lock(mutex_);
-    emu_.reset(*x, std::clamp(req.state.delta, -p_.core.steering_limit, p_.core.steering_limit));
-    res.success = true;
-    res.message = "state set";
+    char b[512];
+    std::snprintf(b, sizeof b, "reset %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g", s.X, s.Y,
+                  s.psi1, s.psi2, s.sigma1, s.sigma2, s.sigma3, s.delta);
+    const std::string r = call(b);
+    res.success = r == "ok reset";
+    res.message = res.success ? "state set" : r;
     return true;
   }
 
   ros::NodeHandle nh_, pnh_;
   EmulatorNodeParams p_;
-  std::mutex mutex_;  // guards emu_
-  RigEmulator emu_;
-  UdpSocket socket_;
+  rig_rt::SimControlClient client_;
+  std::mutex faults_mutex_;  // guards the fault settings
+  FaultConfig meas_faults_, cmd_faults_;
+  std::mutex call_mutex_, reply_mutex_;
+  std::condition_variable reply_cv_;
+  std::optional<std::string> reply_;
+  std::atomic<bool> connected_{false}, stop_{false};
+  std::atomic<double> V_{0.0}, jackknife_limit_{0.0};
   ros::Publisher truth_pub_, target_pub_, armed_pub_;
   ros::ServiceServer srv_drop_, srv_estop_, srv_reset_;
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<rig_driver::EmulatorReconfigureConfig>> reconfigure_;
-  std::mutex pending_mutex_;
-  std::optional<std::pair<FaultConfig, FaultConfig>> pending_faults_;
-  std::atomic<bool> stop_{false};
-  long steps_ = 0, overruns_ = 0;
-  std::uint64_t foreign_ = 0;
-  std::thread loop_;
+  std::thread reader_;
 };
 
 }  // namespace
@@ -234,9 +267,9 @@ int main(int argc, char** argv) {
   } catch (const trailer_dynamics::ParamError& e) {
     ROS_FATAL("rig_emulator: bad parameter: %s", e.what());
     return 2;
-  } catch (const rig_driver::UdpError& e) {
+  } catch (const std::runtime_error& e) {
     ROS_FATAL("rig_emulator: %s", e.what());
-    return 2;
+    return 1;
   }
   ros::spin();
   node.reset();

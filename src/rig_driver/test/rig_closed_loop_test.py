@@ -22,7 +22,7 @@ import rostest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from rig_test_common import (DRIVER, EMULATOR, Monitor, call_trigger, finite,  # noqa: E402
-                             set_emulator_state, window_max)
+                             set_emulator_state, wait_param, window_max)
 from trailer_msgs.msg import SteeringCommand  # noqa: E402
 
 
@@ -43,8 +43,8 @@ class RigClosedLoop(unittest.TestCase):
         rospy.init_node("rig_closed_loop_test")
         cls.m = Monitor()
         cls.loss = rospy.get_param("~loss", 0.0)
-        cls.driver_port = rospy.get_param("~driver_port")
-        cls.rig_port = rospy.get_param("~rig_port")
+        cls.driver_port = wait_param(DRIVER + "/bound_port")  # OS-chosen ports
+        cls.rig_port = wait_param(EMULATOR + "/rig_port")
         cls.nan_pub = rospy.Publisher("/steering_cmd", SteeringCommand, queue_size=10)
         cls.m.wait(lambda m: m.states > 50 and m.truth is not None and m.diag is not None, 30.0,
                    "states, truth and diagnostics")

@@ -41,8 +41,10 @@ class RigShutdown(unittest.TestCase):
         with open(os.path.join(pkg, "config", "rig_calibration.yaml")) as f:
             for k, v in yaml.safe_load(f).items():
                 rospy.set_param(NAME + "/" + k, v)
-        rospy.set_param(NAME + "/rig_port", rospy.get_param("~rig_port"))
-        rospy.set_param(NAME + "/local_port", rospy.get_param("~driver_port"))
+        # OS-chosen ports on both sides: the driver reads the rig's from its port file.
+        rospy.set_param(NAME + "/rig_port", 0)
+        rospy.set_param(NAME + "/rig_port_file", rospy.get_param("~port_file"))
+        rospy.set_param(NAME + "/local_port", 0)
         drv = subprocess.Popen(["rosrun", "rig_driver", "rig_driver", "__name:=rig_driver_sd"])
         try:
             m.wait(lambda m: m.states > 20, 30.0, "states from the driver")

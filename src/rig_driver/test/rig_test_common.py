@@ -84,6 +84,17 @@ class Monitor(object):
         return None
 
 
+def wait_param(name, timeout=30.0):
+    """A parameter another node sets when it is up (e.g. the OS-chosen ports /rig_driver/bound_port
+    and /rig_emulator/rig_port)."""
+    end = time.time() + timeout
+    while time.time() < end and not rospy.is_shutdown():
+        if rospy.has_param(name):
+            return rospy.get_param(name)
+        time.sleep(0.05)
+    raise AssertionError("timed out after %g s waiting for parameter %s" % (timeout, name))
+
+
 def call_trigger(name):
     rospy.wait_for_service(name, timeout=10.0)
     return rospy.ServiceProxy(name, Trigger)()

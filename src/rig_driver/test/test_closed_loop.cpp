@@ -1,4 +1,4 @@
-// Driver core + emulator core in one process (no sockets), closed by eq. (15) with the rig gains
+// Driver core + the emulated rig (rig_rt: RigController on the simulated rig) in one process (no sockets), closed by eq. (15) with the rig gains
 // at V = -0.3 m/s: the perturbed reversing motion converges, also with 5 % loss both ways; the
 // same perturbation without arming jackknifes (so the test can fail).
 #include <gtest/gtest.h>
@@ -6,7 +6,8 @@
 #include <cmath>
 
 #include "rig_driver/rig_driver_core.h"
-#include "rig_driver/rig_emulator.h"
+#include "rig_rt/rig_runtime.h"
+#include "rig_rt/simulated_rig.h"
 
 using namespace rig_driver;
 namespace td = trailer_dynamics;
@@ -22,7 +23,7 @@ struct Outcome {
 };
 
 Outcome run(double loss, bool arm, double seconds) {
-  EmulatorConfig ec;
+  rig_rt::SimulatedRigConfig ec;
   ec.initial[td::kPsi2] = 0.1;
   ec.initial[td::kY] = 0.02;
   ec.psi1_offset = 12000;
@@ -31,7 +32,8 @@ Outcome run(double loss, bool arm, double seconds) {
   ec.measurement_faults.loss = loss;
   ec.command_faults.loss = loss;
   ec.seed = 11;
-  RigEmulator emu(ec);
+  rig_rt::SimulatedRig hal(ec);
+  rig_rt::RigRuntime emu(rig_rt::RigControllerConfig{}, hal);
   DriverConfig dc;
   dc.calibration.psi1_offset = 12000;
   dc.calibration.psi2_offset = 50;
@@ -42,8 +44,8 @@ Outcome run(double loss, bool arm, double seconds) {
   const int steps = static_cast<int>(seconds / ec.dt);
   bool armed_once = false;
   for (int i = 0; i < steps; ++i) {
-    emu.step();
-    const double t = emu.time();
+    const double t = (i + 1) * ec.dt;
+    emu.tick(t);
     for (std::size_t n; (n = emu.popOutgoing(t, buf)) != 0;) {
       RigSample s;
       if (drv.onDatagram(t, buf, n, &s) != RigDriverCore::Input::kMeasurement) continue;
@@ -52,7 +54,7 @@ Outcome run(double loss, bool arm, double seconds) {
       drv.makeCommand(t, cmd);
       emu.onDatagram(t, cmd, sizeof cmd);
     }
-    const td::State& x = emu.state();
+    const td::State& x = hal.state();
     r.peak_psi2 = std::max(r.peak_psi2, std::abs(x[td::kPsi2]));
     if (t > seconds - 3.0) {
       r.final_abs_psi2_max = std::max(r.final_abs_psi2_max, std::abs(x[td::kPsi2]));

@@ -1,1 +1,21 @@
-# extra catkin-only tests (fuzzer, standalone build, load)
+# Catkin-only tests of rig_rt (included from CMakeLists.txt with CATKIN_ENABLE_TESTING):
+# - the RigController fuzzer (fuzz/fuzz.cmake);
+# - the standalone build and its ctest, with ROS not sourced (env -i), as a JUnit result;
+# - the load test: the loop keeps the servo safe under a CPU hog on every core (stress-ng).
+include(${PROJECT_SOURCE_DIR}/fuzz/fuzz.cmake)
+
+catkin_run_tests_target(standalone ctest standalone_ctest.xml
+  COMMAND bash ${PROJECT_SOURCE_DIR}/test/standalone_ctest.sh ${PROJECT_SOURCE_DIR}
+    ${CMAKE_CURRENT_BINARY_DIR}/standalone ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/standalone_ctest.xml)
+
+find_program(RIG_RT_STRESS_NG stress-ng)
+if(RIG_RT_STRESS_NG)
+  catkin_add_gtest(test_rig_rt_load test/test_load.cpp TIMEOUT 300)
+  target_link_libraries(test_rig_rt_load ${PROJECT_NAME}_core gtest_main)
+  add_dependencies(test_rig_rt_load ${PROJECT_NAME}_program)
+  target_compile_definitions(test_rig_rt_load PRIVATE
+    RIG_RT_BIN="$<TARGET_FILE:${PROJECT_NAME}_program>"
+    RIG_RT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" STRESS_NG="${RIG_RT_STRESS_NG}")
+else()
+  message(WARNING "rig_rt: stress-ng not found; the load test is not built (scripts/deb-packages.txt)")
+endif()

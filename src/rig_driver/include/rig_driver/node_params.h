@@ -5,7 +5,7 @@
 #include <string>
 
 #include "rig_driver/rig_driver_core.h"
-#include "rig_driver/rig_emulator.h"
+#include "rig_rt/fault_injector.h"
 #include "trailer_dynamics/param_map.h"
 
 namespace rig_driver {
@@ -13,9 +13,11 @@ namespace rig_driver {
 struct DriverNodeParams {
   DriverConfig core;
   std::string local_host = "127.0.0.1";  // address the driver binds
-  int local_port = 9870;
+  int local_port = 9870;                 // 0: an OS-chosen port (set as ~bound_port)
   std::string rig_host = "127.0.0.1";  // the rig's controller: the only accepted source
-  int rig_port = 9871;
+  int rig_port = 9871;                 // 0: read from rig_port_file
+  std::string rig_port_file;  // file with the rig's port (rig_rt --port-file): waited for,
+                              // read again while the link is down (a restarted rig)
   double keepalive_period = 0.01;  // send a command at least this often [s]
   std::string frame_id = "odom";
   std::string child_frame_id = "base_link";
@@ -28,13 +30,18 @@ struct DriverNodeParams {
 };
 DriverNodeParams driverNodeParamsFromMap(const trailer_dynamics::ParamMap& m);
 
+// The port in a port file (one integer in [1, 65535], as rig_rt --port-file writes it); 0 when
+// the file is missing or holds anything else.
+int readPortFile(const std::string& path);
+
+// The ROS side of the emulated rig (rig_emulator): rig_rt --hal sim runs the rig; this node
+// forwards services and fault settings over its control socket and publishes its telemetry.
 struct EmulatorNodeParams {
-  EmulatorConfig core;
-  std::string rig_host = "127.0.0.1";  // address the emulator binds (loopback only)
-  int rig_port = 9871;
-  std::string driver_host = "127.0.0.1";  // where measurements go (loopback only)
-  int driver_port = 9870;
-  int truth_every = 1;  // publish ~truth every N measurements
+  std::string control_socket;      // rig_rt's control_socket path (required)
+  double connect_timeout = 30.0;   // wait this long for rig_rt to answer [s]
+  int truth_every = 1;             // publish ~truth every N telemetry messages
+  FaultConfig measurement_faults;  // fault/*: rig -> PC, applied when rig_rt answers
+  FaultConfig command_faults;      // command_fault/*: PC -> rig
 };
 EmulatorNodeParams emulatorNodeParamsFromMap(const trailer_dynamics::ParamMap& m);
 

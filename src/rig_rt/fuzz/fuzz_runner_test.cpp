@@ -1,6 +1,8 @@
-// Runs the libFuzzer decoder target (built with clang by fuzz/fuzz.cmake) for FUZZ_SECONDS on a
-// fresh copy of the seed corpus. Any crash, sanitizer report, leak or abort() of a codec property
-// makes the fuzzer exit non-zero and this test fail; its log is printed.
+// Runs a libFuzzer target (FUZZ_BIN, built with clang by rig_rt/fuzz/fuzz.cmake or
+// rig_driver/fuzz/fuzz.cmake) for FUZZ_SECONDS on a fresh copy of its seed corpus, inside the
+// machine-wide lock of the heavy tests (flock on /tmp/trailer_suite_heavy.lock), so that two
+// test runs take turns. Any crash, sanitizer report, leak or abort() of a property makes the
+// fuzzer exit non-zero and this test fail; its log is printed.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -9,7 +11,7 @@
 #include <sstream>
 #include <string>
 
-TEST(FuzzDecoder, BoundedRunFindsNothing) {
+TEST(Fuzz, BoundedRunFindsNothing) {
   const std::string work = FUZZ_WORK;
   const std::string corpus = work + "/corpus", log = work + "/fuzz.log";
   ASSERT_EQ(std::system(("rm -rf '" + work + "' && mkdir -p '" + corpus + "' && cp '" + FUZZ_SEEDS +
@@ -17,7 +19,7 @@ TEST(FuzzDecoder, BoundedRunFindsNothing) {
                             .c_str()),
             0);
   std::ostringstream cmd;
-  cmd << "'" << FUZZ_BIN << "' -max_total_time=" << FUZZ_SECONDS
+  cmd << "flock /tmp/trailer_suite_heavy.lock '" << FUZZ_BIN << "' -max_total_time=" << FUZZ_SECONDS
       << " -seed=1 -max_len=128 -print_final_stats=1 -artifact_prefix='" << work << "/' '" << corpus
       << "' '" << FUZZ_SEEDS << "' > '" << log << "' 2>&1";
   const int status = std::system(cmd.str().c_str());

@@ -1,0 +1,46 @@
+# Builds fuzz_rig_controller with clang (libFuzzer + AddressSanitizer + UBSan) from rig_rt's
+# portable sources and registers test_rig_rt_fuzz_controller: a gtest that runs it for a bounded
+# time (cache variable rig_rt_FUZZ_SECONDS, default 20) on a copy of the seed corpus, inside the
+# heavy-test lock. Skipped with a warning when clang or its fuzzer runtime is missing
+# (scripts/deb-packages.txt lists clang and libclang-rt-14-dev).
+find_program(RIG_RT_CLANGXX NAMES clang++ clang++-14)
+set(${PROJECT_NAME}_FUZZ_SECONDS 20 CACHE STRING "run time of the RigController fuzzer in the tests [s]")
+if(RIG_RT_CLANGXX)
+  execute_process(COMMAND ${RIG_RT_CLANGXX} --print-file-name=libclang_rt.fuzzer-x86_64.a
+    OUTPUT_VARIABLE RIG_RT_FUZZ_RT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(NOT EXISTS "${RIG_RT_FUZZ_RT}")
+    execute_process(COMMAND ${RIG_RT_CLANGXX} -print-resource-dir
+      OUTPUT_VARIABLE RIG_RT_CLANG_RES OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    set(RIG_RT_FUZZ_RT "${RIG_RT_CLANG_RES}/lib/linux/libclang_rt.fuzzer-x86_64.a")
+  endif()
+endif()
+
+if(RIG_RT_CLANGXX AND EXISTS "${RIG_RT_FUZZ_RT}")
+  set(RIG_RT_FUZZ_BIN ${CMAKE_CURRENT_BINARY_DIR}/fuzz_rig_controller)
+  set(RIG_RT_FUZZ_SOURCES
+    ${PROJECT_SOURCE_DIR}/fuzz/fuzz_rig_controller.cpp
+    ${PROJECT_SOURCE_DIR}/src/config.cpp
+    ${PROJECT_SOURCE_DIR}/src/protocol.cpp
+    ${PROJECT_SOURCE_DIR}/src/rig_controller.cpp
+    ${PROJECT_SOURCE_DIR}/src/sequence_tracker.cpp)
+  add_custom_command(OUTPUT ${RIG_RT_FUZZ_BIN}
+    COMMAND ${RIG_RT_CLANGXX} -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined
+      -fno-sanitize-recover=undefined -I${PROJECT_SOURCE_DIR}/include ${RIG_RT_FUZZ_SOURCES}
+      -o ${RIG_RT_FUZZ_BIN}
+    DEPENDS ${RIG_RT_FUZZ_SOURCES}
+    COMMENT "Building the RigController fuzzer with clang (libFuzzer, ASan, UBSan)"
+    VERBATIM)
+  add_custom_target(rig_rt_fuzz_controller DEPENDS ${RIG_RT_FUZZ_BIN})
+
+  catkin_add_gtest(test_rig_rt_fuzz_controller fuzz/fuzz_runner_test.cpp)
+  target_link_libraries(test_rig_rt_fuzz_controller gtest_main)
+  add_dependencies(test_rig_rt_fuzz_controller rig_rt_fuzz_controller)
+  target_compile_definitions(test_rig_rt_fuzz_controller PRIVATE
+    FUZZ_BIN="${RIG_RT_FUZZ_BIN}"
+    FUZZ_SEEDS="${PROJECT_SOURCE_DIR}/fuzz/corpus"
+    FUZZ_WORK="${CMAKE_CURRENT_BINARY_DIR}/fuzz_work"
+    FUZZ_SECONDS=${${PROJECT_NAME}_FUZZ_SECONDS})
+else()
+  message(WARNING "${PROJECT_NAME}: clang++ or libclang_rt.fuzzer not found; the RigController "
+                  "fuzz test is not built (install clang and libclang-rt-14-dev)")
+endif()
