@@ -1,12 +1,11 @@
 # Catkin-only tests of rig_rt (included from CMakeLists.txt with CATKIN_ENABLE_TESTING):
 # - the RigController fuzzer (fuzz/fuzz.cmake);
-# - the standalone build and its ctest, with ROS not sourced (env -i), as a JUnit result;
+# - the standalone build and its ctest (one command string: catkin runs each list item alone), with ROS not sourced (env -i), as a JUnit result;
 # - the load test: the loop keeps the servo safe under a CPU hog on every core (stress-ng).
 include(${PROJECT_SOURCE_DIR}/fuzz/fuzz.cmake)
 
 catkin_run_tests_target(standalone ctest standalone_ctest.xml
-  COMMAND bash ${PROJECT_SOURCE_DIR}/test/standalone_ctest.sh ${PROJECT_SOURCE_DIR}
-    ${CMAKE_CURRENT_BINARY_DIR}/standalone ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/standalone_ctest.xml)
+  COMMAND "bash ${PROJECT_SOURCE_DIR}/test/standalone_ctest.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/standalone ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/standalone_ctest.xml")
 
 find_program(RIG_RT_STRESS_NG stress-ng)
 if(RIG_RT_STRESS_NG)

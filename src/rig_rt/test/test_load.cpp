@@ -116,13 +116,17 @@ TEST(Load, ServoStaysSafeUnderCpuHog) {
     const double t = 1e-6 * static_cast<double>(m.controller_time_us);
     EXPECT_GE(m.servo_pulse, 10000) << i;
     EXPECT_LE(m.servo_pulse, 20000) << i;
-    if (!(m.status & kStatusArmed)) EXPECT_EQ(m.servo_pulse, 15000) << i;
+    if (!(m.status & kStatusArmed)) {
+      EXPECT_EQ(m.servo_pulse, 15000) << i;
+    }
     if (m.status & kStatusArmed) ++armed;
     if (i > 0 && got[i - 1].controller_time_us < m.controller_time_us) {
       const double dt = t - 1e-6 * static_cast<double>(got[i - 1].controller_time_us);
       const double step = 0.1 * std::abs(double(m.servo_pulse) - double(got[i - 1].servo_pulse));
       const double from_neutral = 0.1 * std::abs(double(m.servo_pulse) - 15000.0);
-      EXPECT_TRUE(step <= rate * dt + 0.1 || from_neutral <= rate * dt + 0.1)
+      // Allowed: the rate over dt, dt's rounding to the 1 us stamps, the 0.1 us pulse unit.
+      const double bound = rate * (dt + 1e-6) + 0.1 + 1e-9;
+      EXPECT_TRUE(step <= bound || from_neutral <= bound)
           << i << ": " << step << " us in " << dt << " s";
     }
     if (t_echo < 0.0 && m.last_command_sequence == last_seq) t_echo = t;

@@ -1,0 +1,33 @@
+# Shared part of the NI Linux Real-Time toolchain files (nilrt-x86_64.cmake, nilrt-armv7.cmake).
+# Needs NILRT_TRIPLE; NILRT_SYSROOT is the one parameter (cache variable or environment).
+if(NOT NILRT_SYSROOT AND DEFINED ENV{NILRT_SYSROOT})
+  set(NILRT_SYSROOT $ENV{NILRT_SYSROOT})
+endif()
+if(NOT NILRT_SYSROOT)
+  message(FATAL_ERROR "NI Linux RT toolchain: set -DNILRT_SYSROOT=<sysroot of the NI cross toolchain>")
+endif()
+set(NILRT_SYSROOT "${NILRT_SYSROOT}" CACHE PATH "sysroot of the NI Linux RT cross toolchain")
+set(NILRT_TOOLCHAIN_BIN "" CACHE PATH "directory of ${NILRT_TRIPLE}-g++ (found when empty)")
+# Passed on to try_compile projects.
+list(APPEND CMAKE_TRY_COMPILE_PLATFORM_VARIABLES NILRT_SYSROOT NILRT_TOOLCHAIN_BIN)
+
+set(_hints ${NILRT_TOOLCHAIN_BIN})
+file(GLOB _guess "${NILRT_SYSROOT}/../*/usr/bin/${NILRT_TRIPLE}")
+list(APPEND _hints ${_guess})
+find_program(NILRT_CXX ${NILRT_TRIPLE}-g++ HINTS ${_hints})
+find_program(NILRT_CC ${NILRT_TRIPLE}-gcc HINTS ${_hints})
+if(NOT NILRT_CXX OR NOT NILRT_CC)
+  message(FATAL_ERROR "NI Linux RT toolchain: ${NILRT_TRIPLE}-g++/gcc not found (set NILRT_TOOLCHAIN_BIN)")
+endif()
+set(CMAKE_C_COMPILER ${NILRT_CC})
+set(CMAKE_CXX_COMPILER ${NILRT_CXX})
+set(CMAKE_SYSROOT ${NILRT_SYSROOT})
+set(CMAKE_C_FLAGS_INIT "${NILRT_ARCH_FLAGS}")
+set(CMAKE_CXX_FLAGS_INIT "${NILRT_ARCH_FLAGS}")
+set(CMAKE_FIND_ROOT_PATH ${NILRT_SYSROOT})
+set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
+set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
+set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
+set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
+# The cRIO runs the program, not its tests; and the simulated rig is not wanted there.
+set(RIG_RT_TRAILER_DYNAMICS_DIR "" CACHE PATH "no simulated rig in a cRIO build")
