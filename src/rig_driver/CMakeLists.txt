@@ -99,6 +99,15 @@ if(benchmark_FOUND)
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
+# rig_rt link figures with the rig_rt program (round trip by SO_TIMESTAMPNS, jitter idle and
+# under stress-ng): a program plus the bench_rig_rt.sh wrapper the benchmark runner finds.
+add_executable(rig_rt_link_bench benchmark/rig_rt_link_bench.cpp)
+target_link_libraries(rig_rt_link_bench ${PROJECT_NAME}_core)
+configure_file(benchmark/bench_rig_rt.sh
+  ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/bench_rig_rt.sh COPYONLY)
+install(TARGETS rig_rt_link_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS benchmark/bench_rig_rt.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   find_package(rostest REQUIRED)

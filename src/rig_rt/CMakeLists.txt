@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.10)
 project(rig_rt)
+# The option names are the documented interface of the standalone build (RIG_RT_*, NIFPGA_*).
+#catkin_lint: ignore global_var_collision
 
 # Two builds of one source tree:
 # - in the catkin workspace (default): a normal package; the simulated rig is built against
@@ -41,6 +43,7 @@ if(NOT RIG_RT_STANDALONE)
   endforeach()
   set(RIG_RT_HAVE_SIM ON)
 else()
+  #catkin_lint: skip
   include_directories(include)
   set(RIG_RT_TRAILER_DYNAMICS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../trailer_dynamics" CACHE PATH
     "trailer_dynamics sources, for the simulated rig")
@@ -97,6 +100,7 @@ endif()
 
 set(RIG_RT_PROGRAM_SOURCES src/main.cpp src/rt_program.cpp)
 if(NIFPGA_DIR AND NIFPGA_BITFILE_HEADER)
+  #catkin_lint: skip
   get_filename_component(RIG_RT_NIFPGA_HDR_NAME ${NIFPGA_BITFILE_HEADER} NAME)
   get_filename_component(RIG_RT_NIFPGA_HDR_DIR ${NIFPGA_BITFILE_HEADER} DIRECTORY)
   get_filename_component(RIG_RT_NIFPGA_PREFIX ${NIFPGA_BITFILE_HEADER} NAME_WE)
@@ -107,11 +111,12 @@ if(NIFPGA_DIR AND NIFPGA_BITFILE_HEADER)
   target_link_libraries(${PROJECT_NAME}_nifpga ${PROJECT_NAME}_core ${CMAKE_DL_LIBS})
   list(APPEND RIG_RT_PROGRAM_LIBS ${PROJECT_NAME}_nifpga)
   list(APPEND RIG_RT_DEFS RIG_RT_HAVE_NIFPGA)
-  message(STATUS "rig_rt: NiFpgaHal with ${NIFPGA_BITFILE_HEADER}")
+  install(TARGETS ${PROJECT_NAME}_nifpga ARCHIVE DESTINATION lib LIBRARY DESTINATION lib)
+  message(STATUS "${PROJECT_NAME}: NiFpgaHal with ${NIFPGA_BITFILE_HEADER}")
 endif()
 
 add_executable(${PROJECT_NAME}_program ${RIG_RT_PROGRAM_SOURCES})
-set_target_properties(${PROJECT_NAME}_program PROPERTIES OUTPUT_NAME rig_rt)
+set_target_properties(${PROJECT_NAME}_program PROPERTIES OUTPUT_NAME ${PROJECT_NAME})
 target_compile_definitions(${PROJECT_NAME}_program PRIVATE ${RIG_RT_DEFS})
 target_link_libraries(${PROJECT_NAME}_program ${RIG_RT_PROGRAM_LIBS})
 
@@ -122,43 +127,46 @@ if(RIG_RT_HAVE_SIM)
 endif()
 
 if(NOT RIG_RT_STANDALONE)
-  install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_sim ${PROJECT_NAME}_program
+  install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_program ${PROJECT_NAME}_sim
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   )
   install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
   install(DIRECTORY cmake config doc DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+  install(PROGRAMS scripts/${PROJECT_NAME}.init DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(FILES scripts/${PROJECT_NAME}.service DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
 
   if(CATKIN_ENABLE_TESTING)
     foreach(t ${RIG_RT_TESTS})
-      catkin_add_gtest(test_rig_rt_${t} test/test_${t}.cpp)
-      target_link_libraries(test_rig_rt_${t} ${RIG_RT_PROGRAM_LIBS} gtest_main)
+      catkin_add_gtest(${PROJECT_NAME}_test_${t} test/test_${t}.cpp)
+      target_link_libraries(${PROJECT_NAME}_test_${t} ${RIG_RT_PROGRAM_LIBS} gtest_main)
     endforeach()
-    catkin_add_gtest(test_rig_rt_program test/test_program.cpp)
-    target_link_libraries(test_rig_rt_program ${PROJECT_NAME}_core gtest_main)
-    add_dependencies(test_rig_rt_program ${PROJECT_NAME}_program)
-    target_compile_definitions(test_rig_rt_program PRIVATE
+    catkin_add_gtest(${PROJECT_NAME}_test_program test/test_program.cpp)
+    target_link_libraries(${PROJECT_NAME}_test_program ${PROJECT_NAME}_core gtest_main)
+    add_dependencies(${PROJECT_NAME}_test_program ${PROJECT_NAME}_program)
+    target_compile_definitions(${PROJECT_NAME}_test_program PRIVATE
       RIG_RT_BIN="$<TARGET_FILE:${PROJECT_NAME}_program>"
       RIG_RT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" ${RIG_RT_DEFS})
     include(${PROJECT_SOURCE_DIR}/test/extra_tests.cmake)
   endif()
 else()
+  #catkin_lint: skip
   enable_testing()
   find_package(GTest REQUIRED)
   foreach(t ${RIG_RT_TESTS})
-    add_executable(test_rig_rt_${t} test/test_${t}.cpp)
-    target_link_libraries(test_rig_rt_${t} ${RIG_RT_PROGRAM_LIBS} GTest::gtest GTest::gtest_main
+    add_executable(${PROJECT_NAME}_test_${t} test/test_${t}.cpp)
+    target_link_libraries(${PROJECT_NAME}_test_${t} ${RIG_RT_PROGRAM_LIBS} GTest::gtest GTest::gtest_main
       pthread)
-    add_test(NAME ${t} COMMAND test_rig_rt_${t})
+    add_test(NAME ${t} COMMAND ${PROJECT_NAME}_test_${t})
   endforeach()
-  add_executable(test_rig_rt_program test/test_program.cpp)
-  target_link_libraries(test_rig_rt_program ${PROJECT_NAME}_core GTest::gtest GTest::gtest_main
+  add_executable(${PROJECT_NAME}_test_program test/test_program.cpp)
+  target_link_libraries(${PROJECT_NAME}_test_program ${PROJECT_NAME}_core GTest::gtest GTest::gtest_main
     pthread)
-  target_compile_definitions(test_rig_rt_program PRIVATE
+  target_compile_definitions(${PROJECT_NAME}_test_program PRIVATE
     RIG_RT_BIN="$<TARGET_FILE:${PROJECT_NAME}_program>"
     RIG_RT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" ${RIG_RT_DEFS})
-  add_test(NAME program COMMAND test_rig_rt_program)
+  add_test(NAME program COMMAND ${PROJECT_NAME}_test_program)
   install(TARGETS ${PROJECT_NAME}_program RUNTIME DESTINATION bin)
   install(DIRECTORY config/ DESTINATION share/rig_rt/config)
 endif()

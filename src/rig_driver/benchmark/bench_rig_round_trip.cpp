@@ -1,9 +1,9 @@
-// Round trip on loopback: the emulated rig (rig_rt's RigRuntime on the simulated rig) produces a measurement and sends it over UDP; a
-// driver thread (blocking on its socket, as the node's I/O loop) decodes it, takes a steering
-// command, runs the watchdogs and limiter and sends the command back; the emulator side receives
-// and feeds it to the emulator core. Reported: median and p99 of the wall time from the
-// measurement's send to the command's arrival (counters median_us, p99_us), one sample per
-// iteration.
+// Round trip on loopback: the emulated rig (rig_rt's RigRuntime on the simulated rig) produces a
+// measurement and sends it over UDP; a driver thread (blocking on its socket, as the node's I/O
+// loop) decodes it, takes a steering command, runs the watchdogs and limiter and sends the command
+// back; the emulator side receives and feeds it to the emulator core. Reported: median and p99 of
+// the wall time from the measurement's send to the command's arrival (counters median_us, p99_us),
+// one sample per iteration.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "rig_driver/rig_driver_core.h"
+#include "rig_driver/udp_socket.h"
 #include "rig_rt/rig_runtime.h"
 #include "rig_rt/simulated_rig.h"
-#include "rig_driver/udp_socket.h"
 
 using namespace rig_driver;
 using Clock = std::chrono::steady_clock;

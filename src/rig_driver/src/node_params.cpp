@@ -21,8 +21,9 @@ DriverNodeParams driverNodeParamsFromMap(const ParamMap& m) {
   p.rig_port_file = textParam(m, "rig_port_file", p.rig_port_file);
   if (p.rig_port == 0 && p.rig_port_file.empty())
     throw trailer_dynamics::ParamError(
-        "rig_port", "parameter 'rig_port' = 0: needs 'rig_port_file' (the file rig_rt writes "
-                    "with --port-file), or a port in [1, 65535]");
+        "rig_port",
+        "parameter 'rig_port' = 0: needs 'rig_port_file' (the file rig_rt writes "
+        "with --port-file), or a port in [1, 65535]");
   p.keepalive_period =
       checkedParam(m, "keepalive_period", Range::closed(0.001, 0.1), p.keepalive_period);
   p.frame_id = textParam(m, "frame_id", p.frame_id);

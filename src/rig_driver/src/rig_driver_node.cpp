@@ -42,7 +42,8 @@ int rigPort(const DriverNodeParams& p) {
   for (int i = 0; ros::ok(); ++i) {
     const int port = readPortFile(p.rig_port_file);
     if (port != 0) return port;
-    if (i % 50 == 0) ROS_INFO("rig_driver: waiting for the rig's port file %s", p.rig_port_file.c_str());
+    if (i % 50 == 0)
+      ROS_INFO("rig_driver: waiting for the rig's port file %s", p.rig_port_file.c_str());
     ros::WallDuration(0.1).sleep();
   }
   return 0;
@@ -92,8 +93,8 @@ class DriverNode {
 
     const int bound = ntohs(socket_.localAddress().sin_port);
     pnh_.setParam("bound_port", bound);
-    std::fprintf(stderr, "rig_driver: bound %s (port %d)\n", toString(socket_.localAddress()).c_str(),
-                 bound);
+    std::fprintf(stderr, "rig_driver: bound %s (port %d)\n",
+                 toString(socket_.localAddress()).c_str(), bound);
     ROS_INFO(
         "rig_driver: bound %s, rig %s, command_timeout %g s, link_timeout %g s, "
         "max_steering %g rad, max_rate %g rad/s; disarmed until ~arm is called",

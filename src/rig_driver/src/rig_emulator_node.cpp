@@ -57,9 +57,8 @@ class EmulatorNode {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     if (!connected_)
-      throw std::runtime_error("no answer from rig_rt on its control socket '" +
-                               p_.control_socket + "' within " +
-                               std::to_string(p_.connect_timeout) + " s");
+      throw std::runtime_error("no answer from rig_rt on its control socket '" + p_.control_socket +
+                               "' within " + std::to_string(p_.connect_timeout) + " s");
     std::string port_file;
     pnh_.param<std::string>("port_file", port_file, "");
     if (!port_file.empty()) {
@@ -216,7 +215,8 @@ class EmulatorNode {
 
   bool onEstopButton(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
     onSetBool("estop_button", req.data, res);
-    if (res.success) res.message = req.data ? "hardware e-stop pressed" : "hardware e-stop released";
+    if (res.success)
+      res.message = req.data ? "hardware e-stop pressed" : "hardware e-stop released";
     return true;
   }
 

@@ -1,6 +1,7 @@
-// Driver core + the emulated rig (rig_rt: RigController on the simulated rig) in one process (no sockets), closed by eq. (15) with the rig gains
-// at V = -0.3 m/s: the perturbed reversing motion converges, also with 5 % loss both ways; the
-// same perturbation without arming jackknifes (so the test can fail).
+// Driver core + the emulated rig (rig_rt: RigController on the simulated rig) in one process (no
+// sockets), closed by eq. (15) with the rig gains at V = -0.3 m/s: the perturbed reversing motion
+// converges, also with 5 % loss both ways; the same perturbation without arming jackknifes (so the
+// test can fail).
 #include <gtest/gtest.h>
 
 #include <cmath>

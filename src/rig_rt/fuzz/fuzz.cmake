@@ -1,5 +1,5 @@
 # Builds fuzz_rig_controller with clang (libFuzzer + AddressSanitizer + UBSan) from rig_rt's
-# portable sources and registers test_rig_rt_fuzz_controller: a gtest that runs it for a bounded
+# portable sources and registers ${PROJECT_NAME}_test_fuzz_controller: a gtest that runs it for a bounded
 # time (cache variable rig_rt_FUZZ_SECONDS, default 20) on a copy of the seed corpus, inside the
 # heavy-test lock. Skipped with a warning when clang or its fuzzer runtime is missing
 # (scripts/deb-packages.txt lists clang and libclang-rt-14-dev).
@@ -30,12 +30,12 @@ if(RIG_RT_CLANGXX AND EXISTS "${RIG_RT_FUZZ_RT}")
     DEPENDS ${RIG_RT_FUZZ_SOURCES}
     COMMENT "Building the RigController fuzzer with clang (libFuzzer, ASan, UBSan)"
     VERBATIM)
-  add_custom_target(rig_rt_fuzz_controller DEPENDS ${RIG_RT_FUZZ_BIN})
+  add_custom_target(${PROJECT_NAME}_fuzz_controller DEPENDS ${RIG_RT_FUZZ_BIN})
 
-  catkin_add_gtest(test_rig_rt_fuzz_controller fuzz/fuzz_runner_test.cpp)
-  target_link_libraries(test_rig_rt_fuzz_controller gtest_main)
-  add_dependencies(test_rig_rt_fuzz_controller rig_rt_fuzz_controller)
-  target_compile_definitions(test_rig_rt_fuzz_controller PRIVATE
+  catkin_add_gtest(${PROJECT_NAME}_test_fuzz_controller fuzz/fuzz_runner_test.cpp)
+  target_link_libraries(${PROJECT_NAME}_test_fuzz_controller gtest_main)
+  add_dependencies(${PROJECT_NAME}_test_fuzz_controller ${PROJECT_NAME}_fuzz_controller)
+  target_compile_definitions(${PROJECT_NAME}_test_fuzz_controller PRIVATE
     FUZZ_BIN="${RIG_RT_FUZZ_BIN}"
     FUZZ_SEEDS="${PROJECT_SOURCE_DIR}/fuzz/corpus"
     FUZZ_WORK="${CMAKE_CURRENT_BINARY_DIR}/fuzz_work"

@@ -100,8 +100,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           const std::uint16_t out = k.tick(t, in, ok, meas).servo_pulse;
           if (out < lo || out > hi) std::abort();
           const bool fresh = t - last_accept < c.command_timeout;
-          const bool may_follow = k.armed() && fresh && !k.estopLatched() && ok &&
-                                  !in.servo_fault && !in.estop_pressed;
+          const bool may_follow =
+              k.armed() && fresh && !k.estopLatched() && ok && !in.servo_fault && !in.estop_pressed;
           if (!may_follow && out != k.neutralPulse()) std::abort();
           if (k.applying() != may_follow) std::abort();
           // Rate: while following, at most servo_max_rate * step (+ rounding to 0.1 us) away

@@ -61,8 +61,9 @@ void Config::loadText(const std::string& text, const std::string& origin) {
     if (key.find_first_of(" \t") != std::string::npos)
       throw ConfigError("config", where + ": key '" + key + "' has a space");
     if (value.empty())
-      throw ConfigError(key, where + ": key '" + key + "' has no value (nested keys are not "
-                                     "supported: the file is flat)");
+      throw ConfigError(key, where + ": key '" + key +
+                                 "' has no value (nested keys are not "
+                                 "supported: the file is flat)");
     values_[key] = value;
   }
 }
@@ -82,15 +83,14 @@ double Config::number(const std::string& key, double def, double lo, double hi) 
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(s.c_str(), &end);
-  if (end == s.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v) || v < lo ||
-      v > hi)
+  if (end == s.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v) || v < lo || v > hi)
     throw ConfigError(key, rangeMessage(key, s, lo, hi));
   return v;
 }
 
 long Config::integer(const std::string& key, long def, long lo, long hi) {
-  const double v = number(key, static_cast<double>(def), static_cast<double>(lo),
-                          static_cast<double>(hi));
+  const double v =
+      number(key, static_cast<double>(def), static_cast<double>(lo), static_cast<double>(hi));
   if (v != std::floor(v))
     throw ConfigError(key, "config key '" + key + "' = '" + values_.at(key) +
                                "': must be an integer in [" + std::to_string(lo) + ", " +
@@ -111,8 +111,8 @@ bool Config::flag(const std::string& key, bool def) {
 double Config::sign(const std::string& key, double def) {
   const double v = number(key, def, -1.0, 1.0);
   if (v != 1.0 && v != -1.0)
-    throw ConfigError(key, "config key '" + key + "' = '" + values_.at(key) +
-                               "': allowed +1 or -1");
+    throw ConfigError(key,
+                      "config key '" + key + "' = '" + values_.at(key) + "': allowed +1 or -1");
   return v;
 }
 

@@ -8,8 +8,7 @@ namespace rig_rt {
 
 namespace {
 void checkProbability(const char* key, double v, double hi = 1.0) {
-  if (!(v >= 0.0 && v <= hi))
-    throw ConfigError(key, rangeMessage(key, std::to_string(v), 0.0, hi));
+  if (!(v >= 0.0 && v <= hi)) throw ConfigError(key, rangeMessage(key, std::to_string(v), 0.0, hi));
 }
 }  // namespace
 

@@ -77,8 +77,7 @@ bool NiFpgaHal::read(double, HalReadings& out) {
   int32_t enc = 0, belt = 0;
   uint16_t p1 = 0, p2 = 0;
   uint32_t tick = 0;
-  NiFpga_Bool estop = NiFpga_True, sfault = NiFpga_True, efault = NiFpga_True,
-              afault = NiFpga_True;
+  NiFpga_Bool estop = NiFpga_True, sfault = NiFpga_True, efault = NiFpga_True, afault = NiFpga_True;
   NiFpga_MergeStatus(&st, NiFpga_ReadI32(session_, RIG_RT_REG(_IndicatorI32_EncoderCounts), &enc));
   NiFpga_MergeStatus(&st, NiFpga_ReadU16(session_, RIG_RT_REG(_IndicatorU16_Psi1Raw), &p1));
   NiFpga_MergeStatus(&st, NiFpga_ReadU16(session_, RIG_RT_REG(_IndicatorU16_Psi2Raw), &p2));

@@ -39,12 +39,10 @@ RigControllerConfig controllerConfigFrom(Config& m) {
       static_cast<int>(m.integer("measurement_every", c.measurement_every, 1, 1000));
   c.command_timeout = m.number("command_timeout", c.command_timeout, 1e-3, 10.0);
   c.filter_tau = m.number("filter_tau", c.filter_tau, 0.0, 1.0);
-  c.angle_counts_per_rev =
-      m.number("angle_counts_per_rev", c.angle_counts_per_rev, 2.0, 65536.0);
+  c.angle_counts_per_rev = m.number("angle_counts_per_rev", c.angle_counts_per_rev, 2.0, 65536.0);
   c.servo_min_pulse = m.number("servo_min_pulse", c.servo_min_pulse, 100.0, 6000.0);
   c.servo_max_pulse = m.number("servo_max_pulse", c.servo_max_pulse, c.servo_min_pulse, 6000.0);
-  c.servo_center =
-      m.number("servo_center", c.servo_center, c.servo_min_pulse, c.servo_max_pulse);
+  c.servo_center = m.number("servo_center", c.servo_center, c.servo_min_pulse, c.servo_max_pulse);
   c.servo_max_rate = m.number("servo_max_rate", c.servo_max_rate, 1.0, 1e7);
   validate(c);
   return c;

@@ -60,11 +60,11 @@ int parseInt(const std::string& flag, const char* v, int lo, int hi) {
 
 // Network keys of the program.
 struct NetConfig {
-  std::string rig_host = "127.0.0.1";  // address rig_rt binds (0.0.0.0: every interface)
-  int rig_port = 9871;                 // 0: an OS-chosen port (written to --port-file)
+  std::string rig_host = "127.0.0.1";     // address rig_rt binds (0.0.0.0: every interface)
+  int rig_port = 9871;                    // 0: an OS-chosen port (written to --port-file)
   std::string driver_host = "127.0.0.1";  // the PC: the only accepted source address
-  int driver_port = 9870;  // 0: the port of the first valid command from driver_host
-  double report_period = 10.0;  // statistics on stderr every [s], 0 = only at exit
+  int driver_port = 9870;                 // 0: the port of the first valid command from driver_host
+  double report_period = 10.0;            // statistics on stderr every [s], 0 = only at exit
 };
 
 NetConfig netConfigFrom(Config& m) {
@@ -139,25 +139,22 @@ struct Counters {
 void report(const char* what, const LatencyHistogram& jitter, const LatencyHistogram& rtt,
             const Counters& k, const RigRuntime& rt) {
   const RigController::Stats& s = rt.controller().stats();
-  std::fprintf(stderr,
-               "rig_rt: %s: loop jitter %s; overruns %llu of %llu ticks; round trip %s; "
-               "commands accepted %llu, not newest %llu, bad CRC %llu, wrong size %llu, "
-               "wrong magic %llu, wrong version %llu, foreign %llu; range clamps %llu, rate "
-               "clamps %llu, watchdog trips %llu, e-stop latches %llu; measurements sent %llu\n",
-               what, jitter.summary().c_str(), static_cast<unsigned long long>(k.overruns),
-               static_cast<unsigned long long>(k.ticks), rtt.summary().c_str(),
-               static_cast<unsigned long long>(s.accepted),
-               static_cast<unsigned long long>(s.not_newest),
-               static_cast<unsigned long long>(s.bad_crc),
-               static_cast<unsigned long long>(s.wrong_size),
-               static_cast<unsigned long long>(s.wrong_magic),
-               static_cast<unsigned long long>(s.wrong_version),
-               static_cast<unsigned long long>(k.foreign),
-               static_cast<unsigned long long>(s.range_clamps),
-               static_cast<unsigned long long>(s.rate_clamps),
-               static_cast<unsigned long long>(s.watchdog_trips),
-               static_cast<unsigned long long>(s.estop_latches),
-               static_cast<unsigned long long>(k.sent));
+  std::fprintf(
+      stderr,
+      "rig_rt: %s: loop jitter %s; overruns %llu of %llu ticks; round trip %s; "
+      "commands accepted %llu, not newest %llu, bad CRC %llu, wrong size %llu, "
+      "wrong magic %llu, wrong version %llu, foreign %llu; range clamps %llu, rate "
+      "clamps %llu, watchdog trips %llu, e-stop latches %llu; measurements sent %llu\n",
+      what, jitter.summary().c_str(), static_cast<unsigned long long>(k.overruns),
+      static_cast<unsigned long long>(k.ticks), rtt.summary().c_str(),
+      static_cast<unsigned long long>(s.accepted), static_cast<unsigned long long>(s.not_newest),
+      static_cast<unsigned long long>(s.bad_crc), static_cast<unsigned long long>(s.wrong_size),
+      static_cast<unsigned long long>(s.wrong_magic),
+      static_cast<unsigned long long>(s.wrong_version), static_cast<unsigned long long>(k.foreign),
+      static_cast<unsigned long long>(s.range_clamps),
+      static_cast<unsigned long long>(s.rate_clamps),
+      static_cast<unsigned long long>(s.watchdog_trips),
+      static_cast<unsigned long long>(s.estop_latches), static_cast<unsigned long long>(k.sent));
 }
 
 }  // namespace
@@ -300,8 +297,7 @@ int runProgram(const ProgramOptions& o) {
     std::fprintf(stderr, "rig_rt: WARNING: no kernel receive time stamps (SO_TIMESTAMPNS)\n");
   const int bound_port = ntohs(sock->localAddress().sin_port);
   std::fprintf(stderr, "rig_rt: bound %s (port %d), PC %s%s, hal %s, period %g s\n",
-               toString(sock->localAddress()).c_str(), bound_port,
-               net.driver_host.c_str(),
+               toString(sock->localAddress()).c_str(), bound_port, net.driver_host.c_str(),
                learn_port ? ":<port of its first valid command>"
                           : (":" + std::to_string(net.driver_port)).c_str(),
                hal->name(), cc.period);
@@ -327,9 +323,9 @@ int runProgram(const ProgramOptions& o) {
   const std::int64_t start = next;
   std::int64_t next_report = start + std::llround(net.report_period * 1e9);
   const std::int64_t end = o.duration > 0.0 ? start + std::llround(o.duration * 1e9) : 0;
-  std::int64_t last_meas_ns = -1;   // CLOCK_REALTIME of the last measurement sent
-  bool answered = true;             // a command has arrived since then
-  double last_peer_cmd_t = -1e9;    // [s] last valid command from the learned peer
+  std::int64_t last_meas_ns = -1;  // CLOCK_REALTIME of the last measurement sent
+  bool answered = true;            // a command has arrived since then
+  double last_peer_cmd_t = -1e9;   // [s] last valid command from the learned peer
   std::uint8_t buf[kMaxDatagram], out[kMaxDatagram];
 
   while (!g_stop) {

@@ -38,8 +38,8 @@ void check(const std::string& key, double v, double lo, double hi) {
 
 void checkSign(const std::string& key, double v) {
   if (v != 1.0 && v != -1.0)
-    throw ConfigError(key, "config key '" + key + "' = " + std::to_string(v) +
-                               ": allowed +1 or -1");
+    throw ConfigError(key,
+                      "config key '" + key + "' = " + std::to_string(v) + ": allowed +1 or -1");
 }
 }  // namespace
 
@@ -89,15 +89,14 @@ SimulatedRigConfig simulatedRigConfigFrom(Config& m) {
   c.dt = m.number("period", c.dt, 1e-4, 0.01);
   c.steering_limit = m.number("steering_limit", c.steering_limit, 1e-6, kPi / 2 - 1e-6);
   c.jackknife_limit = m.number("jackknife_limit", c.jackknife_limit, 1e-6, kPi);
-  const char* init[td::kStateSize] = {"initial/X",      "initial/Y",      "initial/psi1",
-                                      "initial/psi2",   "initial/sigma1", "initial/sigma2",
+  const char* init[td::kStateSize] = {"initial/X",     "initial/Y",      "initial/psi1",
+                                      "initial/psi2",  "initial/sigma1", "initial/sigma2",
                                       "initial/sigma3"};
   for (int i = 0; i < td::kStateSize; ++i) c.initial[i] = m.number(init[i], 0.0, -1e3, 1e3);
   c.counts_per_metre = m.number("counts_per_metre", c.counts_per_metre, 1e-9, 1e12);
   c.y_offset = m.number("y_offset", c.y_offset, -2147483648.0, 2147483647.0);
   c.y_sign = m.sign("y_sign", c.y_sign);
-  c.angle_counts_per_rev =
-      m.number("angle_counts_per_rev", c.angle_counts_per_rev, 2.0, 65536.0);
+  c.angle_counts_per_rev = m.number("angle_counts_per_rev", c.angle_counts_per_rev, 2.0, 65536.0);
   c.psi1_offset = m.number("psi1_offset", c.psi1_offset, 0.0, c.angle_counts_per_rev - 1e-9);
   c.psi1_sign = m.sign("psi1_sign", c.psi1_sign);
   c.psi2_offset = m.number("psi2_offset", c.psi2_offset, 0.0, c.angle_counts_per_rev - 1e-9);
@@ -133,8 +132,7 @@ SimulatedRig::~SimulatedRig() { delete control_; }
 
 void SimulatedRig::reset(const td::State& x, double servo_position) {
   sim_.reset(x, sim_.time());
-  servo_pos_ = servo_target_ =
-      std::clamp(servo_position, -c_.steering_limit, c_.steering_limit);
+  servo_pos_ = servo_target_ = std::clamp(servo_position, -c_.steering_limit, c_.steering_limit);
   sampleSensors();
   // The controller's measurement filter keeps its state: it sees the jump like a real one would.
 }
@@ -161,9 +159,8 @@ bool SimulatedRig::read(double, HalReadings& out) {
 
 void SimulatedRig::writeServoPulse(double, std::uint16_t pulse) {
   // Servo: first-order lag towards the target, rate limit, dead band, mechanical stop.
-  servo_target_ =
-      std::clamp(c_.servo_sign * (0.1 * pulse - c_.servo_center) / c_.servo_us_per_rad,
-                 -c_.steering_limit, c_.steering_limit);
+  servo_target_ = std::clamp(c_.servo_sign * (0.1 * pulse - c_.servo_center) / c_.servo_us_per_rad,
+                             -c_.steering_limit, c_.steering_limit);
   if (!servo_fault_) {
     const double err = servo_target_ - servo_pos_;
     if (std::abs(err) > c_.servo_deadband) {
@@ -194,8 +191,7 @@ void SimulatedRig::sampleSensors() {
                                c_.angle_noise * n01(noise_rng_));
   const double a2 = std::round(c_.psi2_offset + c_.psi2_sign * x[td::kPsi2] * k +
                                c_.angle_noise * n01(noise_rng_));
-  sample_.encoder_counts =
-      static_cast<std::int32_t>(std::clamp(enc, -2147483648.0, 2147483647.0));
+  sample_.encoder_counts = static_cast<std::int32_t>(std::clamp(enc, -2147483648.0, 2147483647.0));
   sample_.psi1_raw = static_cast<std::uint16_t>(wrapCounts(a1, cpr));
   sample_.psi2_raw = static_cast<std::uint16_t>(wrapCounts(a2, cpr));
   sample_.belt_speed_um_s = static_cast<std::int32_t>(std::lround(-c_.V * 1e6));

@@ -97,8 +97,8 @@ bool UdpSocket::enableTimestamps() {
 }
 
 bool UdpSocket::send(const std::uint8_t* data, std::size_t n) {
-  return ::sendto(fd_, data, n, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_) ==
-         static_cast<ssize_t>(n);
+  return ::sendto(fd_, data, n, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&peer_),
+                  sizeof peer_) == static_cast<ssize_t>(n);
 }
 
 }  // namespace rig_rt

@@ -9,12 +9,12 @@ catkin_run_tests_target(standalone ctest standalone_ctest.xml
 
 find_program(RIG_RT_STRESS_NG stress-ng)
 if(RIG_RT_STRESS_NG)
-  catkin_add_gtest(test_rig_rt_load test/test_load.cpp TIMEOUT 300)
-  target_link_libraries(test_rig_rt_load ${PROJECT_NAME}_core gtest_main)
-  add_dependencies(test_rig_rt_load ${PROJECT_NAME}_program)
-  target_compile_definitions(test_rig_rt_load PRIVATE
+  catkin_add_gtest(${PROJECT_NAME}_test_load test/test_load.cpp TIMEOUT 300)
+  target_link_libraries(${PROJECT_NAME}_test_load ${PROJECT_NAME}_core gtest_main)
+  add_dependencies(${PROJECT_NAME}_test_load ${PROJECT_NAME}_program)
+  target_compile_definitions(${PROJECT_NAME}_test_load PRIVATE
     RIG_RT_BIN="$<TARGET_FILE:${PROJECT_NAME}_program>"
     RIG_RT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" STRESS_NG="${RIG_RT_STRESS_NG}")
 else()
-  message(WARNING "rig_rt: stress-ng not found; the load test is not built (scripts/deb-packages.txt)")
+  message(WARNING "${PROJECT_NAME}: stress-ng not found; the load test is not built (scripts/deb-packages.txt)")
 endif()

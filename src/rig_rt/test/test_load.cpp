@@ -11,10 +11,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fcntl.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fcntl.h>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -75,7 +75,8 @@ TEST(Load, ServoStaysSafeUnderCpuHog) {
   ASSERT_GT(port, 0) << slurp(err);
 
   UdpSocket pc(makeAddress("127.0.0.1", 0, "local"), makeAddress("127.0.0.1", port, "rig"));
-  const double timeout = 0.1, rate = 8000.0;  // sim.conf: command_timeout [s], servo_max_rate [us/s]
+  const double timeout = 0.1,
+               rate = 8000.0;  // sim.conf: command_timeout [s], servo_max_rate [us/s]
   std::vector<MeasurementPacket> got;
   std::uint8_t buf[kMaxDatagram], cmd[kCommandSize];
   std::uint32_t seq = 0;
@@ -142,5 +143,6 @@ TEST(Load, ServoStaysSafeUnderCpuHog) {
   ASSERT_NE(at, std::string::npos) << e;
   std::cout << "loaded (stress-ng --cpu 0, rig_rt --rt-priority 80): " << e.substr(at) << std::endl;
   if (e.find("SCHED_FIFO priority 80 refused") != std::string::npos)
-    std::cout << "note: SCHED_FIFO was refused here; these are normal-scheduling figures" << std::endl;
+    std::cout << "note: SCHED_FIFO was refused here; these are normal-scheduling figures"
+              << std::endl;
 }

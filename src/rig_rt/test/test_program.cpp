@@ -95,8 +95,8 @@ TEST(Program, SimulatedRigOnAnOsChosenPort) {
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     freopen(err.c_str(), "w", stderr);
-    execl(RIG_RT_BIN, "rig_rt", "--hal", "sim", "--config", RIG_RT_CONFIG_DIR "/sim.conf",
-          "--set", "report_period=0.5", "--port-file", port_file.c_str(), "--duration", "20",
+    execl(RIG_RT_BIN, "rig_rt", "--hal", "sim", "--config", RIG_RT_CONFIG_DIR "/sim.conf", "--set",
+          "report_period=0.5", "--port-file", port_file.c_str(), "--duration", "20",
           static_cast<char*>(nullptr));
     _exit(127);
   }

@@ -81,7 +81,7 @@ TEST(RigController, WatchdogTripsExactlyAtTheTimeout) {
   EXPECT_TRUE(r.c.watchdogTripped());
   EXPECT_EQ(r.c.stats().watchdog_trips, 1u);
   EXPECT_TRUE(r.c.armed());  // the watchdog gives neutral, the arm flag stays the PC's
-  r.send(1600, kFlagArm);  // a fresh armed command resumes
+  r.send(1600, kFlagArm);    // a fresh armed command resumes
   EXPECT_EQ(r.tick(), 1600.0);
 }
 

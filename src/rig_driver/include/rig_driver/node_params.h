@@ -14,10 +14,10 @@ struct DriverNodeParams {
   DriverConfig core;
   std::string local_host = "127.0.0.1";  // address the driver binds
   int local_port = 9870;                 // 0: an OS-chosen port (set as ~bound_port)
-  std::string rig_host = "127.0.0.1";  // the rig's controller: the only accepted source
-  int rig_port = 9871;                 // 0: read from rig_port_file
-  std::string rig_port_file;  // file with the rig's port (rig_rt --port-file): waited for,
-                              // read again while the link is down (a restarted rig)
+  std::string rig_host = "127.0.0.1";    // the rig's controller: the only accepted source
+  int rig_port = 9871;                   // 0: read from rig_port_file
+  std::string rig_port_file;       // file with the rig's port (rig_rt --port-file): waited for,
+                                   // read again while the link is down (a restarted rig)
   double keepalive_period = 0.01;  // send a command at least this often [s]
   std::string frame_id = "odom";
   std::string child_frame_id = "base_link";

@@ -1,5 +1,5 @@
-// The rig link's sequence_tracker lives in rig_rt's portable library (one implementation for the driver and
-// the rig side); rig_driver code keeps using it under its own namespace.
+// The rig link's sequence_tracker lives in rig_rt's portable library (one implementation for the
+// driver and the rig side); rig_driver code keeps using it under its own namespace.
 #pragma once
 
 #include "rig_rt/sequence_tracker.h"

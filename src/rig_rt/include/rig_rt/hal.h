@@ -11,9 +11,9 @@ namespace rig_rt {
 
 // One sample of the rig's inputs, in the units the hardware gives (the PC calibrates them).
 struct HalReadings {
-  std::int32_t encoder_counts = 0;  // linear encoder, lateral position Y [counts]
-  std::uint16_t psi1_raw = 0;       // rotary sensor, car yaw [counts, 0..counts_per_rev-1]
-  std::uint16_t psi2_raw = 0;       // rotary sensor, hitch angle [counts]
+  std::int32_t encoder_counts = 0;   // linear encoder, lateral position Y [counts]
+  std::uint16_t psi1_raw = 0;        // rotary sensor, car yaw [counts, 0..counts_per_rev-1]
+  std::uint16_t psi2_raw = 0;        // rotary sensor, hitch angle [counts]
   std::int32_t belt_speed_um_s = 0;  // treadmill belt speed [um/s]
   bool estop_pressed = false;        // hardware e-stop input (true = pressed / loop open)
   bool servo_fault = false;          // servo driver's fault output

@@ -13,10 +13,10 @@
 namespace rig_rt {
 
 struct NiFpgaConfig {
-  std::string bitfile;              // path of the .lvbitx on the cRIO
-  std::string resource = "RIO0";    // FPGA resource name
-  int stale_reads = 5;              // FpgaTick unchanged this many reads -> read failure
-  double servo_center = 1500.0;     // neutral pulse written at start and stop [us]
+  std::string bitfile;            // path of the .lvbitx on the cRIO
+  std::string resource = "RIO0";  // FPGA resource name
+  int stale_reads = 5;            // FpgaTick unchanged this many reads -> read failure
+  double servo_center = 1500.0;   // neutral pulse written at start and stop [us]
 };
 // Keys fpga_bitfile (required), fpga_resource, fpga_stale_reads; servo_center (shared).
 NiFpgaConfig niFpgaConfigFrom(Config& config);

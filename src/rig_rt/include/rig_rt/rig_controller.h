@@ -30,15 +30,15 @@
 namespace rig_rt {
 
 struct RigControllerConfig {
-  double period = 0.001;          // loop period [s]
-  int measurement_every = 4;      // a measurement every N periods (250 Hz at 1 kHz)
-  double command_timeout = 0.1;   // command watchdog [s]
-  double filter_tau = 0.01;       // exponential filter of the readings, 0 = off [s]
+  double period = 0.001;                  // loop period [s]
+  int measurement_every = 4;              // a measurement every N periods (250 Hz at 1 kHz)
+  double command_timeout = 0.1;           // command watchdog [s]
+  double filter_tau = 0.01;               // exponential filter of the readings, 0 = off [s]
   double angle_counts_per_rev = 16384.0;  // rotary sensors [counts/rev]
-  double servo_center = 1500.0;    // neutral pulse [us]
-  double servo_min_pulse = 1000.0;  // [us]
-  double servo_max_pulse = 2000.0;  // [us]
-  double servo_max_rate = 8000.0;   // [us/s]
+  double servo_center = 1500.0;           // neutral pulse [us]
+  double servo_min_pulse = 1000.0;        // [us]
+  double servo_max_pulse = 2000.0;        // [us]
+  double servo_max_rate = 8000.0;         // [us/s]
 };
 
 // Keys period, measurement_every, command_timeout, filter_tau, angle_counts_per_rev,
@@ -74,8 +74,8 @@ class RigController {
   const SequenceTracker& commandSequence() const { return seq_; }
 
   struct Stats {
-    std::uint64_t accepted = 0, not_newest = 0, wrong_size = 0, wrong_magic = 0,
-                  wrong_version = 0, bad_crc = 0;
+    std::uint64_t accepted = 0, not_newest = 0, wrong_size = 0, wrong_magic = 0, wrong_version = 0,
+                  bad_crc = 0;
     std::uint64_t range_clamps = 0;  // accepted commands outside [min, max] pulse
     std::uint64_t rate_clamps = 0;   // ticks where the rate limit held the output back
     std::uint64_t watchdog_trips = 0, estop_latches = 0;
@@ -96,7 +96,7 @@ class RigController {
   std::uint16_t cmd_pulse_ = 0;
   std::uint32_t last_seq_ = 0;
   std::uint64_t last_heartbeat_ = 0;
-  bool pc_estop_ = false;     // the newest command asks for the e-stop
+  bool pc_estop_ = false;       // the newest command asks for the e-stop
   bool clear_request_ = false;  // a command without arm/e-stop arrived (may clear the latch)
   // State.
   bool latched_ = false, fresh_ = false, applying_ = false;

@@ -9,7 +9,7 @@
 namespace rig_rt {
 
 struct ProgramOptions {
-  std::string hal;                  // "sim" or "nifpga"
+  std::string hal;                   // "sim" or "nifpga"
   std::vector<std::string> configs;  // --config FILE, in order
   std::vector<std::string> sets;     // --set KEY=VALUE, in order (after the files)
   int rt_priority = 0;               // SCHED_FIFO priority, 0 = normal scheduling

@@ -2,11 +2,9 @@
 // opens one, a real rig has none). The ROS node rig_driver/rig_emulator forwards its services
 // over it. Text, one message per datagram:
 //   client -> rig                          rig -> client
-//   hello                                  ok hello V <m/s> jackknife_limit <rad> steering_limit <rad>
-//   reset X Y psi1 psi2 sigma1 sigma2 sigma3 delta   ok reset | error <why>
-//   link_drop 0|1                          ok link_drop
-//   estop_button 0|1                       ok estop_button
-//   servo_fault 0|1                        ok servo_fault
+//   hello                                  ok hello V <m/s> jackknife_limit <rad> steering_limit
+//   <rad> reset X Y psi1 psi2 sigma1 sigma2 sigma3 delta   ok reset | error <why> link_drop 0|1 ok
+//   link_drop estop_button 0|1                       ok estop_button servo_fault 0|1 ok servo_fault
 //   faults <7 measurement> <7 command>     ok faults | error <why>
 //       each 7 = loss duplicate reorder corrupt extra_delay jitter link_drop
 // and after a hello, every measurement period, to the client that said it:
@@ -45,7 +43,10 @@ class SimControlServer {
   void reply(const std::string& msg);
   // Telemetry to the last client that said hello (dropped when it is gone or busy).
   void telemetry(const std::string& msg);
-  void setTelemetryToLastSender() { tel_ = last_; tel_len_ = last_len_; }
+  void setTelemetryToLastSender() {
+    tel_ = last_;
+    tel_len_ = last_len_;
+  }
 
  private:
   int fd_ = -1;
