@@ -28,4 +28,6 @@ cd "$build" && "${clean_env[@]}" ctest --output-on-failure --output-junit "$juni
 rc=$?
 cat "$build/ctest.log"
 [ -s "$junit" ] || fail ctest "$build/ctest.log"
+# catkin's result check wants an errors attribute, which ctest's JUnit writer leaves out.
+grep -q 'errors=' "$junit" || sed -i '0,/<testsuite /s//<testsuite errors="0" /' "$junit"
 exit $rc
