@@ -61,4 +61,26 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/lane_change.test)
   add_rostest(test/delayed_filtered.test)
   add_rostest(test/run_info.test)
+  # The car-trailer closed loop as users run it (sim.launch, autostart:=false): one test program
+  # (plant + controller in sim time and lockstep, checked against eq. (15), the linearised loop's
+  # rightmost root and the jackknife event), one .test file per case.
+  find_package(Eigen3 REQUIRED)
+  foreach(_dep dynamic_reconfigure rosgraph_msgs std_srvs trailer_control trailer_dynamics
+          trailer_msgs)
+    find_package(${_dep} REQUIRED)
+    list(APPEND _closed_loop_includes ${${_dep}_INCLUDE_DIRS})
+    list(APPEND _closed_loop_libs ${${_dep}_LIBRARIES})
+  endforeach()
+  add_executable(test_closed_loop_node EXCLUDE_FROM_ALL test/test_closed_loop_node.cpp)
+  add_dependencies(tests test_closed_loop_node)
+  target_include_directories(test_closed_loop_node SYSTEM PRIVATE ${_closed_loop_includes}
+    ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+  add_dependencies(test_closed_loop_node ${trailer_msgs_EXPORTED_TARGETS}
+    ${trailer_control_EXPORTED_TARGETS})
+  target_link_libraries(test_closed_loop_node ${_closed_loop_libs} ${catkin_LIBRARIES}
+    ${GTEST_LIBRARIES})
+  foreach(case table1_stable table1_stable_nodelets table1_unstable decay_no_delay decay_delay
+          rig_table2 reconfigure lane_change)
+    add_rostest(test/closed_loop_${case}.test DEPENDENCIES test_closed_loop_node)
+  endforeach()
 endif()

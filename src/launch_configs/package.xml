@@ -34,4 +34,11 @@
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>python3-nose</test_depend>
+  <test_depend>dynamic_reconfigure</test_depend>
+  <test_depend>eigen</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
+  <test_depend>std_srvs</test_depend>
+  <test_depend>trailer_control</test_depend>
+  <test_depend>trailer_dynamics</test_depend>
+  <test_depend>trailer_msgs</test_depend>
 </package>

@@ -59,9 +59,8 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros
 )
 install(TARGETS ${PROJECT_NAME}_controller_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-catkin_install_python(PROGRAMS scripts/start_plant DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Benchmarks (Google Benchmark; each starts a private ROS master on a free port).
 find_package(benchmark QUIET)
@@ -93,21 +92,13 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_closed_loop test/test_closed_loop.cpp)
   target_link_libraries(test_closed_loop ${PROJECT_NAME}_core ${PROJECT_NAME}_stability gtest_main)
 
-  # Closed loop under ROS (plant + controller, sim time, lockstep): one test program, one .test
-  # file per case.
+  # The closed loop under ROS (plant + controller through launch_configs' sim.launch) is tested
+  # in launch_configs (test/closed_loop_*.test): those tests start launch_configs' launch files.
   find_package(rostest REQUIRED)
-  add_executable(test_closed_loop_node EXCLUDE_FROM_ALL test/test_closed_loop_node.cpp)
-  add_dependencies(tests test_closed_loop_node)
-  target_link_libraries(test_closed_loop_node ${PROJECT_NAME}_stability ${catkin_LIBRARIES}
-    ${GTEST_LIBRARIES})
   add_rostest_gtest(test_controller_contract test/controller_contract.test
     test/test_controller_contract.cpp)
   target_link_libraries(test_controller_contract ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
   add_rostest(test/controller_contract_timer.test DEPENDENCIES test_controller_contract)
-  foreach(case table1_stable table1_stable_nodelets table1_unstable decay_no_delay decay_delay
-          rig_table2 reconfigure lane_change)
-    add_rostest(test/closed_loop_${case}.test DEPENDENCIES test_closed_loop_node)
-  endforeach()
 endif()
 
 include(${PROJECT_SOURCE_DIR}/stability.cmake)

@@ -21,11 +21,6 @@
   <depend>trailer_msgs</depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>robot_state_publisher</exec_depend>
-  <exec_depend>rosbag</exec_depend>
-  <exec_depend>rosgraph</exec_depend>
-  <exec_depend>rospy</exec_depend>
-  <exec_depend>rviz</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <test_depend>rosgraph_msgs</test_depend>
   <test_depend>rostest</test_depend>

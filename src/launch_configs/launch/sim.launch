@@ -36,6 +36,8 @@
   <arg name="required" default="true" doc="end the launch when the plant ends"/>
   <arg name="nodelets" default="false" doc="plant and controller as nodelets in one manager"/>
   <arg name="ns" default="/" doc="namespace of the whole setup"/>
+  <arg name="autostart" default="true"
+       doc="run_info starts the paused plant once the loop is closed (false: a test starts it)"/>
 
   <group ns="$(arg ns)">
     <include file="$(find launch_configs)/launch/include/car_trailer_sim.launch">
@@ -63,6 +65,7 @@
       <arg name="description" value="$(arg description)"/>
       <arg name="required" value="$(arg required)"/>
       <arg name="nodelets" value="$(arg nodelets)"/>
+      <arg name="autostart" value="$(arg autostart)"/>
     </include>
   </group>
 </launch>

@@ -9,9 +9,9 @@
 #include <cstdio>
 #include <vector>
 
-#include "decay_fit.h"
 #include "trailer_control/control_law.h"
 #include "trailer_control/dde_roots.h"
+#include "trailer_control/decay_fit.h"
 #include "trailer_dynamics/car_trailer_simulator.h"
 
 namespace trailer_control {

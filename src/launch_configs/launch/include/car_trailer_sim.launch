@@ -30,6 +30,7 @@
   <arg name="description"/>
   <arg name="required"/>
   <arg name="nodelets"/>
+  <arg name="autostart" default="true"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -74,8 +75,8 @@
     <param name="vehicle_file" value="$(arg vehicle)"/>
     <param name="scenario_file" value="$(arg scenario_file)"/>
     <param name="namespaces" value="trailer_plant trailer_controller"/>
-    <param name="start_when_subscribed"
-           value="$(eval 'trailer_controller recorder' if record else 'trailer_controller')"/>
+    <param name="start_when_subscribed" value="$(eval '' if not autostart else
+           'trailer_controller recorder' if record else 'trailer_controller')"/>
     <param name="unpause_service" value="trailer_plant/pause"/>
     <rosparam subst_value="true">
       args: {speed: '$(arg speed)', P_Y: '$(arg P_Y)', P_psi1: '$(arg P_psi1)',

@@ -1,6 +1,7 @@
-// Closed-loop rostests: plant (trailer_dynamics) + controller (this package) in sim time and
-// lockstep, started by launch/closed_loop.launch with autostart:=false; this node unpauses the
-// plant once it is subscribed, records every state and command, and checks (~check):
+// Closed-loop rostests: plant (trailer_dynamics) + controller (trailer_control) in sim time and
+// lockstep, started by this package's launch/sim.launch (the launch file users run) with
+// autostart:=false; this node unpauses the plant once it is subscribed, records every state and
+// command, and checks (~check):
 //   converge     no jackknife, |psi2|, |psi1|, |Y| below ~tol at the end
 //   jackknife    the plant raises the jackknife event before ~end_time
 //   decay        decay rate (Prony fit over [~fit_from, ~end_time]) equals the real part of the
@@ -28,13 +29,13 @@
 #include <mutex>
 #include <vector>
 
-#include "decay_fit.h"
 #include "trailer_control/dde_roots.h"
+#include "trailer_control/decay_fit.h"
 #include "trailer_dynamics/car_trailer_model.h"
 #include "trailer_dynamics/ros_params.h"
 #include "trailer_dynamics/wall_wait.h"
 
-namespace trailer_control {
+namespace launch_configs {
 namespace {
 
 struct Recorder {
@@ -191,12 +192,12 @@ double expectedRightmost() {
     for (int i = 0; i < 6; ++i) re = std::max(re, es.eigenvalues()[i].real());
     return re;
   }
-  RankOneDde dde;
+  trailer_control::RankOneDde dde;
   dde.A = lin.A;
   dde.b = lin.b;
   dde.k = k;
   dde.tau = tau;
-  const RootResult r = rightmostRoots(dde);
+  const trailer_control::RootResult r = trailer_control::rightmostRoots(dde);
   EXPECT_TRUE(r.converged);
   return r.max_re;
 }
@@ -278,7 +279,8 @@ TEST_F(ClosedLoop, Contract) {
       Y.push_back(s.Y);
       psi1.push_back(s.psi1);
     }
-    const test::DecayFit f = test::fitDecay(t, {psi2, Y, psi1}, param("~fit_from", 10.0), end, 0.5);
+    const trailer_control::test::DecayFit f =
+        trailer_control::test::fitDecay(t, {psi2, Y, psi1}, param("~fit_from", 10.0), end, 0.5);
     const double re = expectedRightmost();
     ASSERT_LT(re, 0.0);
     std::printf("decay: fitted %.5f 1/s, rightmost root %.5f 1/s (tau = %g s)\n", f.sigma, re,
@@ -300,7 +302,7 @@ TEST_F(ClosedLoop, Contract) {
 }
 
 }  // namespace
-}  // namespace trailer_control
+}  // namespace launch_configs
 
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
