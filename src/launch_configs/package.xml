@@ -36,6 +36,7 @@
   <test_depend>python3-nose</test_depend>
   <test_depend>dynamic_reconfigure</test_depend>
   <test_depend>eigen</test_depend>
+  <test_depend>nav_msgs</test_depend>
   <test_depend>rosgraph_msgs</test_depend>
   <test_depend>std_srvs</test_depend>
   <test_depend>trailer_control</test_depend>

@@ -10,6 +10,7 @@ find_package(catkin REQUIRED COMPONENTS
   diagnostic_msgs
   diagnostic_updater
   dynamic_reconfigure
+  nav_msgs
   nodelet
   pluginlib
   roscpp
@@ -23,7 +24,7 @@ generate_dynamic_reconfigure_options(cfg/Controller.cfg)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_stability
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure nodelet roscpp
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure nav_msgs nodelet roscpp
                  trailer_dynamics trailer_msgs
   DEPENDS EIGEN3
 )

@@ -14,6 +14,7 @@
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>dynamic_reconfigure</depend>
+  <depend>nav_msgs</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>roscpp</depend>

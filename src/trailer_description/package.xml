@@ -21,6 +21,7 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>trailer_dynamics</exec_depend>
   <exec_depend>trailer_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
 

@@ -22,6 +22,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
 find_package(urdfdom REQUIRED)
 
+# Python: trailer_dynamics.kinematics (hitch and trailer-axle positions, for the analysis and
+# the visualisation).
+catkin_python_setup()
+
 generate_dynamic_reconfigure_options(cfg/PlantReconfigure.cfg)
 
 catkin_package(
@@ -94,6 +98,7 @@ file(COPY benchmark/bench_plant_rtf.sh
   DESTINATION ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
+  catkin_add_nosetests(test/test_kinematics.py)
   find_package(roslaunch REQUIRED)
   find_package(rostest REQUIRED)
   catkin_add_gtest(test_car_trailer_model test/test_car_trailer_model.cpp)

@@ -24,6 +24,8 @@
   <depend>tf2_ros</depend>
   <depend>trailer_msgs</depend>
   <depend>yaml-cpp</depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <test_depend>python3-nose</test_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>

@@ -162,19 +162,6 @@ class OtherMetricsTest(unittest.TestCase):
         self.assertEqual(analysis.classify({"rate": None, "message": "x"}, [], 0.0, 0.0)[0],
                          "inconclusive")
 
-    def test_trailer_path_straight(self):
-        # straight and aligned: hitch b behind C1, axle l_c + l_2 behind the hitch
-        (hx, hy), (tx, ty) = analysis.trailer_path([5.0], [1.0], [0.0], [0.0], 1.8, 0.7, 1.3)
-        self.assertAlmostEqual(hx[0], 3.2)
-        self.assertAlmostEqual(tx[0], 5.0 - 1.8 - 2.0)
-        self.assertAlmostEqual(ty[0], 1.0)
-        # trailer at +90 deg to the car: heading psi1 + psi2 = 90 deg, so the axle lies l_c + l_2
-        # in -y from the hitch
-        (hx, hy), (tx, ty) = analysis.trailer_path([0.0], [0.0], [0.0], [math.pi / 2], 1.0, 0.5,
-                                                   0.5)
-        self.assertAlmostEqual(tx[0], -1.0)
-        self.assertAlmostEqual(ty[0], -1.0)
-
     def test_lane_change_metrics(self):
         t = np.arange(0.0, 30.0, 0.01)
         W = 3.5

@@ -17,6 +17,7 @@
 // tau = T_f = T_s = 0 each command equals eq. (15) on that state.
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
+#include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Log.h>
 #include <std_srvs/SetBool.h>
@@ -56,6 +57,13 @@ struct Recorder {
       std::lock_guard<std::mutex> l(this->m);
       ++lockstep_timeouts;
     }
+  }
+  nav_msgs::Path reference;  // the controller's latched reference_path
+  int references = 0;
+  void onReference(const nav_msgs::Path::ConstPtr& p) {
+    std::lock_guard<std::mutex> l(m);
+    reference = *p;
+    ++references;
   }
   void onCommand(const trailer_msgs::SteeringCommand::ConstPtr& c) {
     std::lock_guard<std::mutex> l(m);
@@ -102,6 +110,7 @@ class ClosedLoop : public ::testing::Test {
     cmd_sub_ = nh_.subscribe("steering_cmd", 100000, &Recorder::onCommand, &rec_,
                              ros::TransportHints().tcpNoDelay());
     log_sub_ = nh_.subscribe("/rosout", 1000, &Recorder::onLog, &rec_);
+    reference_sub_ = nh_.subscribe("reference_path", 10, &Recorder::onReference, &rec_);
     ASSERT_TRUE(ros::service::waitForService("trailer_plant/pause", ros::Duration(20.0)));
     ASSERT_TRUE(
         ros::service::waitForService("trailer_controller/set_parameters", ros::Duration(20.0)));
@@ -171,8 +180,43 @@ class ClosedLoop : public ::testing::Test {
 
   ros::NodeHandle nh_, pnh_;
   Recorder rec_;
-  ros::Subscriber state_sub_, cmd_sub_, log_sub_;
+  ros::Subscriber state_sub_, cmd_sub_, log_sub_, reference_sub_;
 };
+
+// The controller's reference_path (published at its first state, which this test saw too): pose
+// i at time t_i after that state lies at X_first + V t_i and on the reference of the controller's
+// parameters, Y0 (straight) or the minimum-jerk lane change
+//   s = clamp((t - start) / duration, 0, 1),  Y = Y0 + width (10 s^3 - 15 s^4 + 6 s^5).
+void checkReferencePath(Recorder& rec, bool straight) {
+  std::lock_guard<std::mutex> l(rec.m);
+  ASSERT_EQ(rec.references, 1) << "reference_path messages (latched, one per run)";
+  const nav_msgs::Path& path = rec.reference;
+  ASSERT_FALSE(path.poses.empty());
+  EXPECT_EQ(path.header.frame_id, "odom");
+  const trailer_msgs::CarTrailerState* first = nullptr;
+  for (const auto& s : rec.states) {
+    if (s.header.stamp == path.header.stamp) first = &s;
+  }
+  ASSERT_NE(first, nullptr) << "no state with the reference's stamp " << path.header.stamp;
+  const double Y0 = param("trailer_controller/reference/Y0", 0.0);
+  const double width = param("trailer_controller/reference/width", 0.0),
+               start = param("trailer_controller/reference/start", 0.0),
+               duration = param("trailer_controller/reference/duration", 1.0);
+  if (straight) {
+    ASSERT_EQ(path.poses.size(), 1u);
+  } else {
+    EXPECT_GT(path.poses.size(), 100u);
+    EXPECT_NEAR((path.poses.back().header.stamp - path.header.stamp).toSec(), start + duration,
+                1e-6);
+  }
+  for (const auto& p : path.poses) {
+    const double t = (p.header.stamp - path.header.stamp).toSec();
+    const double u = straight ? 0.0 : std::min(1.0, std::max(0.0, (t - start) / duration));
+    const double y = Y0 + (straight ? 0.0 : width * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u));
+    EXPECT_NEAR(p.pose.position.y, y, 1e-6) << "at t = " << t;
+    EXPECT_NEAR(p.pose.position.x, first->X + first->V * t, 1e-6) << "at t = " << t;
+  }
+}
 
 // Rightmost root of the linearised closed loop, from the parameters the nodes run with.
 double expectedRightmost() {
@@ -258,6 +302,7 @@ TEST_F(ClosedLoop, Contract) {
 
   runUntil(end);
   checkAnswers(P_Y, P_psi1, P_psi2, plain && straight);
+  checkReferencePath(rec_, straight);
   std::lock_guard<std::mutex> l(rec_.m);
   const auto& last = rec_.states.back();
   if (check == "converge") {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "trailer_dynamics/ros_params.h"
 
@@ -40,6 +41,19 @@ ControlSettings fromConfig(const ControllerConfig& c) {
   return s;
 }
 
+// Controller times [s] at which the reference is sampled: t = 0 and, for a lane change, 200
+// steps over [start, start + duration] (those after 0); the reference is constant elsewhere.
+std::vector<double> referenceTimes(const ReferencePath& ref) {
+  std::vector<double> t{0.0};
+  if (ref.kind != ReferencePath::Kind::kLaneChange) return t;
+  const int steps = 200;
+  for (int i = 0; i <= steps; ++i) {
+    const double ti = ref.start + ref.duration * i / steps;
+    if (ti > t.back()) t.push_back(ti);
+  }
+  return t;
+}
+
 bool finiteState(const trailer_msgs::CarTrailerState& m) {
   return std::isfinite(m.Y) && std::isfinite(m.psi1) && std::isfinite(m.psi2);
 }
@@ -55,6 +69,7 @@ ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   start_time_ = ros::Time::now();
 
   cmd_pub_ = nh_.advertise<trailer_msgs::SteeringCommand>("steering_cmd", 10);
+  reference_pub_ = nh_.advertise<nav_msgs::Path>("reference_path", 1, true);
   state_sub_ = nh_.subscribe("state", 100, &ControllerNode::onState, this,
                              ros::TransportHints().tcpNoDelay());
   if (params_.mode == ControllerParams::Mode::kTimer) {
@@ -147,6 +162,7 @@ void ControllerNode::onState(const trailer_msgs::CarTrailerState::ConstPtr& msg)
   if (!have_state_) {
     origin_ = stamp;
     have_state_ = true;
+    publishReference(*msg);
   }
   const double t = (stamp - origin_).toSec();
   const Measurement m{msg->Y, msg->psi1, msg->psi2};
@@ -229,6 +245,25 @@ void ControllerNode::publish(double delta, const ros::Time& state_stamp, double 
   }
   last_command_time_ = now;
   have_command_ = true;
+}
+
+// Pose i: controller time t_i (stamp origin + t_i) at (X_first + V t_i, Y_ref(t_i)), where the
+// car is at t_i when it holds the speed V of the first state along the road.
+void ControllerNode::publishReference(const trailer_msgs::CarTrailerState& first) {
+  const ReferencePath& ref = law_->reference();
+  nav_msgs::Path path;
+  path.header.stamp = origin_;
+  path.header.frame_id = first.header.frame_id.empty() ? "odom" : first.header.frame_id;
+  for (const double t : referenceTimes(ref)) {
+    geometry_msgs::PoseStamped p;
+    p.header.frame_id = path.header.frame_id;
+    p.header.stamp = origin_ + ros::Duration(t);
+    p.pose.position.x = first.X + first.V * t;
+    p.pose.position.y = ref.at(t);
+    p.pose.orientation.w = 1.0;
+    path.poses.push_back(p);
+  }
+  reference_pub_.publish(path);
 }
 
 void ControllerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {

@@ -13,9 +13,8 @@
   <arg name="rviz_config" default="$(find trailer_description)/rviz/$(arg vehicle).rviz"/>
   <arg name="load_description" default="true"
        doc="set robot_description here (false if the caller already did)"/>
-  <arg name="Y_ref" default="" doc="lateral position of the reference lane [m]"/>
-  <arg name="reference_from" default=""
-       doc="controller node whose reference/... parameters give the lane (e.g. trailer_controller); empty: the straight lane Y = Y_ref"/>
+  <arg name="Y_ref" default=""
+       doc="straight lane drawn until the controller's reference_path arrives [m]"/>
   <arg name="lane_width" default="" doc="[m]"/>
   <arg name="text_height" default="" doc="hitch-angle text height [m]"/>
 
@@ -27,7 +26,6 @@
   <node pkg="trailer_description" type="viz_markers.py" name="viz_markers">
     <rosparam command="load" file="$(find trailer_description)/config/viz_$(arg vehicle).yaml"/>
     <param if="$(eval Y_ref != '')" name="Y_ref" value="$(arg Y_ref)"/>
-    <param name="reference_from" value="$(arg reference_from)"/>
     <param if="$(eval lane_width != '')" name="lane_width" value="$(arg lane_width)"/>
     <param if="$(eval text_height != '')" name="text_height" value="$(arg text_height)"/>
   </node>

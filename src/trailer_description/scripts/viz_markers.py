@@ -2,26 +2,26 @@
 """rviz helpers for the car-trailer: the driven path, the reference lane, a hitch-angle text.
 
 Subscribes
-  state         trailer_msgs/CarTrailerState  (plant or rig driver)
+  state           trailer_msgs/CarTrailerState  (plant or rig driver)
+  reference_path  nav_msgs/Path (latched)       the controller's reference over the run
+                  (trailer_control/trailer_controller publishes it at its first state)
 Publishes
   driven_path   nav_msgs/Path                  C1 of the car in ~frame_id (odom)
   trailer_path  nav_msgs/Path                  the trailer axle T in ~frame_id, with b, l_c,
                 l_2 read from robot_description (the hitch_joint, trailer_joint and
                 trailer_axle_joint origins); not published without robot_description
-  viz_markers   visualization_msgs/MarkerArray ns "lane" (ids 0 left edge, 1 centre line at
-                Y_ref, 2 right edge) in ~frame_id; ns "hitch_angle" (id 0, text beside the
-                car at (~text_x, ~text_y, ~text_z) in ~text_frame, red once jackknifed)
+  viz_markers   visualization_msgs/MarkerArray ns "lane" (ids 0 left edge, 1 centre line,
+                2 right edge) in ~frame_id; ns "hitch_angle" (id 0, text beside the car at
+                (~text_x, ~text_y, ~text_z) in ~text_frame, red once jackknifed)
 
-The reference lane is the straight line Y = ~Y_ref, or, with ~reference_from set to the
-controller's node name (e.g. trailer_controller), the controller's own reference
-(<reference_from>/reference/{type,Y0,width,start,duration|length}, the keys of
-trailer_control/control_law.h): a minimum-jerk lane change
-  s = clamp((t - start) / duration, 0, 1),  Y_ref = Y0 + width (10 s^3 - 15 s^4 + 6 s^5),
-t counted from the first state. It is drawn over X through X(t) = X_first + V (t - t_first),
-which is where the car is when it holds the speed V along the road.
+The lane's centre line is the controller's reference_path: its poses are the reference Y_ref at
+the X where the car is when it passes (so the lane is drawn where the controller steers to),
+continued straight beyond the first and the last pose. Until a reference_path arrives (no
+controller, e.g. next to the rig with another controller) it is the straight line Y = ~Y_ref.
+The lane change itself is computed once, in the controller (trailer_control/control_law.h).
 
 Private parameters (validated at start; a bad value stops the node with a message naming it)
-  ~Y_ref         0.0    lateral position of the reference lane's centre line [m]
+  ~Y_ref         0.0    centre of the straight lane drawn without a reference_path [m]
   ~lane_width    3.5    distance between the lane edges [m]
   ~lane_length   100.0  length of the drawn lane, centred near the car [m]
   ~line_width    0.05   width of the lane lines and the path [m]
@@ -34,7 +34,6 @@ Private parameters (validated at start; a bad value stops the node with a messag
   ~publish_period 0.1   minimum state-time between two publications [s]
   ~frame_id      odom   ground frame
   ~text_frame    base_link
-  ~reference_from ""    node whose reference/... parameters define the lane (empty: ~Y_ref)
 
 dynamic_reconfigure (cfg/VizMarkers.cfg): Y_ref, lane_width, text_height, path_spacing and
 clear_path (clears the driven path and resets itself); seeded with the loaded values, checked
@@ -45,6 +44,8 @@ with a non-finite field is dropped with a throttled warning; a stamp that goes b
 reset or a restarted plant) clears the path.
 """
 
+
+import bisect
 import math
 
 # ROS-free part (tested without a master) -----------------------------------------------------
@@ -71,68 +72,44 @@ PARAM_SPECS = (
 STRING_PARAMS = (("frame_id", "odom"), ("text_frame", "base_link"))
 
 
-class Reference:
-    """Y_ref(t) of the controller: straight, or a minimum-jerk lane change."""
-
-    def __init__(self, kind="straight", Y0=0.0, width=0.0, start=0.0, duration=None,
-                 length=None):
-        self.kind, self.Y0, self.width, self.start = kind, Y0, width, start
-        self.duration, self.length = duration, length
-
-    def duration_at(self, speed):
-        """Duration of the change [s]; from `length` [m] at |speed| when given that way."""
-        if self.duration is not None:
-            return self.duration
-        return self.length / abs(speed) if speed != 0.0 else math.inf
-
-    def at(self, t, speed):
-        """Y_ref [m] at time t [s] since the first state."""
-        if self.kind == "straight":
-            return self.Y0
-        d = self.duration_at(speed)
-        s = 0.0 if math.isinf(d) else min(max((t - self.start) / d, 0.0), 1.0)
-        return self.Y0 + self.width * s ** 3 * (10.0 - 15.0 * s + 6.0 * s * s)
-
-
-def reference_from_params(raw):
-    """A Reference from the controller's reference/... map; ParamError names the key."""
-    if not isinstance(raw, dict):
-        raise ParamError("reference: expected a map of reference/... parameters, got %r" % (raw,))
-    kind = raw.get("type", "straight")
-    if kind not in ("straight", "lane_change"):
-        raise ParamError("reference/type = %r (allowed: 'straight', 'lane_change')" % (kind,))
-    vals = {}
-    for key, default in (("Y0", 0.0), ("width", 0.0), ("start", 0.0)):
-        v = raw.get(key, default)
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise ParamError("reference/%s = %r is not a finite number" % (key, v))
-        vals[key] = float(v)
-    duration, length = raw.get("duration"), raw.get("length")
-    if kind == "lane_change":
-        if (duration is None) == (length is None):
-            raise ParamError("reference: give exactly one of reference/duration [s] and "
-                             "reference/length [m]")
-        for key, v in (("duration", duration), ("length", length)):
-            if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)) or
-                                  not math.isfinite(v) or v <= 0.0):
-                raise ParamError("reference/%s = %r is out of range (allowed: finite, > 0)"
-                                 % (key, v))
-    return Reference(kind, vals["Y0"], vals["width"], vals["start"],
-                     None if duration is None else float(duration),
-                     None if length is None else float(length))
-
-
-def reference_polyline(ref, x0, x1, x_first, speed, t_now, n=200):
-    """[(X, Y_ref)] over [x0, x1]: X is mapped to the time the car passes it at `speed`
-    (t = (X - x_first) / speed since the first state); at standstill, Y_ref(t_now)."""
+def reference_points(path_msg):
+    """[(t, X, Y)] of a nav_msgs/Path's poses (t [s] their stamps); a non-finite pose raises
+    ParamError (the path is then ignored)."""
     pts = []
-    for i in range(n + 1):
-        x = x0 + (x1 - x0) * i / n
-        t = (x - x_first) / speed if speed != 0.0 else t_now
-        pts.append((x, ref.at(t, speed)))
-    if ref.kind == "straight":
-        pts = [pts[0], pts[-1]]
+    for ps in path_msg.poses:
+        t, x, y = ps.header.stamp.to_sec(), ps.pose.position.x, ps.pose.position.y
+        if not all(math.isfinite(v) for v in (t, x, y)):
+            raise ParamError("reference_path: non-finite pose (t, X, Y) = (%r, %r, %r)"
+                             % (t, x, y))
+        pts.append((t, x, y))
     return pts
+
+
+def _interp(q, qs, ys):
+    """Piecewise-linear y(q) through (qs, ys) (qs increasing), constant beyond the ends."""
+    if q <= qs[0]:
+        return ys[0]
+    if q >= qs[-1]:
+        return ys[-1]
+    i = bisect.bisect_right(qs, q)
+    w = (q - qs[i - 1]) / (qs[i] - qs[i - 1])
+    return ys[i - 1] + w * (ys[i] - ys[i - 1])
+
+
+def reference_polyline(points, x0, x1, t_now):
+    """[(X, Y)] of the lane's centre over [x0, x1] from the reference points [(t, X, Y)]: the
+    points inside (x0, x1) and the ends, Y(X) piecewise linear and constant beyond the first and
+    the last point. When the points do not move along X (standstill), the line is straight at
+    the reference of time t_now."""
+    xs_sorted = sorted(points, key=lambda p: p[1])
+    xs = [p[1] for p in xs_sorted]
+    if xs[-1] - xs[0] <= 1e-9:
+        by_t = sorted(points)
+        y = _interp(t_now, [p[0] for p in by_t], [p[2] for p in by_t])
+        return [(x0, y), (x1, y)]
+    ys = [p[2] for p in xs_sorted]
+    inner = [(x, y) for x, y in zip(xs, ys) if x0 < x < x1]
+    return [(x0, _interp(x0, xs, ys))] + inner + [(x1, _interp(x1, xs, ys))]
 
 
 def validate_params(raw):
@@ -179,14 +156,6 @@ def urdf_trailer_geometry(xml_text):
                              % (name, x))
         out.append(-x)
     return tuple(out)
-
-
-def trailer_axle_position(X, Y, psi1, psi2, b, l_c, l_2):
-    """Ground position of the trailer axle T: hitch b behind C1 along the car, T l_c + l_2
-    behind the hitch along the trailer (yaw psi1 + psi2)."""
-    psi_t = psi1 + psi2
-    return (X - b * math.cos(psi1) - (l_c + l_2) * math.cos(psi_t),
-            Y - b * math.sin(psi1) - (l_c + l_2) * math.sin(psi_t))
 
 
 STATE_FIELDS = ("X", "Y", "psi1", "psi2", "sigma1", "sigma2", "sigma3", "delta", "V")
@@ -244,183 +213,246 @@ def hitch_text(psi2, jackknifed):
     return text + "  JACKKNIFED" if jackknifed else text
 
 
+
 # ROS node -------------------------------------------------------------------------------------
 
 
-def main():
+def read_params():
+    """The validated private parameters; a bad one stops the node (exit 2) naming it."""
     import rospy
-    from geometry_msgs.msg import Point, PoseStamped
-    from nav_msgs.msg import Path
-    from std_msgs.msg import ColorRGBA
-    from trailer_msgs.msg import CarTrailerState
-    from visualization_msgs.msg import Marker, MarkerArray
 
-    rospy.init_node("viz_markers")
     raw = {}
     for name, default, _, _ in PARAM_SPECS:
         raw[name] = rospy.get_param("~" + name, default)
     for name, default in STRING_PARAMS:
         raw[name] = rospy.get_param("~" + name, default)
     try:
-        p = validate_params(raw)
-        source = rospy.get_param("~reference_from", "")
-        if not isinstance(source, str):
-            raise ParamError("~reference_from = %r must be a node name" % (source,))
-        if source:
-            name = rospy.resolve_name(source.rstrip("/") + "/reference")
-            ref = reference_from_params(rospy.get_param(name, {}))
-            rospy.loginfo("viz_markers: reference lane from %s (%s)", name, ref.kind)
-        else:
-            ref = Reference("straight", p["Y_ref"])
+        return validate_params(raw)
     except ParamError as e:
         rospy.logfatal("viz_markers: %s", e)
         raise SystemExit(2)
 
-    import threading
-    from dynamic_reconfigure.server import Server
-    from trailer_description.cfg import VizMarkersConfig
 
-    pending = {"params": None, "clear": False}
-    lock = threading.Lock()
+def read_trailer_geometry():
+    """(b, l_c, l_2) from robot_description, or None (then no trailer_path)."""
+    import rospy
 
-    def on_reconfigure(config, _level):
+    if not rospy.has_param("robot_description"):
+        rospy.logwarn("viz_markers: no robot_description, so no trailer_path")
+        return None
+    try:
+        return urdf_trailer_geometry(rospy.get_param("robot_description"))
+    except ParamError as e:
+        rospy.logwarn("viz_markers: no trailer_path: %s", e)
+        return None
+
+
+def line_marker(frame_id, marker_id, points, width, color):
+    from geometry_msgs.msg import Point
+    from visualization_msgs.msg import Marker
+
+    m = Marker()
+    m.header.frame_id = frame_id
+    m.ns = "lane"
+    m.id = marker_id
+    m.type = Marker.LINE_STRIP
+    m.action = Marker.ADD
+    m.pose.orientation.w = 1.0
+    m.scale.x = width
+    m.color = color
+    m.points = [Point(x, y, 0.0) for x, y in points]
+    return m
+
+
+def rgba(r, g, b, a=1.0):
+    from std_msgs.msg import ColorRGBA
+
+    return ColorRGBA(r, g, b, a)
+
+
+def lane_markers(p, centre):
+    """Left edge, centre line, right edge (ids 0, 1, 2) along the centre polyline."""
+    half = p["lane_width"] / 2.0
+    white, yellow = rgba(1.0, 1.0, 1.0), rgba(1.0, 0.85, 0.0)
+    return [line_marker(p["frame_id"], i, [(x, y + dy) for x, y in centre], p["line_width"], c)
+            for i, (dy, c) in enumerate(((half, white), (0.0, yellow), (-half, white)))]
+
+
+def text_marker(p, state):
+    from visualization_msgs.msg import Marker
+
+    m = Marker()
+    m.header.frame_id = p["text_frame"]
+    m.ns = "hitch_angle"
+    m.id = 0
+    m.type = Marker.TEXT_VIEW_FACING
+    m.action = Marker.ADD
+    m.frame_locked = True
+    m.pose.position.x = p["text_x"]
+    m.pose.position.y = p["text_y"]
+    m.pose.position.z = p["text_z"]
+    m.pose.orientation.w = 1.0
+    m.scale.z = p["text_height"]
+    m.color = rgba(1.0, 0.2, 0.2) if state.jackknifed else rgba(1.0, 1.0, 1.0)
+    m.text = hitch_text(state.psi2, state.jackknifed)
+    return m
+
+
+def path_msg(frame_id, points, stamp):
+    """nav_msgs/Path of [(t, X, Y, yaw)]."""
+    import rospy
+    from geometry_msgs.msg import PoseStamped
+    from nav_msgs.msg import Path
+
+    msg = Path()
+    msg.header.frame_id = frame_id
+    msg.header.stamp = stamp
+    for (pt, x, y, yaw) in points:
+        ps = PoseStamped()
+        ps.header.frame_id = frame_id
+        ps.header.stamp = rospy.Time.from_sec(pt)
+        ps.pose.position.x = x
+        ps.pose.position.y = y
+        ps.pose.orientation.z = math.sin(yaw / 2.0)
+        ps.pose.orientation.w = math.cos(yaw / 2.0)
+        msg.poses.append(ps)
+    return msg
+
+
+class VizMarkers:
+    """The node: state -> paths and markers; reference_path -> the lane; reconfigure."""
+
+    def __init__(self, params, trailer_geometry):
+        import threading
+
+        import rospy
+        from nav_msgs.msg import Path
+        from visualization_msgs.msg import MarkerArray
+
+        self.p = params
+        self.trailer_geometry = trailer_geometry
+        self.lock = threading.Lock()  # guards pending and reference (callback threads)
+        self.pending = {"params": None, "clear": False}
+        self.reference = None  # [(t, X, Y)] of the controller's reference_path
+        self.acc = PathAccumulator(params["path_spacing"], params["max_path_points"])
+        self.trailer_acc = PathAccumulator(params["path_spacing"], params["max_path_points"])
+        self.last_t = None
+        self.path_pub = rospy.Publisher("driven_path", Path, queue_size=1, latch=True)
+        self.trailer_pub = rospy.Publisher("trailer_path", Path, queue_size=1, latch=True)
+        self.marker_pub = rospy.Publisher("viz_markers", MarkerArray, queue_size=1, latch=True)
+
+    def start(self):
+        import rospy
+        from dynamic_reconfigure.server import Server
+        from nav_msgs.msg import Path
+        from trailer_description.cfg import VizMarkersConfig
+        from trailer_msgs.msg import CarTrailerState
+
+        # Seed the server with the loaded values (it reads them from the parameter server).
+        for key in RECONFIGURABLE:
+            rospy.set_param("~" + key, self.p[key])
+        Server(VizMarkersConfig, self.on_reconfigure)
+        rospy.Subscriber("reference_path", Path, self.on_reference, queue_size=1)
+        rospy.Subscriber("state", CarTrailerState, self.on_state, queue_size=10)
+
+    def on_reconfigure(self, config, _level):
+        import rospy
+
         try:
-            new = apply_reconfigure(p, config)
+            new = apply_reconfigure(self.p, config)
         except ParamError as e:
             rospy.logwarn("viz_markers: reconfigure rejected: %s", e)
             for key in RECONFIGURABLE:
-                config[key] = p[key]
+                config[key] = self.p[key]
             config["clear_path"] = False
             return config
-        with lock:
-            pending["params"] = new
-            pending["clear"] = pending["clear"] or bool(config["clear_path"])
+        with self.lock:
+            self.pending["params"] = new
+            self.pending["clear"] = self.pending["clear"] or bool(config["clear_path"])
         config["clear_path"] = False
         return config
 
-    path_pub = rospy.Publisher("driven_path", Path, queue_size=1, latch=True)
-    trailer_geometry = None
-    if rospy.has_param("robot_description"):
+    def on_reference(self, msg):
+        import rospy
+
         try:
-            trailer_geometry = urdf_trailer_geometry(rospy.get_param("robot_description"))
+            points = reference_points(msg)
         except ParamError as e:
-            rospy.logwarn("viz_markers: no trailer_path: %s", e)
-    else:
-        rospy.logwarn("viz_markers: no robot_description, so no trailer_path")
-    trailer_pub = rospy.Publisher("trailer_path", Path, queue_size=1, latch=True)
-    trailer_acc = PathAccumulator(p["path_spacing"], p["max_path_points"])
-    marker_pub = rospy.Publisher("viz_markers", MarkerArray, queue_size=1, latch=True)
-    acc = PathAccumulator(p["path_spacing"], p["max_path_points"])
-    last = {"t": None}
-    first = {"t": None, "X": None}  # first state (reference time origin)
+            rospy.logwarn("viz_markers: %s; reference ignored", e)
+            return
+        with self.lock:
+            self.reference = points or None
+        rospy.loginfo("viz_markers: reference lane from the controller (%d poses)", len(points))
 
-    def color(r, g, b, a=1.0):
-        return ColorRGBA(r, g, b, a)
-
-    def lane_markers(state, x0, x1):
-        markers = []
-        half = p["lane_width"] / 2.0
-        t_now = state.header.stamp.to_sec() - first["t"]
-        centre = reference_polyline(ref, x0, x1, first["X"], state.V, t_now)
-        for i, (dy, c) in enumerate(((half, color(1.0, 1.0, 1.0)),
-                                     (0.0, color(1.0, 0.85, 0.0)),
-                                     (-half, color(1.0, 1.0, 1.0)))):
-            m = Marker()
-            m.header.frame_id = p["frame_id"]
-            m.ns = "lane"
-            m.id = i
-            m.type = Marker.LINE_STRIP
-            m.action = Marker.ADD
-            m.pose.orientation.w = 1.0
-            m.scale.x = p["line_width"]
-            m.color = c
-            m.points = [Point(x, y + dy, 0.0) for x, y in centre]
-            markers.append(m)
-        return markers
-
-    def text_marker(state):
-        m = Marker()
-        m.header.frame_id = p["text_frame"]
-        m.ns = "hitch_angle"
-        m.id = 0
-        m.type = Marker.TEXT_VIEW_FACING
-        m.action = Marker.ADD
-        m.frame_locked = True
-        m.pose.position.x = p["text_x"]
-        m.pose.position.y = p["text_y"]
-        m.pose.position.z = p["text_z"]
-        m.pose.orientation.w = 1.0
-        m.scale.z = p["text_height"]
-        m.color = color(1.0, 0.2, 0.2) if state.jackknifed else color(1.0, 1.0, 1.0)
-        m.text = hitch_text(state.psi2, state.jackknifed)
-        return m
-
-    def apply_pending():
+    def apply_pending(self):
         """At a message boundary: the reconfigured values and a path clear."""
-        nonlocal ref
-        with lock:
-            new, clear = pending["params"], pending["clear"]
-            pending["params"], pending["clear"] = None, False
+        with self.lock:
+            new, clear = self.pending["params"], self.pending["clear"]
+            self.pending["params"], self.pending["clear"] = None, False
         if new is not None:
-            p.update(new)
-            acc.spacing = p["path_spacing"]
-            trailer_acc.spacing = p["path_spacing"]
-            if not source:
-                ref = Reference("straight", p["Y_ref"])
+            self.p.update(new)
+            self.acc.spacing = self.trailer_acc.spacing = self.p["path_spacing"]
         if clear:
-            acc.points = []
-            trailer_acc.points = []
+            self.acc.points = []
+            self.trailer_acc.points = []
 
-    def path_msg(points, stamp):
-        msg = Path()
-        msg.header.frame_id = p["frame_id"]
-        msg.header.stamp = stamp
-        for (pt, x, y, yaw) in points:
-            ps = PoseStamped()
-            ps.header.frame_id = p["frame_id"]
-            ps.header.stamp = rospy.Time.from_sec(pt)
-            ps.pose.position.x = x
-            ps.pose.position.y = y
-            ps.pose.orientation.z = math.sin(yaw / 2.0)
-            ps.pose.orientation.w = math.cos(yaw / 2.0)
-            msg.poses.append(ps)
-        return msg
+    def track(self, state, t):
+        """Adds the state to the paths; returns (driven changed, trailer changed)."""
+        from trailer_dynamics.kinematics import hitch_and_axle
 
-    def on_state(state):
-        apply_pending()
+        changed = self.acc.add(t, state.X, state.Y, state.psi1)
+        if self.trailer_geometry is None:
+            return changed, False
+        _, (tx, ty) = hitch_and_axle(state.X, state.Y, state.psi1, state.psi2,
+                                     *self.trailer_geometry)
+        return changed, self.trailer_acc.add(t, float(tx), float(ty), state.psi1 + state.psi2)
+
+    def centre_line(self, state):
+        x0, x1 = lane_span(state.X, self.p["lane_length"])
+        with self.lock:
+            ref = self.reference
+        if ref is None:
+            return [(x0, self.p["Y_ref"]), (x1, self.p["Y_ref"])]
+        return reference_polyline(ref, x0, x1, state.header.stamp.to_sec())
+
+    def publish(self, state, changed, trailer_changed):
+        from visualization_msgs.msg import MarkerArray
+
+        frame, stamp = self.p["frame_id"], state.header.stamp
+        if changed or len(self.acc.points) <= 1:
+            self.path_pub.publish(path_msg(frame, self.acc.points, stamp))
+        if self.trailer_geometry is not None and (trailer_changed or
+                                                  len(self.trailer_acc.points) <= 1):
+            self.trailer_pub.publish(path_msg(frame, self.trailer_acc.points, stamp))
+        # Lane and text together in every (latched) array, so a late rviz gets both.
+        array = MarkerArray()
+        array.markers.extend(lane_markers(self.p, self.centre_line(state)))
+        array.markers.append(text_marker(self.p, state))
+        self.marker_pub.publish(array)
+
+    def on_state(self, state):
+        import rospy
+
+        self.apply_pending()
         if not state_is_finite(state):
             rospy.logwarn_throttle(5.0, "viz_markers: dropping a state with a non-finite field")
             return
         t = state.header.stamp.to_sec()
-        if last["t"] is not None and t < last["t"]:
-            last["t"] = None  # time went back: start over
-            first["t"] = None
-        if first["t"] is None:
-            first["t"], first["X"] = t, state.X
-        changed = acc.add(t, state.X, state.Y, state.psi1)
-        trailer_changed = False
-        if trailer_geometry is not None:
-            tx, ty = trailer_axle_position(state.X, state.Y, state.psi1, state.psi2,
-                                           *trailer_geometry)
-            trailer_changed = trailer_acc.add(t, tx, ty, state.psi1 + state.psi2)
-        if last["t"] is not None and t - last["t"] < p["publish_period"]:
+        if self.last_t is not None and t < self.last_t:
+            self.last_t = None  # time went back: start over
+        changed, trailer_changed = self.track(state, t)
+        if self.last_t is not None and t - self.last_t < self.p["publish_period"]:
             return
-        last["t"] = t
-        if changed or len(acc.points) <= 1:
-            path_pub.publish(path_msg(acc.points, state.header.stamp))
-        if trailer_geometry is not None and (trailer_changed or len(trailer_acc.points) <= 1):
-            trailer_pub.publish(path_msg(trailer_acc.points, state.header.stamp))
-        # Lane and text together in every (latched) array, so a late rviz gets both.
-        array = MarkerArray()
-        array.markers.extend(lane_markers(state, *lane_span(state.X, p["lane_length"])))
-        array.markers.append(text_marker(state))
-        marker_pub.publish(array)
+        self.last_t = t
+        self.publish(state, changed, trailer_changed)
 
-    # Seed the server with the loaded values (it reads them from the parameter server).
-    for key in RECONFIGURABLE:
-        rospy.set_param("~" + key, p[key])
-    Server(VizMarkersConfig, on_reconfigure)
-    rospy.Subscriber("state", CarTrailerState, on_state, queue_size=10)
+
+def main():
+    import rospy
+
+    rospy.init_node("viz_markers")
+    node = VizMarkers(read_params(), read_trailer_geometry())
+    node.start()
     rospy.spin()
 
 

@@ -71,17 +71,6 @@ class TrailerGeometryTest(unittest.TestCase):
         with self.assertRaises(vm.ParamError):
             vm.urdf_trailer_geometry("<robot><joint")
 
-    def test_trailer_axle_position(self):
-        b, l_c, l_2 = 1.8, 0.7, 1.3
-        x, y = vm.trailer_axle_position(10.0, 2.0, 0.0, 0.0, b, l_c, l_2)
-        self.assertAlmostEqual(x, 10.0 - 3.8)
-        self.assertAlmostEqual(y, 2.0)
-        # Trailer folded 90 degrees to the left of a car heading +y: T lies 2 m along +x
-        # from the hitch, which is b behind C1 (at -y).
-        x, y = vm.trailer_axle_position(0.0, 0.0, math.pi / 2, math.pi / 2, b, l_c, l_2)
-        self.assertAlmostEqual(x, 2.0)
-        self.assertAlmostEqual(y, -1.8)
-
 
 class ReconfigureTest(unittest.TestCase):
 
@@ -157,65 +146,82 @@ class LaneAndTextTest(unittest.TestCase):
 
 
 def min_jerk(y0, width, start, duration, t):
-    """The controller's lane change (trailer_control/control_law.h), typed in again here."""
+    """The minimum-jerk lane change of paper-000 scenarios, written out as the expectation."""
     s = min(max((t - start) / duration, 0.0), 1.0)
     return y0 + width * (10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5)
 
 
+def path_of(poses):
+    """nav_msgs/Path of [(t, X, Y)] (message classes only, no master)."""
+    import rospy
+    from geometry_msgs.msg import PoseStamped
+    from nav_msgs.msg import Path
+
+    msg = Path()
+    for t, x, y in poses:
+        ps = PoseStamped()
+        ps.header.stamp = rospy.Time.from_sec(t)
+        ps.pose.position.x, ps.pose.position.y = x, y
+        msg.poses.append(ps)
+    return msg
+
+
 class ReferenceTest(unittest.TestCase):
+    """The lane drawn from the controller's reference_path (the poses are given here)."""
 
-    def test_straight(self):
-        ref = vm.reference_from_params({"type": "straight", "Y0": 0.7})
-        for t in (-5.0, 0.0, 3.0, 1e6):
-            self.assertEqual(ref.at(t, -1.0), 0.7)
-        self.assertEqual(vm.reference_from_params({}).at(1.0, 1.0), 0.0)
+    def lane_change_points(self, x_first=2.0, V=-1.0, step=0.5):
+        # Poses of a lane change (Y0 0, width 3.5, start 5 s, duration 20 s) every `step` s,
+        # at the X the car passes at time t reversing at V from x_first (t from 0 to 25 s).
+        n = int(round(25.0 / step))
+        return [(100.0 + i * step, x_first + V * i * step, min_jerk(0.0, 3.5, 5.0, 20.0, i * step))
+                for i in range(n + 1)]
 
-    def test_lane_change_shape(self):
-        ref = vm.reference_from_params({"type": "lane_change", "Y0": 1.0, "width": 3.5,
-                                        "start": 5.0, "duration": 20.0})
-        self.assertEqual(ref.at(0.0, -1.0), 1.0)
-        self.assertEqual(ref.at(5.0, -1.0), 1.0)
-        self.assertAlmostEqual(ref.at(15.0, -1.0), 1.0 + 3.5 / 2, places=12)  # symmetric
-        self.assertAlmostEqual(ref.at(25.0, -1.0), 4.5, places=12)
-        self.assertEqual(ref.at(100.0, -1.0), 4.5)
-        # Largest slope 1.875 width / duration at the middle (central difference).
-        h = 1e-4
-        slope = (ref.at(15.0 + h, -1.0) - ref.at(15.0 - h, -1.0)) / (2 * h)
-        self.assertAlmostEqual(slope, 1.875 * 3.5 / 20.0, places=6)
-        for t in (6.0, 9.5, 17.25, 24.0):
-            self.assertAlmostEqual(ref.at(t, -1.0), min_jerk(1.0, 3.5, 5.0, 20.0, t), places=12)
+    def test_points_from_a_path(self):
+        msg = path_of([(1.0, 2.0, 0.5), (2.0, 1.0, 0.7)])
+        self.assertEqual(vm.reference_points(msg), [(1.0, 2.0, 0.5), (2.0, 1.0, 0.7)])
+        msg = path_of([(1.0, 2.0, 0.5), (3.0, float("nan"), 0.0)])
+        with self.assertRaises(vm.ParamError) as ctx:
+            vm.reference_points(msg)
+        self.assertIn("non-finite", str(ctx.exception))
 
-    def test_length_uses_the_speed(self):
-        ref = vm.reference_from_params({"type": "lane_change", "width": 2.0, "length": 10.0})
-        # 10 m at 0.5 m/s take 20 s: halfway at 10 s.
-        self.assertAlmostEqual(ref.at(10.0, -0.5), 1.0, places=12)
-        self.assertAlmostEqual(ref.at(10.0, 2.0), 2.0, places=12)  # 5 s at 2 m/s
-        self.assertEqual(ref.at(10.0, 0.0), 0.0)  # standing still: never starts
+    def test_polyline_passes_through_the_poses(self):
+        pts = self.lane_change_points()
+        line = vm.reference_polyline(pts, -48.0, 2.0, 0.0)
+        self.assertEqual(line[0][0], -48.0)
+        self.assertEqual(line[-1][0], 2.0)
+        xs = [x for x, _ in line]
+        self.assertEqual(xs, sorted(xs))
+        at = dict(line)
+        for _, x, y in pts:
+            if -48.0 < x < 2.0:
+                self.assertEqual(at[x], y)  # every pose inside the span, exactly
+        # Beyond the last pose (X < -23: after the change) the target lane, straight on.
+        self.assertAlmostEqual(line[0][1], 3.5, places=12)
+        # Between the poses within the linear-interpolation bound h^2/8 max|Y''| of the quintic
+        # (max|Y''| = 10/sqrt(3) width/duration^2, h = 0.5 m).
+        bound = 0.5 ** 2 / 8 * 10 / math.sqrt(3) * 3.5 / 20.0 ** 2
+        fine = vm.reference_polyline(pts, -30.0, 2.0, 0.0)
+        for (xa, ya), (xb, yb) in zip(fine, fine[1:]):
+            xm = 0.5 * (xa + xb)
+            self.assertLessEqual(abs(0.5 * (ya + yb) - min_jerk(0.0, 3.5, 5.0, 20.0, 2.0 - xm)),
+                                 bound + 1e-12)
 
-    def test_bad_reference_names_the_key(self):
-        bad = [({"type": "circle"}, "reference/type"),
-               ({"type": "lane_change", "width": 1.0}, "duration"),
-               ({"type": "lane_change", "duration": 1.0, "length": 2.0}, "exactly one"),
-               ({"type": "lane_change", "duration": -1.0}, "reference/duration"),
-               ({"type": "lane_change", "length": float("nan")}, "reference/length"),
-               ({"type": "lane_change", "duration": 1.0, "Y0": float("inf")}, "reference/Y0"),
-               ({"width": "wide"}, "reference/width"),
-               ("lane_change", "expected a map")]
-        for raw, words in bad:
-            with self.assertRaises(vm.ParamError, msg=str(raw)) as ctx:
-                vm.reference_from_params(raw)
-            self.assertIn(words, str(ctx.exception))
+    def test_span_before_the_reference(self):
+        # The whole drawn span ahead of the first pose (X > 2): the starting lane.
+        line = vm.reference_polyline(self.lane_change_points(), 10.0, 30.0, 0.0)
+        self.assertEqual(line, [(10.0, 0.0), (30.0, 0.0)])
 
-    def test_polyline_maps_x_to_passing_time(self):
-        ref = vm.reference_from_params({"type": "lane_change", "width": 3.5, "start": 5.0,
-                                        "duration": 20.0})
-        # Reversing at 1 m/s from X = 2: the car passes X at t = (2 - X) / 1.
-        pts = vm.reference_polyline(ref, -48.0, 2.0, 2.0, -1.0, 0.0, n=50)
-        self.assertEqual(len(pts), 51)
-        for x, y in pts:
-            self.assertAlmostEqual(y, min_jerk(0.0, 3.5, 5.0, 20.0, 2.0 - x), places=12)
-        straight = vm.reference_polyline(vm.Reference("straight", 0.3), -1.0, 1.0, 0.0, -1.0, 0.0)
-        self.assertEqual(straight, [(-1.0, 0.3), (1.0, 0.3)])
+    def test_standstill_uses_the_time(self):
+        # V = 0: every pose at X = 2; the line is straight at the reference of t_now.
+        pts = self.lane_change_points(V=0.0)
+        self.assertEqual(vm.reference_polyline(pts, -1.0, 1.0, 90.0), [(-1.0, 0.0), (1.0, 0.0)])
+        y = vm.reference_polyline(pts, -1.0, 1.0, 115.0)[0][1]
+        self.assertAlmostEqual(y, min_jerk(0.0, 3.5, 5.0, 20.0, 15.0), places=12)
+        self.assertEqual(vm.reference_polyline(pts, -1.0, 1.0, 1e6), [(-1.0, 3.5), (1.0, 3.5)])
+
+    def test_straight_single_pose(self):
+        self.assertEqual(vm.reference_polyline([(0.0, 5.0, 0.3)], -1.0, 1.0, 7.0),
+                         [(-1.0, 0.3), (1.0, 0.3)])
 
 
 if __name__ == "__main__":

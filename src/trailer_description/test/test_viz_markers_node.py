@@ -119,28 +119,48 @@ class VizMarkersTest(unittest.TestCase):
         self.assertEqual(len(self.paths[-1].poses), 50)
 
     def test_lane_change_reference_from_the_controller(self):
-        # lc/fake_controller/reference: lane_change Y0 0.5, width 2, start 1 s, duration 4 s.
+        # As the controller does: at its first state (t = 10 s, X = 3, V = -0.5) it latches the
+        # lane change Y0 0.5, width 2, start 1 s, duration 4 s on lc/reference_path.
+        from geometry_msgs.msg import PoseStamped
+
+        def y_ref(t):
+            u = min(max((t - 1.0) / 4.0, 0.0), 1.0)
+            return 0.5 + 2.0 * (10 * u ** 3 - 15 * u ** 4 + 6 * u ** 5)
+
+        ref = Path()
+        ref.header.stamp = rospy.Time.from_sec(10.0)
+        ref.header.frame_id = "odom"
+        for i in range(201):
+            t = 1.0 + 4.0 * i / 200
+            ps = PoseStamped()
+            ps.header.stamp = rospy.Time.from_sec(10.0 + t)
+            ps.pose.position.x, ps.pose.position.y = 3.0 - 0.5 * t, y_ref(t)
+            ref.poses.append(ps)
+        ref_pub = rospy.Publisher("lc/reference_path", Path, queue_size=1, latch=True)
+        ref_pub.publish(ref)
         arrays = []
         sub = rospy.Subscriber("lc/viz_markers", MarkerArray, lambda m: arrays.append(m))
         pub = rospy.Publisher("lc/state", CarTrailerState, queue_size=10)
         deadline = time.time() + 20.0
-        while (pub.get_num_connections() == 0 or sub.get_num_connections() == 0) and \
-                time.time() < deadline:
+        while (pub.get_num_connections() == 0 or sub.get_num_connections() == 0 or
+               ref_pub.get_num_connections() == 0) and time.time() < deadline:
             time.sleep(0.05)
+        time.sleep(0.5)  # the latched reference arrives
         s = CarTrailerState()
-        s.header.stamp = rospy.Time.from_sec(10.0)  # first state: the reference's t = 0
+        s.header.stamp = rospy.Time.from_sec(10.0)
         s.X, s.V = 3.0, -0.5
         pub.publish(s)
         self.assertTrue(self.wait_for(lambda: len(arrays) > 0))
         lane = {m.id: m for m in arrays[-1].markers if m.ns == "lane"}
         self.assertEqual(set(lane), {0, 1, 2})
         centre = lane[1].points
-        self.assertGreater(len(centre), 10)
+        self.assertGreater(len(centre), 100)  # the poses inside the drawn span
+        # Piecewise linear through the poses: within h^2/8 max|Y''| of the quintic (h = 0.01 m
+        # of X = 0.02 s, max|Y''| = 10/sqrt(3) width/duration^2).
+        bound = 0.02 ** 2 / 8 * 10 / math.sqrt(3) * 2.0 / 4.0 ** 2
         for pt in centre:
             t = (pt.x - 3.0) / -0.5  # when the car passes X reversing at 0.5 m/s
-            u = min(max((t - 1.0) / 4.0, 0.0), 1.0)
-            y = 0.5 + 2.0 * (10 * u ** 3 - 15 * u ** 4 + 6 * u ** 5)
-            self.assertAlmostEqual(pt.y, y, places=9)
+            self.assertLessEqual(abs(pt.y - y_ref(t)), bound + 1e-12)
         for a, c, b in zip(lane[0].points, centre, lane[2].points):
             self.assertAlmostEqual(a.y - c.y, 0.5, places=9)  # lane_width / 2
             self.assertAlmostEqual(c.y - b.y, 0.5, places=9)

@@ -320,18 +320,6 @@ def edge_amplitudes(t, x, t_start=None, t_end=None, fraction=0.1):
     return a0, a1
 
 
-def trailer_path(X, Y, psi1, psi2, b, l_c, l_2):
-    """Ground positions [m] of the hitch I and the trailer axle T from the car's C1 pose
-    (paper 000 eq. 6: hitch b behind C1 along the car, trailer heading psi1 + psi2)."""
-    X, Y, psi1, psi2 = (np.asarray(v, dtype=float) for v in (X, Y, psi1, psi2))
-    hx = X - b * np.cos(psi1)
-    hy = Y - b * np.sin(psi1)
-    th = psi1 + psi2
-    tx = hx - (l_c + l_2) * np.cos(th)
-    ty = hy - (l_c + l_2) * np.sin(th)
-    return (hx, hy), (tx, ty)
-
-
 def lane_change_metrics(t, Y, width, t_start, t_end=None):
     """Lane change to Y = width starting at t_start: final error, overshoot beyond the target
     [m] (positive past the lane, in the direction of the change), settling time [s]."""

@@ -5,6 +5,7 @@ import shutil
 import sys
 
 import numpy as np
+from trailer_dynamics.kinematics import hitch_and_axle
 
 from . import analysis, theory
 from .bag_io import run_parameters
@@ -220,8 +221,8 @@ def plot_path(run, params, path):
     ax.plot(run["X"], run["Y"], lw=1.2, label="car C1")
     veh = params.get("vehicle")
     if veh:
-        (hx, hy), (tx, ty) = analysis.trailer_path(run["X"], run["Y"], run["psi1"], run["psi2"],
-                                                   veh["b"], veh["l_c"], veh["l_2"])
+        _, (tx, ty) = hitch_and_axle(run["X"], run["Y"], run["psi1"], run["psi2"], veh["b"],
+                                     veh["l_c"], veh["l_2"])
         ax.plot(tx, ty, lw=1.0, label="trailer axle T")
     ax.plot(run["X"][0], run["Y"][0], "go", label="start")
     ax.set_xlabel("X [m]")

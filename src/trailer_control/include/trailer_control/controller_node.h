@@ -3,12 +3,14 @@
 // publishes `steering_cmd` (trailer_msgs/SteeringCommand, state_stamp = stamp of the newest state
 // used). Event mode answers every state message exactly once (lockstep); timer mode commands at
 // ~control_rate. dynamic_reconfigure (cfg/Controller.cfg) hands validated settings to the loop,
-// which applies them before the next state. Diagnostics on /diagnostics. Used by the node
-// (nodes/trailer_controller.cpp) and the nodelet (trailer_control/ControllerNodelet).
+// which applies them before the next state. Diagnostics on /diagnostics. The reference Y_ref(t)
+// of the run is published latched on `reference_path` (nav_msgs/Path) at the first state. Used by
+// the node (nodes/trailer_controller.cpp) and the nodelet (trailer_control/ControllerNodelet).
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
+#include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <trailer_control/ControllerConfig.h>
 #include <trailer_msgs/CarTrailerState.h>
@@ -38,11 +40,12 @@ class ControllerNode {
   void publish(double delta, const ros::Time& state_stamp, double tau_effective,
                const ros::WallTime& received);  // with mutex_ held
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st);
+  void publishReference(const trailer_msgs::CarTrailerState& first);  // with mutex_ held
 
   ros::NodeHandle nh_, pnh_;
   ControllerParams params_;
   std::unique_ptr<ControlLaw> law_;
-  ros::Publisher cmd_pub_;
+  ros::Publisher cmd_pub_, reference_pub_;
   ros::Subscriber state_sub_;
   ros::Timer control_timer_, watchdog_;
   diagnostic_updater::Updater updater_;

@@ -1,0 +1,1 @@
+"""trailer_dynamics (Python): the car-trailer geometry the analysis and the visualisation share."""
