@@ -25,6 +25,9 @@ def run_plain(reason):
 
 
 def main():
+    if {"-h", "--help"} & set(rospy.myargv(sys.argv)[1:]):
+        sys.stdout.write(__doc__)
+        return 0
     rospy.init_node("joint_state_publisher")
     if not os.environ.get("DISPLAY"):
         return run_plain("no DISPLAY")

@@ -448,8 +448,13 @@ class VizMarkers:
 
 
 def main():
+    import sys
+
     import rospy
 
+    if {"-h", "--help"} & set(rospy.myargv(sys.argv)[1:]):
+        sys.stdout.write(__doc__)
+        return
     rospy.init_node("viz_markers")
     node = VizMarkers(read_params(), read_trailer_geometry())
     node.start()

@@ -181,6 +181,9 @@ def simulate(csvp, png):
 
 
 def main():
+    if sys.argv[1:2] in (["-h"], ["--help"]):
+        sys.stdout.write(__doc__)
+        return 0
     if len(sys.argv) != 4:
         sys.stderr.write(__doc__)
         return 2
