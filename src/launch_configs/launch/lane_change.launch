@@ -4,7 +4,7 @@
        roslaunch launch_configs lane_change.launch P_Y:=-0.5 delay:=0.1 record:=true rviz:=true -->
 <launch>
   <arg name="scenario" default="lane_change"/>
-  <arg name="vehicle" default="$(find launch_configs)/config/car_trailer_full.yaml"/>
+  <arg name="vehicle" default="$(find trailer_dynamics)/config/car_trailer_full.yaml"/>
   <arg name="speed" default=""/>
   <arg name="P_Y" default=""/>
   <arg name="P_psi1" default=""/>

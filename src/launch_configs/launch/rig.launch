@@ -5,7 +5,7 @@
        roslaunch launch_configs rig.launch record:=true bag:=/data/run1.bag P_Y:=-8
      The driver sends steering only after it has been armed (rig_driver's arm service). -->
 <launch>
-  <arg name="vehicle" default="$(find launch_configs)/config/rig_1to10.yaml"
+  <arg name="vehicle" default="$(find trailer_dynamics)/config/rig_1to10.yaml"
        doc="vehicle file of the rig (for run_info and the theory)"/>
   <arg name="gains_file" default="$(find rig_driver)/config/rig_gains.yaml"
        doc="P_Y, P_psi1, P_psi2, V of the rig"/>

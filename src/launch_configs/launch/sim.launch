@@ -10,7 +10,7 @@
   <arg name="scenario" default="straight_perturbed"
        doc="straight_perturbed | lane_change | perturbed_lane_change | delayed_filtered"/>
   <arg name="scenario_file" default="$(find launch_configs)/config/scenarios/$(arg scenario).yaml"/>
-  <arg name="vehicle" default="$(find launch_configs)/config/car_trailer_full.yaml"
+  <arg name="vehicle" default="$(find trailer_dynamics)/config/car_trailer_full.yaml"
        doc="vehicle parameter file (keys m1 ... C_T)"/>
   <arg name="speed" default="" doc="signed speed V [m/s], V &lt; 0 reversing"/>
   <arg name="P_Y" default="" doc="gain of Y [rad/m]"/>

@@ -10,7 +10,7 @@
   <arg name="scenario" default="vsc_understeer_pac2002"/>
   <arg name="scenario_file" default="$(find launch_configs)/config/scenarios/$(arg scenario).yaml"/>
   <arg name="side" default="$(eval 'us' if 'understeer' in scenario else 'os')"/>
-  <arg name="vehicle" default="$(eval find('launch_configs') + '/config/' + ('understeer' if side == 'us' else 'oversteer') + '.yaml')"
+  <arg name="vehicle" default="$(eval find('vsc_delay') + '/config/vsc_' + ('understeer' if side == 'us' else 'oversteer') + '.yaml')"
        doc="paper 003 vehicle file"/>
   <arg name="tau" default="0.2" doc="feedback delay [s]"/>
   <arg name="k_v" default="" doc="scaled gain k_v = K_v / I_z; empty: the launch file's"/>

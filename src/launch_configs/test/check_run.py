@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rostest node: a scenario launched by a .test file comes up and produces state.
 
 Private parameters:

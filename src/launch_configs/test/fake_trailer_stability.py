@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Stand-in for `trailer_stability` (and, with --steer, `vsc_stability`) in the bag_report tests: checks the command line of
 interfaces.md (subcommand, --params file with every vehicle key, --speed, gains, ranges) and
 answers with fixed, known results: roots -0.4 +- 1i and -1.2; chart max_re = 0.5 P_Y - 0.01

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Unit tests of launch_configs.analysis on analytic responses (expectations from closed forms)."""
 import math
 import os

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """bag_report end to end on bags synthesised here with the rosbag API from analytic responses,
 plus the bad-bag, bad-argument and no-overwrite cases. No ROS master needed.
 
@@ -17,6 +17,7 @@ import unittest
 
 import numpy as np
 import rosbag
+import rospkg
 import rospy
 import yaml
 from std_msgs.msg import Float64
@@ -24,6 +25,7 @@ from trailer_msgs.msg import CarTrailerState, RunInfo, SteeringCommand, VehicleS
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PKG = os.path.dirname(HERE)
+DYNAMICS_CONFIG = os.path.join(rospkg.RosPack().get_path("trailer_dynamics"), "config")
 BAG_REPORT = os.path.join(PKG, "scripts", "bag_report")
 FAKE = os.path.join(HERE, "fake_trailer_stability.py")
 PY = "/usr/bin/python3"
@@ -304,7 +306,7 @@ class BagReportTest(unittest.TestCase):
         # the parameters can be given instead
         rc, out, err = bag_report(self.p("noinfo.bag"), "--json", "--tool", self.fake,
                                   "--force", "--no-chart", "--params",
-                                  os.path.join(PKG, "config", "car_trailer_full.yaml"),
+                                  os.path.join(DYNAMICS_CONFIG, "car_trailer_full.yaml"),
                                   "--speed", "-1", "--gains", "-0.6566,6.182,10")
         self.assertEqual(rc, 0, err)
         self.assertAlmostEqual(json.loads(out)["theory_max_re"], -0.4)

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """gain_sweep end to end with the real plant and controller (headless, sim time, lockstep, one
 ROS master per run on a free port): two gain points whose verdicts are known independently of
 this code — the paper's most stable point (P_Y, P_psi1, P_psi2) = (-0.6566, 6.182, 10) at

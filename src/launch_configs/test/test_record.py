@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The recorder loses nothing: a gated lockstep run of sim.launch as fast as possible (headless,
 own master on a free port) is recorded with record:=true, and the bag holds every state the plant
 published, from t = 0 to the run's duration at the integration step, each answered by one

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rostest node for run_info: the latched message carries the dumped namespaces, scenario,
 vehicle file and a git revision; the plant is started (pause service called with false) only
 after the named node (this one, `starter_probe`) has subscribed to `state`, and exactly once."""

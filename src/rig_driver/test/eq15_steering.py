@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Stand-in for trailer_control/trailer_controller in the rig rostests: eq. (15),
 delta = -(P_psi1 psi1 + P_psi2 psi2 + P_Y Y), answered for every state message.
 Private parameters P_Y, P_psi1, P_psi2 (defaults: config/rig_gains.yaml values)."""

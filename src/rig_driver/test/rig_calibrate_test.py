@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rostest: zeroing the angle sensors. The emulated rig's sensors are mounted at psi1 = 3021 and
 psi2 = 16300 counts (config/emulator.yaml, psi2 near the wrap); the driver starts with zero
 offsets. rig_calibrate (the tool, through ~calibrate) must find the mounting offsets with the

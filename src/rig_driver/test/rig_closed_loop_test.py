@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rostest: rig driver + emulator (+ steering controller) on loopback at V = -0.3 m/s,
 P_psi2 = 10, gains from the middle of the stable region (config/rig_gains.yaml).
 

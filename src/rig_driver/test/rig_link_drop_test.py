@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rostest: stale commands and a dropped link.
 
 1. Armed, a constant steering command; when the commands stop, the driver sends neutral

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rostest: on shutdown (SIGINT) the driver sends neutral steering and disarm to the rig.
 The test starts the driver itself, arms it, steers 0.1 rad, interrupts it, and checks that the
 rig saw a disarmed, neutral command (the emulator's ~armed goes False, which its own command

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Draws a trailer_stability chart CSV (PY,Ppsi1,max_re,unstable_roots) like paper 000 Fig. 3.
 
 Stable domain (no unstable root) filled, decay-rate levels (max_re contours inside the stable

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Regenerates the stability figures of doc/stability.md with the trailer_stability tool.
 
   fig3_panels.png   paper 000 Fig. 3-like: full-scale vehicle (Table 1), four P_psi2 panels,

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Generates the car-trailer URDF from the vehicle parameter YAML (paper 000, Tables 1 and 2).
 
 The vehicle file (trailer_dynamics/config/*.yaml, keys of interfaces.md) is the single source

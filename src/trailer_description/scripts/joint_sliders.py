@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Joint sliders for display.launch: Debian's joint_state_publisher_gui, made to run.
 
 Debian 12's joint_state_publisher_gui 1.15.1 fails at start under Python 3.10+ (PyQt5 no

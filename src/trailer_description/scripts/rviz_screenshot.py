@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Screenshot of rviz on a virtual X server (Debian's xvfb + ImageMagick's import).
 
   rviz_screenshot.py --config rviz/car_trailer_full.rviz --out shot.png [--wait 10]

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rviz helpers for the car-trailer: the driven path, the reference lane, a hitch-angle text.
 
 Subscribes

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Tests of scripts/generate_urdf.py and of the committed URDF files (nosetests).
 
 - regenerating gives byte-identical files (the committed URDF is up to date with the YAML);

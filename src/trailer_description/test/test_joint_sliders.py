@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rostest (test/joint_sliders.test) of scripts/joint_sliders.py.
 
 With a display (an Xvfb this test starts) the GUI of joint_state_publisher_gui comes up (it

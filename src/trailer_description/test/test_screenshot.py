@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Screenshot test: rviz with the package's config under Xvfb draws the car and the trailer.
 
 Started by test/screenshot.test (robot_description, joint_state_publisher at fixed angles,

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rostest (test/screenshot_sim.test): rviz with rviz/car_trailer_full.rviz on a running plant.
 
 The plant starts paused; once rviz is up (subscribed to driven_path and drawing), this node

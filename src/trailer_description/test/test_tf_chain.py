@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rostest (test/tf_chain.test): the tf tree while the plant runs.
 
 Expected transforms are computed here from the vehicle YAML and the plant's published state

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Unit tests of the ROS-free part of scripts/viz_markers.py (nosetests, no master)."""
 
 import math

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rostest of scripts/viz_markers.py (started by test/viz_markers.test with Y_ref 0.5,
 lane_width 2, path_spacing 0.09, max_path_points 50, publish_period 0)."""
 

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """PNG figures of vsc_stability from its CSV files (matplotlib, Agg).
 
 usage: plot_vsc.py KIND CSV PNG

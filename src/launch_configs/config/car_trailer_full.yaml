@@ -1,1 +1,0 @@
-../../trailer_dynamics/config/car_trailer_full.yaml

@@ -1,1 +1,0 @@
-../../trailer_dynamics/config/rig_1to10.yaml

@@ -1,1 +1,0 @@
-../../vsc_delay/config/vsc_understeer.yaml
