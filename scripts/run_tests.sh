@@ -4,6 +4,7 @@
 #   N passed, N failed
 # Exits non-zero when anything fails (a build error counts as a failure).
 set -uo pipefail
+export ORIGINAL_PATH="${ORIGINAL_PATH:-$PATH}"  # the user's PATH, for the install-space test
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$WS"
 
@@ -38,6 +39,11 @@ python3 "$WS/scripts/workspace_checks.py" --ws "$WS" --out "$results/workspace_c
   || echo "run_tests: workspace checks reported failures" >&2
 
 make -C "$BUILD_DIR" -j1 run_tests || echo "run_tests: some test targets returned non-zero" >&2
+# The install space on its own (a temporary prefix, a clean shell with the user's PATH).
+mkdir -p "$results/install_space"
+/usr/bin/python3 "$WS/scripts/install_check.py" --ws "$WS" --build "$BUILD_DIR" \
+  --devel "$DEVEL_DIR" --out "$results/install_space" \
+  || echo "run_tests: the install-space test reported failures" >&2
 
 out="$(catkin_test_results --all "$results" 2>&1)"
 rc=$?
