@@ -5,6 +5,9 @@
 - catkin_lint: `catkin_lint -W2 src` reports no warning or error.
 - rosinstall: catkin_ws.rosinstall names every package directory under src/.
 - compiler_warnings: the build logs (-Wall -Wextra) hold no compiler warning.
+- package_graph: the ```package-graph block of doc/architecture.md lists, for every package
+  under src/, exactly the workspace packages its package.xml depends on (build/exec and, after
+  `| test:`, test-only), and the dependency graph has no cycle.
 """
 import argparse
 import os
@@ -74,6 +77,112 @@ def check_rosinstall(ws):
              ("catkin_ws.rosinstall misses: " + ", ".join(missing)) if missing else None)]
 
 
+NON_TEST_DEPENDS = ("depend", "build_depend", "exec_depend", "build_export_depend",
+                    "buildtool_depend", "run_depend")
+
+
+def package_xml_graph(ws):
+    """{package: (non-test deps, test-only deps)} among the workspace packages under src/."""
+    import xml.etree.ElementTree as ET
+    src = os.path.join(ws, "src")
+    roots = {}
+    for d in sorted(os.listdir(src)):
+        path = os.path.join(src, d, "package.xml")
+        if os.path.isfile(path):
+            root = ET.parse(path).getroot()
+            roots[root.findtext("name").strip()] = root
+    graph = {}
+    for name, root in roots.items():
+        deps = {e.tag: set() for e in root}
+        for e in root:
+            if e.text and e.text.strip() in roots:
+                deps[e.tag].add(e.text.strip())
+        run = set().union(*(deps.get(t, set()) for t in NON_TEST_DEPENDS))
+        graph[name] = (run, deps.get("test_depend", set()) - run)
+    return graph
+
+
+def doc_graph(path):
+    """{package: (deps, test deps)} of the ```package-graph block; raises ValueError."""
+    with open(path) as f:
+        text = f.read()
+    start = text.find("```package-graph\n")
+    if start < 0:
+        raise ValueError("%s has no ```package-graph block" % path)
+    body = text[start + len("```package-graph\n"):text.index("```", start + 3)]
+    graph = {}
+    for n, line in enumerate(body.splitlines(), 1):
+        if not line.strip():
+            continue
+        if "<-" not in line:
+            raise ValueError("package-graph line %d: expected 'pkg <- deps', got %r" % (n, line))
+        name, rest = (x.strip() for x in line.split("<-", 1))
+        run, _, test = rest.partition("|")
+        test = test.strip()
+        if test and not test.startswith("test:"):
+            raise ValueError("package-graph line %d: expected '| test: deps', got %r" % (n, line))
+        if name in graph:
+            raise ValueError("package-graph line %d: %s listed twice" % (n, name))
+        graph[name] = (set(run.split()), set(test[len("test:"):].split()))
+    return graph
+
+
+def find_cycle(graph):
+    """A dependency cycle [a, b, ..., a] over all edges (test ones included), or None."""
+    state, stack = {}, []
+
+    def visit(n):
+        state[n] = 1
+        stack.append(n)
+        for m in sorted(graph.get(n, (set(), set()))[0] | graph.get(n, (set(), set()))[1]):
+            if state.get(m) == 1:
+                return stack[stack.index(m):] + [m]
+            if m not in state:
+                c = visit(m)
+                if c:
+                    return c
+        stack.pop()
+        state[n] = 2
+        return None
+
+    for n in sorted(graph):
+        if n not in state:
+            c = visit(n)
+            if c:
+                return c
+    return None
+
+
+def check_package_graph(ws):
+    doc = os.path.join(ws, "doc", "architecture.md")
+    actual = package_xml_graph(ws)
+    try:
+        drawn = doc_graph(doc)
+    except (OSError, ValueError) as e:
+        return [("package_graph_matches_package_xml", str(e)),
+                ("package_graph_acyclic", None if not find_cycle(actual) else
+                 "cycle: " + " -> ".join(find_cycle(actual)))]
+    diffs = []
+    for name in sorted(set(actual) | set(drawn)):
+        if name not in drawn:
+            diffs.append("%s: in src/ but not in the drawing" % name)
+            continue
+        if name not in actual:
+            diffs.append("%s: in the drawing but no package.xml under src/" % name)
+            continue
+        for kind, a_, d_ in (("", actual[name][0], drawn[name][0]),
+                             ("test ", actual[name][1], drawn[name][1])):
+            if a_ != d_:
+                diffs.append("%s: %sdepends on %s in package.xml, drawn %s" %
+                             (name, kind, " ".join(sorted(a_)) or "nothing",
+                              " ".join(sorted(d_)) or "nothing"))
+    cycle = find_cycle(actual)
+    return [("package_graph_matches_package_xml",
+             ("doc/architecture.md package-graph and the package.xml files disagree:\n" +
+              "\n".join(diffs)) if diffs else None),
+            ("package_graph_acyclic", ("cycle: " + " -> ".join(cycle)) if cycle else None)]
+
+
 def check_warnings(logs):
     found = []
     for path in logs:
@@ -95,7 +204,7 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     failed = 0
     for suite, fn in (("clang_format", check_format), ("catkin_lint", check_lint),
-                      ("rosinstall", check_rosinstall),
+                      ("rosinstall", check_rosinstall), ("package_graph", check_package_graph),
                       ("compiler_warnings", lambda ws: check_warnings(a.build_log))):
         cases = fn(a.ws)
         for name, msg in cases:
