@@ -5,6 +5,8 @@
 - catkin_lint: `catkin_lint -W2 src` reports no warning or error.
 - rosinstall: catkin_ws.rosinstall names every package directory under src/.
 - compiler_warnings: the build logs (-Wall -Wextra) hold no compiler warning.
+- no_outside_references: no file of the repository mentions the folder next to the clone that
+  held the outside references (a clone has none; the contracts are in doc/).
 - package_graph: the ```package-graph block of doc/architecture.md lists, for every package
   under src/, exactly the workspace packages its package.xml depends on (build/exec and, after
   `| test:`, test-only), and the dependency graph has no cycle.
@@ -183,6 +185,25 @@ def check_package_graph(ws):
             ("package_graph_acyclic", ("cycle: " + " -> ".join(cycle)) if cycle else None)]
 
 
+def check_no_outside_references(ws):
+    needle = "../" + "shared"  # spelt so that this file does not name it
+    skip = {".git", "build", "devel", "install", "logs"}
+    hits = []
+    for root, dirs, files in os.walk(ws):
+        dirs[:] = [d for d in dirs if d not in skip and not d.startswith("build_")]
+        for name in files:
+            path = os.path.join(root, name)
+            try:
+                with open(path, "rb") as f:
+                    data = f.read()
+            except OSError:
+                continue
+            if needle.encode() in data:
+                hits.append(os.path.relpath(path, ws))
+    return [("no_mention_of_the_shared_folder",
+             ("these files mention %s: " % needle + ", ".join(sorted(hits))) if hits else None)]
+
+
 def check_warnings(logs):
     found = []
     for path in logs:
@@ -205,6 +226,7 @@ def main():
     failed = 0
     for suite, fn in (("clang_format", check_format), ("catkin_lint", check_lint),
                       ("rosinstall", check_rosinstall), ("package_graph", check_package_graph),
+                      ("outside_references", check_no_outside_references),
                       ("compiler_warnings", lambda ws: check_warnings(a.build_log))):
         cases = fn(a.ws)
         for name, msg in cases:

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Stand-in for `trailer_stability` (and, with --steer, `vsc_stability`) in the bag_report tests: checks the command line of
-interfaces.md (subcommand, --params file with every vehicle key, --speed, gains, ranges) and
+doc/interfaces.md (subcommand, --params file with every vehicle key, --speed, gains, ranges) and
 answers with fixed, known results: roots -0.4 +- 1i and -1.2; chart max_re = 0.5 P_Y - 0.01
 (stable iff P_Y < 0.02). Every call is appended to $FAKE_LOG as a JSON list of its arguments."""
 import json

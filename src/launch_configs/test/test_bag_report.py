@@ -3,7 +3,7 @@
 plus the bad-bag, bad-argument and no-overwrite cases. No ROS master needed.
 
 The theory is exercised through a stand-in trailer_stability (test/fake_trailer_stability.py,
-which checks the interfaces.md command line it is called with and answers with fixed roots), and
+which checks the doc/interfaces.md command line it is called with and answers with fixed roots), and
 through the real tool when it is built (rosrun trailer_control trailer_stability).
 """
 import json
@@ -157,7 +157,7 @@ class BagReportTest(unittest.TestCase):
         md = open(self.p("rep/report.md")).read()
         self.assertIn("Verdict: stable", md)
         self.assertIn("time_histories.png", md)
-        # the theory was asked with the run's parameters, as interfaces.md writes them
+        # the theory was asked with the run's parameters, as doc/interfaces.md writes them
         calls = [json.loads(l) for l in open(self.log)]
         roots = [c for c in calls if c[0] == "roots"][0]
         self.assertEqual(roots[roots.index("--speed") + 1], "-1.0")

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Generates the car-trailer URDF from the vehicle parameter YAML (paper 000, Tables 1 and 2).
 
-The vehicle file (trailer_dynamics/config/*.yaml, keys of interfaces.md) is the single source
+The vehicle file (trailer_dynamics/config/*.yaml, keys of doc/interfaces.md) is the single source
 of truth for the physics: masses, yaw inertias, axle and hitch positions. A small visual file
 (trailer_description/config/visual_*.yaml) adds the sizes that only matter for the picture.
 Link and joint names and origins follow doc/architecture.md, section "URDF structure"; the
@@ -24,7 +24,7 @@ import yaml
 
 PKG_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-# Keys of interfaces.md that the URDF carries; the tyre stiffnesses stay in the YAML.
+# Keys of doc/interfaces.md that the URDF carries; the tyre stiffnesses stay in the YAML.
 VEHICLE_KEYS = ("m1", "m2", "J1", "J2", "e_f", "e_r", "b", "l_c", "l_2")
 OTHER_VEHICLE_KEYS = ("C_F", "C_R", "C_T")
 VISUAL_KEYS = (
@@ -281,7 +281,7 @@ class Parser(argparse.ArgumentParser):
 
 def main(argv):
     ap = Parser(description=__doc__.split("\n")[0])
-    ap.add_argument("--vehicle", help="vehicle parameter YAML (keys m1 ... l_2 of interfaces.md)")
+    ap.add_argument("--vehicle", help="vehicle parameter YAML (keys m1 ... l_2 of doc/interfaces.md)")
     ap.add_argument("--visual", help="visual-size YAML (config/visual_*.yaml)")
     ap.add_argument("--out", help="output URDF file ('-' for stdout)")
     ap.add_argument("--name", default="car_trailer", help="robot name (default car_trailer)")

@@ -1,7 +1,7 @@
 <launch>
   <!-- The car-trailer plant alone (paper 000). Include it with the arguments below. -->
   <arg name="vehicle" default="$(find trailer_dynamics)/config/car_trailer_full.yaml"
-       doc="vehicle parameter file (keys of interfaces.md)"/>
+       doc="vehicle parameter file (keys of doc/interfaces.md)"/>
   <arg name="speed" default="-1.0" doc="signed speed V [m/s], V &lt; 0 reversing"/>
   <arg name="dt" default="0.001" doc="integration step [s]"/>
   <arg name="publish_every" default="1" doc="publish every N steps"/>

@@ -1,5 +1,5 @@
-// vsc_stability in-process: the interfaces.md contract (commands, JSON fields, exit status 2 naming
-// the flag or key, values starting with '-').
+// vsc_stability in-process: the doc/interfaces.md contract (commands, JSON fields, exit status 2
+// naming the flag or key, values starting with '-').
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,6 +1,6 @@
 """The theory for a run's parameters: trailer_stability (package trailer_control) as a subprocess.
 
-Interface (shared/reference/interfaces.md):
+Interface (doc/interfaces.md):
   trailer_stability roots --params F --speed V --gains PY,Ppsi1,Ppsi2 [--delay TAU] --json
   trailer_stability chart --params F --speed V --ppsi2 P --py A:B:N --ppsi1 A:B:N [--delay TAU]
                           --out chart.csv

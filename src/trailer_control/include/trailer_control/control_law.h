@@ -6,7 +6,7 @@
 //   1. an optional first-order (exponential) measurement filter with time constant T_f, as on
 //      the rig: y' = (x - y) / T_f, discretised exactly for the actual sample spacing;
 //   2. the time-true delay buffer (DelayBuffer), queried at t - tau (linear interpolation or
-//      zero-order hold); Y_ref is evaluated at the same instant t - tau (interfaces.md);
+//      zero-order hold); Y_ref is evaluated at the same instant t - tau (doc/interfaces.md);
 //   3. an optional sample-and-hold at the control period T_s (the law is re-evaluated on the
 //      grid t0 + k T_s only, held in between);
 //   4. the steering-rate limit and the steering-angle limit (an actuator's limits, in that order

@@ -1,5 +1,5 @@
 // The trailer_stability command-line tool as a library function (tools/trailer_stability.cpp is
-// its main; the gtests call it in-process). Contract: ../shared/reference/interfaces.md.
+// its main; the gtests call it in-process). Contract: doc/interfaces.md.
 //
 //   trailer_stability roots    --params F --speed V --gains PY,Ppsi1,Ppsi2 [--delay TAU]
 //                              [--filter T_f] [--sample T_s] [--count K] [--json]

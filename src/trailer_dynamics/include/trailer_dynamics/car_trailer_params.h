@@ -26,7 +26,7 @@ struct CarTrailerParams {
   static CarTrailerParams table2();
 };
 
-// The keys of CarTrailerParams, in the order of interfaces.md.
+// The keys of CarTrailerParams, in the order of doc/interfaces.md.
 const char* const* carTrailerParamKeys();  // null-terminated list
 
 // Reads and validates every key (all must be present, finite and positive). Throws ParamError.

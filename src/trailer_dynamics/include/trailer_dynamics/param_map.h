@@ -1,7 +1,7 @@
 // Flat, validated parameter maps shared by every package of the suite.
 //
 // A vehicle file (YAML) or a node's private namespace is read into a ParamMap whose keys are the
-// names of ../shared/reference/interfaces.md; nested maps are flattened with '/' ("tyre/p_Cy1").
+// names of doc/interfaces.md; nested maps are flattened with '/' ("tyre/p_Cy1").
 // Each parameter struct of the suite is filled from a ParamMap in one place with checkedParam(),
 // which names the key, the value and the allowed range in its error.
 #pragma once

@@ -9,7 +9,7 @@
 namespace trailer_dynamics {
 
 struct PlantConfig {
-  CarTrailerParams vehicle;       // geometry, inertia, tyres (keys of interfaces.md)
+  CarTrailerParams vehicle;       // geometry, inertia, tyres (keys of doc/interfaces.md)
   SimulatorSettings sim;          // V [m/s], dt [s], jackknife_limit [rad], steering_limit [rad]
   int publish_every = 1;          // publish outputs every N steps [-]
   double real_time_factor = 0.0;  // 0: as fast as possible (sim time only) [-]

@@ -49,7 +49,7 @@ class BicycleModel {
   Pac2002Tyre pac_f_, pac_r_;
 };
 
-// Type of a planar equilibrium from its 2x2 Jacobian (the words of interfaces.md).
+// Type of a planar equilibrium from its 2x2 Jacobian (the words of doc/interfaces.md).
 std::string classifyEquilibrium(const Eigen::Matrix2d& J);
 
 struct Equilibrium {

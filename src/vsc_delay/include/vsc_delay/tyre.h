@@ -29,7 +29,7 @@ struct Pac2002Coefficients {
   double lambda_Cy = 1.0, lambda_Ey = 1.0, lambda_Ky = 1.0, lambda_Fz0 = 1.0;
   double lambda_gamma_y = 1.0, xi_2 = 1.0, xi_3 = 1.0;
 
-  // Reads the `tyre/...` keys (interfaces.md) plus the optional `tyre/lambda_*`, `tyre/xi_*`.
+  // Reads the `tyre/...` keys (doc/interfaces.md) plus the optional `tyre/lambda_*`, `tyre/xi_*`.
   // Throws trailer_dynamics::ParamError naming the key.
   static Pac2002Coefficients fromParams(const trailer_dynamics::ParamMap& map,
                                         const std::string& prefix = "tyre/");

@@ -1,4 +1,4 @@
-// The vsc_stability command-line tool (interfaces.md) as a library function, so that the tests
+// The vsc_stability command-line tool (doc/interfaces.md) as a library function, so that the tests
 // run it in-process. No ROS.
 //
 //   vsc_stability linear      --params F --speed U --json
