@@ -32,7 +32,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from workspace_checks import junit  # noqa: E402
+from workspace_checks import files_containing, junit  # noqa: E402
 
 # (package, executable, extra arguments before --help)
 HELP_TOOLS = (
@@ -92,30 +92,6 @@ def install(build, tmp):
     if not os.path.isfile(os.path.join(prefix, "setup.bash")):
         return prefix, "no setup.bash in the install space"
     return prefix, None
-
-
-def files_naming(root, needles, binary):
-    """Installed text files (binary=False) or binary files (True) that contain a needle."""
-    hits = []
-    for r_, _, files in os.walk(root):
-        for name in files:
-            if name.endswith(".pyc"):
-                # catkin installs the devel space's message/cfg Python packages with their
-                # __pycache__; the file name inside a .pyc only labels tracebacks.
-                continue
-            path = os.path.join(r_, name)
-            try:
-                with open(path, "rb") as f:
-                    data = f.read()
-            except OSError:
-                continue
-            if (b"\0" in data[:8192]) != binary:
-                continue
-            for n in needles:
-                if n.encode() in data:
-                    hits.append("%s names %s" % (os.path.relpath(path, root), n))
-                    break
-    return hits
 
 
 def non_ros_python_dir():
@@ -200,7 +176,10 @@ def main():
                       os.path.realpath(a.build), a.build, os.path.realpath(a.devel), a.devel})
 
     def no_build_paths(binary):
-        hits = files_naming(prefix, needles, binary)
+        # catkin installs the devel space's message/cfg Python packages with their
+        # __pycache__; the file name inside a .pyc only labels tracebacks.
+        hits = ["%s names %s" % h for h in
+                files_containing(prefix, needles, binary=binary, skip_suffixes=(".pyc",))]
         return ("%d installed %s files name the source/build/devel tree:\n"
                 % (len(hits), "binary" if binary else "text") + "\n".join(hits[:30])
                 ) if hits else None

@@ -185,21 +185,35 @@ def check_package_graph(ws):
             ("package_graph_acyclic", ("cycle: " + " -> ".join(cycle)) if cycle else None)]
 
 
-def check_no_outside_references(ws):
-    needle = "../" + "shared"  # spelt so that this file does not name it
-    skip = {".git", "build", "devel", "install", "logs"}
+def files_containing(root, needles, skip_dirs=(), binary=None, skip_suffixes=()):
+    """[(path relative to root, needle)] of the files under root that contain a needle
+    (bytes of the str); binary=True/False restricts to binary/text files (NUL in the first
+    8 KiB), None takes both. Directories named in skip_dirs are not entered."""
     hits = []
-    for root, dirs, files in os.walk(ws):
-        dirs[:] = [d for d in dirs if d not in skip and not d.startswith("build_")]
+    for r_, dirs, files in os.walk(root):
+        dirs[:] = [d for d in dirs if d not in skip_dirs]
         for name in files:
-            path = os.path.join(root, name)
+            if name.endswith(tuple(skip_suffixes)):
+                continue
+            path = os.path.join(r_, name)
             try:
                 with open(path, "rb") as f:
                     data = f.read()
             except OSError:
                 continue
-            if needle.encode() in data:
-                hits.append(os.path.relpath(path, ws))
+            if binary is not None and (b"\0" in data[:8192]) != binary:
+                continue
+            for n in needles:
+                if n.encode() in data:
+                    hits.append((os.path.relpath(path, root), n))
+                    break
+    return hits
+
+
+def check_no_outside_references(ws):
+    needle = "../" + "shared"  # spelt so that this file does not name it
+    hits = [p for p, _ in files_containing(ws, [needle], {".git", "build", "devel", "install",
+                                                         "logs"})]
     return [("no_mention_of_the_shared_folder",
              ("these files mention %s: " % needle + ", ".join(sorted(hits))) if hits else None)]
 
