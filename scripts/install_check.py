@@ -9,7 +9,9 @@ nothing is written outside the temporary directory. Then, each a JUnit test case
 
 - no installed file (text files; binaries as a case of their own) names the source, build or
   devel directory;
-- in a clean environment that sources only DIR/setup.bash, with the user's PATH and a
+- in a clean environment that sources only DIR/setup.bash (and, where a private mount
+  namespace is allowed, with the source, build and devel trees hidden under empty tmpfs
+  mounts, as on a machine that has only the install space), with the user's PATH and a
   python3 without the ROS modules first on it (e.g. pyenv's; found on PATH or under
   ~/.pyenv, reported), each tool answers --help with exit 0;
 - `trailer_stability chart ... --png` and `vsc_stability zeta-curve ... --png` write their PNG;
@@ -118,11 +120,28 @@ def user_path(ws):
     return ":".join(keep), py
 
 
-class CleanShell:
-    """Runs commands in `env -i` with HOME, the user PATH and DIR/setup.bash only."""
+HIDE = ('n=$1; shift; for i in $(seq "$n"); do mount -t tmpfs tmpfs "$1" || exit 97; shift; '
+        'done; exec "$@"')
 
-    def __init__(self, prefix, path, home):
-        self.prefix, self.path, self.home = prefix, path, home
+
+def can_hide(dirs):
+    """True when a private mount namespace can cover dirs (root, unshare available)."""
+    try:
+        r = subprocess.run(["unshare", "-m", "--propagation", "private", "bash", "-c", HIDE,
+                            "_", str(len(dirs))] + dirs + ["true"], capture_output=True,
+                           timeout=30)
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+    return r.returncode == 0
+
+
+class CleanShell:
+    """Runs commands in `env -i` with HOME, the user PATH and DIR/setup.bash only; with
+    `hidden`, inside a private mount namespace in which those directories (the source, build
+    and devel trees) are empty, as on a machine that has only the install space."""
+
+    def __init__(self, prefix, path, home, hidden=()):
+        self.prefix, self.path, self.home, self.hidden = prefix, path, home, list(hidden)
 
     def run(self, cmd, timeout=120, extra_env=None, log_path=None):
         env = ["HOME=%s" % os.environ.get("HOME", "/root"), "PATH=%s" % self.path,
@@ -130,8 +149,11 @@ class CleanShell:
                "LANG=C.UTF-8"]
         env += ["%s=%s" % kv for kv in (extra_env or {}).items()]
         script = 'source "%s/setup.bash" && %s' % (self.prefix, cmd)
-        r = subprocess.run(["env", "-i"] + env + ["bash", "-c", script], capture_output=True,
-                           text=True, timeout=timeout)
+        argv = ["env", "-i"] + env + ["bash", "-c", script]
+        if self.hidden:
+            argv = ["unshare", "-m", "--propagation", "private", "bash", "-c", HIDE, "_",
+                    str(len(self.hidden))] + self.hidden + argv
+        r = subprocess.run(argv, capture_output=True, text=True, timeout=timeout)
         if log_path:
             with open(log_path, "w") as f:
                 f.write("$ %s\n--- stdout\n%s\n--- stderr\n%s\n" % (cmd, r.stdout, r.stderr))
@@ -192,7 +214,13 @@ def main():
     log("user PATH for the clean shell: %s (python3 without ROS first: %s)" % (path, py))
     home = os.path.join(tmp, "ros_home")
     os.makedirs(os.path.join(home, "log"))
-    sh = CleanShell(prefix, path, home)
+    trees = sorted({os.path.realpath(d) for d in (os.path.join(a.ws, "src"), a.build, a.devel)
+                    if os.path.isdir(d)})
+    hidden = trees if can_hide(trees) else []
+    log("source, build and devel trees %s" % (
+        "hidden from the runs (private mount namespace)" if hidden else
+        "NOT hidden (no private mount namespace here): the runs could still read them"))
+    sh = CleanShell(prefix, path, home, hidden)
     logs = os.path.join(tmp, "logs")
     os.makedirs(logs)
 
