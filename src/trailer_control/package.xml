@@ -14,6 +14,7 @@
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>dynamic_reconfigure</depend>
+  <depend>nav_msgs</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>roscpp</depend>
@@ -21,11 +22,6 @@
   <depend>trailer_msgs</depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>robot_state_publisher</exec_depend>
-  <exec_depend>rosbag</exec_depend>
-  <exec_depend>rosgraph</exec_depend>
-  <exec_depend>rospy</exec_depend>
-  <exec_depend>rviz</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <test_depend>python3-nose</test_depend>
   <test_depend>rosgraph_msgs</test_depend>

@@ -10,7 +10,7 @@
   <arg name="scenario" default="straight_perturbed"
        doc="straight_perturbed | lane_change | perturbed_lane_change | delayed_filtered"/>
   <arg name="scenario_file" default="$(find launch_configs)/config/scenarios/$(arg scenario).yaml"/>
-  <arg name="vehicle" default="$(find launch_configs)/config/car_trailer_full.yaml"
+  <arg name="vehicle" default="$(find trailer_dynamics)/config/car_trailer_full.yaml"
        doc="vehicle parameter file (keys m1 ... C_T)"/>
   <arg name="speed" default="" doc="signed speed V [m/s], V &lt; 0 reversing"/>
   <arg name="P_Y" default="" doc="gain of Y [rad/m]"/>
@@ -39,6 +39,8 @@
   <arg name="ns" default="/" doc="namespace of the whole setup"/>
   <arg name="start_after" default=""
        doc="more node names (relative) that must subscribe to state before the run starts"/>
+  <arg name="autostart" default="true"
+       doc="run_info starts the paused plant once the loop is closed (false: a test starts it)"/>
 
   <group ns="$(arg ns)">
     <include file="$(find launch_configs)/launch/include/car_trailer_sim.launch">
@@ -68,6 +70,7 @@
       <arg name="required" value="$(arg required)"/>
       <arg name="nodelets" value="$(arg nodelets)"/>
       <arg name="start_after" value="$(arg start_after)"/>
+      <arg name="autostart" value="$(arg autostart)"/>
     </include>
   </group>
 </launch>

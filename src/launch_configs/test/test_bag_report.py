@@ -1,9 +1,9 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """bag_report end to end on bags synthesised here with the rosbag API from analytic responses,
 plus the bad-bag, bad-argument and no-overwrite cases. No ROS master needed.
 
 The theory is exercised through a stand-in trailer_stability (test/fake_trailer_stability.py,
-which checks the interfaces.md command line it is called with and answers with fixed roots), and
+which checks the doc/interfaces.md command line it is called with and answers with fixed roots), and
 through the real tool when it is built (rosrun trailer_control trailer_stability).
 """
 import json
@@ -17,6 +17,7 @@ import unittest
 
 import numpy as np
 import rosbag
+import rospkg
 import rospy
 import yaml
 from std_msgs.msg import Float64
@@ -24,6 +25,7 @@ from trailer_msgs.msg import CarTrailerState, RunInfo, SteeringCommand, VehicleS
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PKG = os.path.dirname(HERE)
+DYNAMICS_CONFIG = os.path.join(rospkg.RosPack().get_path("trailer_dynamics"), "config")
 BAG_REPORT = os.path.join(PKG, "scripts", "bag_report")
 FAKE = os.path.join(HERE, "fake_trailer_stability.py")
 PY = "/usr/bin/python3"
@@ -155,7 +157,7 @@ class BagReportTest(unittest.TestCase):
         md = open(self.p("rep/report.md")).read()
         self.assertIn("Verdict: stable", md)
         self.assertIn("time_histories.png", md)
-        # the theory was asked with the run's parameters, as interfaces.md writes them
+        # the theory was asked with the run's parameters, as doc/interfaces.md writes them
         calls = [json.loads(l) for l in open(self.log)]
         roots = [c for c in calls if c[0] == "roots"][0]
         self.assertEqual(roots[roots.index("--speed") + 1], "-1.0")
@@ -304,7 +306,7 @@ class BagReportTest(unittest.TestCase):
         # the parameters can be given instead
         rc, out, err = bag_report(self.p("noinfo.bag"), "--json", "--tool", self.fake,
                                   "--force", "--no-chart", "--params",
-                                  os.path.join(PKG, "config", "car_trailer_full.yaml"),
+                                  os.path.join(DYNAMICS_CONFIG, "car_trailer_full.yaml"),
                                   "--speed", "-1", "--gains", "-0.6566,6.182,10")
         self.assertEqual(rc, 0, err)
         self.assertAlmostEqual(json.loads(out)["theory_max_re"], -0.4)

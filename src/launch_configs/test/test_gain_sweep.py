@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """gain_sweep end to end, through trailer_batch (the default) and with --ros through the real
 plant and controller nodes (headless, sim time, lockstep, one ROS master per run on an
 OS-chosen port): two gain points whose verdicts are known independently of

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Joint sliders for display.launch: Debian's joint_state_publisher_gui, made to run.
 
 Debian 12's joint_state_publisher_gui 1.15.1 fails at start under Python 3.10+ (PyQt5 no
@@ -25,6 +25,9 @@ def run_plain(reason):
 
 
 def main():
+    if {"-h", "--help"} & set(rospy.myargv(sys.argv)[1:]):
+        sys.stdout.write(__doc__)
+        return 0
     rospy.init_node("joint_state_publisher")
     if not os.environ.get("DISPLAY"):
         return run_plain("no DISPLAY")

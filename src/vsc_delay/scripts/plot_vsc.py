@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """PNG figures of vsc_stability from its CSV files (matplotlib, Agg).
 
 usage: plot_vsc.py KIND CSV PNG
@@ -181,6 +181,9 @@ def simulate(csvp, png):
 
 
 def main():
+    if sys.argv[1:2] in (["-h"], ["--help"]):
+        sys.stdout.write(__doc__)
+        return 0
     if len(sys.argv) != 4:
         sys.stderr.write(__doc__)
         return 2
