@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rostest (test/rviz_sim.test): `roslaunch launch_configs sim.launch rviz:=true` on a machine
 without hardware OpenGL, as a new user runs it.
 

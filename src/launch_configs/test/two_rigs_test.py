@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rostest: two emulated rigs with their closed loops at once (two_rigs.test). For each
 namespace: the driver and rig_rt bound different OS-chosen ports, the link comes up, arming
 works, a perturbation of the trailer (psi2 = 0.08 rad) decays below 0.01 rad in both at the same

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rostest: the real driver against a rig_rt process (the simulated rig) on loopback.
 
 1. Armed, the closed loop (eq. (15) stand-in) brings a perturbed trailer back and holds it

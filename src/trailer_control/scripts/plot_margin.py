@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Draws a delay-margin map CSV (X,Y,tau_margin,omega,delay_helps) of trailer_stability or
 vsc_stability margin-chart.
 

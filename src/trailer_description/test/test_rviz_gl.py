@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """scripts/rviz_gl.py, rviz's launch-prefix (software_gl:=auto|true|false).
 
 - decide(): the probe's decision on glxinfo -B outputs. The llvmpipe, no-visual, no-display and
