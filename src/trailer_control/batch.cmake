@@ -21,8 +21,6 @@ target_link_libraries(${PROJECT_NAME}_batch ${PROJECT_NAME}_core ${PROJECT_NAME}
 
 add_library(${PROJECT_NAME}_batch_cli src/trailer_batch_cli.cpp)
 target_link_libraries(${PROJECT_NAME}_batch_cli ${PROJECT_NAME}_batch)
-target_compile_definitions(${PROJECT_NAME}_batch_cli PRIVATE
-  TRAILER_CONTROL_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 add_executable(trailer_batch tools/trailer_batch.cpp)
 target_link_libraries(trailer_batch ${PROJECT_NAME}_batch_cli)
 

@@ -9,6 +9,7 @@ add_library(${PROJECT_NAME}_stability
   src/boundary_io.cpp
   src/d_boundary.cpp
   src/dde_roots.cpp
+  src/tool_process.cpp
   src/delay_margin.cpp
   src/trailer_boundary.cpp
   src/trailer_stability.cpp
@@ -21,8 +22,6 @@ target_link_libraries(${PROJECT_NAME}_stability Threads::Threads)
 # The command-line tool as a library function (tested in-process) and its main.
 add_library(${PROJECT_NAME}_stability_cli src/trailer_stability_cli.cpp)
 target_link_libraries(${PROJECT_NAME}_stability_cli ${PROJECT_NAME}_stability)
-target_compile_definitions(${PROJECT_NAME}_stability_cli PRIVATE
-  TRAILER_CONTROL_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 add_executable(trailer_stability tools/trailer_stability.cpp)
 target_link_libraries(trailer_stability ${PROJECT_NAME}_stability_cli)
 

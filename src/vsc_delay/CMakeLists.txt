@@ -52,14 +52,8 @@ target_link_libraries(${PROJECT_NAME}_core trailer_control_stability trailer_con
 
 # The vsc_stability tool as a library function (tested in-process) and its executable.
 add_library(${PROJECT_NAME}_cli src/vsc_stability_cli.cpp)
-target_compile_definitions(${PROJECT_NAME}_cli PRIVATE VSC_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
-# The margin map is drawn by trailer_control's generic plot_margin.py.
-if(DEFINED trailer_control_SOURCE_DIR)
-  set(VSC_MARGIN_PLOT ${trailer_control_SOURCE_DIR}/scripts/plot_margin.py)
-else()
-  set(VSC_MARGIN_PLOT ${trailer_control_DIR}/../../../lib/trailer_control/plot_margin.py)
-endif()
-target_compile_definitions(${PROJECT_NAME}_cli PRIVATE MARGIN_PLOT_SCRIPT="${VSC_MARGIN_PLOT}")
+# The plot scripts (plot_vsc.py here, trailer_control's generic plot_margin.py) are found beside
+# the installed tool at run time (trailer_control/tool_process.h).
 target_link_libraries(${PROJECT_NAME}_cli ${PROJECT_NAME}_core trailer_dynamics_params)
 add_executable(vsc_stability nodes/vsc_stability.cpp)
 target_link_libraries(vsc_stability ${PROJECT_NAME}_cli)

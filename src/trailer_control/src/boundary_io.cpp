@@ -161,10 +161,4 @@ std::string sidecarName(const std::string& out, const std::string& suffix) {
   return (dot != std::string::npos && dot + 4 == out.size() ? out.substr(0, dot) : out) + suffix;
 }
 
-std::string shellQuote(const std::string& s) {
-  std::string r = "'";
-  for (char c : s) r += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return r + "'";
-}
-
 }  // namespace trailer_control

@@ -1,9 +1,7 @@
 // trailer_batch command-line tool (see trailer_batch_cli.h).
 #include "trailer_control/trailer_batch_cli.h"
 
-#include <spawn.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -16,13 +14,8 @@
 #include <sstream>
 #include <thread>
 
+#include "trailer_control/tool_process.h"
 #include "trailer_dynamics/car_trailer_params.h"
-
-#ifndef TRAILER_CONTROL_SCRIPTS_DIR
-#define TRAILER_CONTROL_SCRIPTS_DIR ""
-#endif
-
-extern char** environ;
 
 namespace trailer_control {
 
@@ -373,42 +366,6 @@ std::string jnum(double v) {
   return s.str();
 }
 
-// Runs argv (argv[0] looked up on PATH); stdout captured into `captured` when given, else sent
-// to our stderr. Returns the exit status, or -1 when it could not be started.
-int runProcess(const std::vector<std::string>& argv, std::string* captured) {
-  int pipefd[2] = {-1, -1};
-  if (pipe(pipefd) != 0) return -1;
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  if (captured) {
-    posix_spawn_file_actions_adddup2(&fa, pipefd[1], 1);
-  } else {
-    posix_spawn_file_actions_adddup2(&fa, 2, 1);
-  }
-  posix_spawn_file_actions_addclose(&fa, pipefd[0]);
-  posix_spawn_file_actions_addclose(&fa, pipefd[1]);
-  std::vector<char*> cargv;
-  for (const auto& s : argv) cargv.push_back(const_cast<char*>(s.c_str()));
-  cargv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, cargv[0], &fa, nullptr, cargv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  close(pipefd[1]);
-  if (rc != 0) {
-    close(pipefd[0]);
-    return -1;
-  }
-  char buf[4096];
-  ssize_t n;
-  while ((n = read(pipefd[0], buf, sizeof buf)) > 0)
-    if (captured) captured->append(buf, static_cast<std::size_t>(n));
-  close(pipefd[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 bool onPath(const std::string& exe) {
   const char* path = std::getenv("PATH");
   if (!path) return false;
@@ -419,26 +376,10 @@ bool onPath(const std::string& exe) {
   return false;
 }
 
-std::string selfPath() {
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return "trailer_batch";
-  buf[n] = 0;
-  return buf;
-}
-
-std::string dirName(const std::string& p) {
-  const auto s = p.rfind('/');
-  return s == std::string::npos ? "." : s == 0 ? "/" : p.substr(0, s);
-}
-
-// plot_batch.py: next to the tool (install space: lib/trailer_control, devel: the relay), or in
-// the source tree's scripts/, or TRAILER_BATCH_PLOT.
+// plot_batch.py beside the tool (install space: lib/trailer_control, devel: the relay), or
+// TRAILER_BATCH_PLOT.
 std::string plotScript() {
-  if (const char* env = std::getenv("TRAILER_BATCH_PLOT")) return env;
-  const std::string near = dirName(selfPath()) + "/plot_batch.py";
-  if (access(near.c_str(), R_OK) == 0) return near;
-  return std::string(TRAILER_CONTROL_SCRIPTS_DIR) + "/plot_batch.py";
+  return findToolScript("trailer_control", "plot_batch.py", "TRAILER_BATCH_PLOT");
 }
 
 class Progress {

@@ -15,14 +15,11 @@
 
 #include "trailer_control/boundary_io.h"
 #include "trailer_control/delay_margin.h"
+#include "trailer_control/tool_process.h"
 #include "trailer_control/trailer_boundary.h"
 #include "trailer_control/trailer_stability.h"
 #include "trailer_dynamics/car_trailer_params.h"
 #include "trailer_dynamics/param_file.h"
-
-#ifndef TRAILER_CONTROL_SCRIPTS_DIR
-#define TRAILER_CONTROL_SCRIPTS_DIR ""
-#endif
 
 namespace trailer_control {
 
@@ -360,7 +357,8 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
   if (unconverged)
     err << "chart: warning: " << unconverged << " points did not pass the self-check\n";
   int rc = 0;
-  std::string boundaryFiles, boundaryJsonFields;
+  std::vector<std::string> boundaryFiles;
+  std::string boundaryJsonFields;
   if (a.has("png")) {
     // The exact boundaries of the chart window (the decay-rate levels stay from the grid).
     const GainWindow w{py.lo, py.hi, p1.lo, p1.hi};
@@ -371,30 +369,22 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
         const std::string rc2 = sidecarName(outFile, "_regions.csv");
         writeBoundaryCsv(bc, b.curves);
         writeRegionsCsv(rc2, b.regions);
-        boundaryFiles = " --boundary " + shellQuote(bc) + " --regions " + shellQuote(rc2);
+        boundaryFiles = {"--boundary", bc, "--regions", rc2};
         boundaryJsonFields = ", \"boundary\": " + jstr(bc) + ", \"regions\": " + jstr(rc2);
       } catch (const std::invalid_argument& e) {
         err << "chart: no exact boundary (" << e.what() << "); drawing the grid edges\n";
       }
     }
-    std::string script = TRAILER_CONTROL_SCRIPTS_DIR;
-    if (const char* env = std::getenv("TRAILER_STABILITY_PLOT"))
-      script = env;
-    else
-      script += "/plot_chart.py";
-    auto q = [](const std::string& s) {
-      std::string r = "'";
-      for (char c : s) r += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-      return r + "'";
-    };
+    const std::string script =
+        findToolScript("trailer_control", "plot_chart.py", "TRAILER_STABILITY_PLOT");
     std::ostringstream title;
     title << "V = " << m.speed() << " m/s, P_psi2 = " << P2 << ", tau = " << o.tau
           << " s, T_f = " << o.T_f << " s, T_s = " << o.T_s << " s, T_a = " << o.T_a << " s";
-    const std::string cmd = "/usr/bin/python3 " + q(script) + " --csv " + q(outFile) + " --png " +
-                            q(a.get("png")) + " --title " + q(title.str()) + boundaryFiles +
-                            " 1>&2";
-    if (std::system(cmd.c_str()) != 0) {
-      err << "trailer_stability: plotting failed: " << cmd << "\n";
+    std::vector<std::string> args = {"--csv",      outFile,   "--png",
+                                     a.get("png"), "--title", title.str()};
+    args.insert(args.end(), boundaryFiles.begin(), boundaryFiles.end());
+    if (runPython(script, args) != 0) {
+      err << "trailer_stability: plotting failed: " << script << " --csv " << outFile << "\n";
       rc = 1;
     }
   }
@@ -548,19 +538,18 @@ int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
   }
   int rc = 0;
   if (a.has("png")) {
-    std::string script = std::string(TRAILER_CONTROL_SCRIPTS_DIR) + "/plot_margin.py";
-    if (const char* env = std::getenv("TRAILER_MARGIN_PLOT")) script = env;
+    const std::string script =
+        findToolScript("trailer_control", "plot_margin.py", "TRAILER_MARGIN_PLOT");
     std::ostringstream title;
     title << "delay margin: V = " << m.speed() << " m/s, P_psi2 = " << P2 << ", T_f = " << o.T_f
           << " s, T_a = " << o.T_a << " s";
     std::string lv;
     for (double l : levels) lv += (lv.empty() ? "" : ",") + jnum(l);
-    const std::string cmd = "/usr/bin/python3 " + shellQuote(script) + " --csv " +
-                            shellQuote(outFile) + " --png " + shellQuote(a.get("png")) +
-                            " --title " + shellQuote(title.str()) +
-                            (lv.empty() ? "" : " --levels " + lv) + " 1>&2";
-    if (std::system(cmd.c_str()) != 0) {
-      err << "trailer_stability: plotting failed: " << cmd << "\n";
+    std::vector<std::string> args = {"--csv",      outFile,   "--png",
+                                     a.get("png"), "--title", title.str()};
+    if (!lv.empty()) args.insert(args.end(), {"--levels", lv});
+    if (runPython(script, args) != 0) {
+      err << "trailer_stability: plotting failed: " << script << " --csv " << outFile << "\n";
       rc = 1;
     }
   }

@@ -15,6 +15,7 @@
 
 #include "trailer_control/boundary_io.h"
 #include "trailer_control/dde_roots.h"
+#include "trailer_control/tool_process.h"
 #include "trailer_dynamics/param_file.h"
 #include "vsc_delay/bicycle_model.h"
 #include "vsc_delay/d_subdivision.h"
@@ -23,13 +24,6 @@
 #include "vsc_delay/gain_chart.h"
 #include "vsc_delay/linear_analysis.h"
 #include "vsc_delay/vsc_margin.h"
-
-#ifndef MARGIN_PLOT_SCRIPT
-#define MARGIN_PLOT_SCRIPT "plot_margin.py"
-#endif
-#ifndef VSC_SCRIPTS_DIR
-#define VSC_SCRIPTS_DIR "."
-#endif
 
 namespace vsc_delay {
 
@@ -315,11 +309,16 @@ std::string sidecar(const std::string& out, const std::string& suffix) {
 
 int plot(const std::string& kind, const std::string& csvfile, const std::string& png,
          std::ostream& err) {
-  const std::string cmd = std::string("/usr/bin/python3 '") + VSC_SCRIPTS_DIR + "/plot_vsc.py' " +
-                          kind + " '" + csvfile + "' '" + png + "' 1>&2";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    err << "vsc_stability: the plot script failed (" << cmd << ")\n";
+  std::string script;
+  try {
+    script = trailer_control::findToolScript("vsc_delay", "plot_vsc.py", "VSC_STABILITY_PLOT");
+  } catch (const std::runtime_error& e) {
+    err << "vsc_stability: " << e.what() << "\n";
+    return 1;
+  }
+  if (trailer_control::runPython(script, {kind, csvfile, png}) != 0) {
+    err << "vsc_stability: the plot script failed (" << script << " " << kind << " " << csvfile
+        << " " << png << ")\n";
     return 1;
   }
   err << "vsc_stability: wrote " << png << "\n";
@@ -402,13 +401,18 @@ int cmdMarginChart(const Args& a, const Setup& s, std::ostream& out, std::ostrea
   for (double l : levels) lv += (lv.empty() ? "" : ",") + num(l);
   const std::string title = "delay margin: u = " + num(s.u) + " m/s, delta = " + num(s.delta) +
                             " rad, " + (s.linear ? "linear" : "PAC2002 Jacobian");
-  const std::string cmd =
-      std::string("/usr/bin/python3 ") + trailer_control::shellQuote(MARGIN_PLOT_SCRIPT) +
-      " --csv " + trailer_control::shellQuote(a.v.at("out")) + " --png " +
-      trailer_control::shellQuote(a.v.at("png")) + " --title " +
-      trailer_control::shellQuote(title) + (lv.empty() ? "" : " --levels " + lv) + " 1>&2";
-  if (std::system(cmd.c_str()) != 0) {
-    err << "vsc_stability: the plot script failed (" << cmd << ")\n";
+  std::vector<std::string> args = {"--csv",       a.v.at("out"), "--png",
+                                   a.v.at("png"), "--title",     title};
+  if (!lv.empty()) args.insert(args.end(), {"--levels", lv});
+  try {
+    const std::string script =
+        trailer_control::findToolScript("trailer_control", "plot_margin.py", "TRAILER_MARGIN_PLOT");
+    if (trailer_control::runPython(script, args) != 0) {
+      err << "vsc_stability: the plot script failed (" << script << ")\n";
+      return 1;
+    }
+  } catch (const std::runtime_error& e) {
+    err << "vsc_stability: " << e.what() << "\n";
     return 1;
   }
   return 0;

@@ -32,8 +32,6 @@ std::string marginJson(const std::vector<MarginPoint>& pts, const std::vector<do
 
 // "out.csv" -> "out<suffix>" (or out + suffix when there is no .csv).
 std::string sidecarName(const std::string& out, const std::string& suffix);
-// Single-quoted for /bin/sh.
-std::string shellQuote(const std::string& s);
 // Number for JSON (null when not finite).
 std::string jsonNumber(double v);
 
