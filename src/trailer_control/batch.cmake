@@ -35,8 +35,6 @@ catkin_install_python(PROGRAMS scripts/plot_batch.py
 if(benchmark_FOUND)
   add_executable(bench_closed_loop_batch benchmark/bench_closed_loop_batch.cpp)
   target_link_libraries(bench_closed_loop_batch ${PROJECT_NAME}_batch benchmark::benchmark)
-  target_compile_definitions(bench_closed_loop_batch PRIVATE
-    VEHICLE_FILE="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config/car_trailer_full.yaml")
   install(TARGETS bench_closed_loop_batch RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 

@@ -14,10 +14,12 @@
 #include <memory>
 
 #include "bench_common.h"
+#include "trailer_control/tool_process.h"
 
 namespace {
 
-std::string g_vehicle = VEHICLE_FILE;
+// Found at run time (source tree or install space), unless --vehicle is given.
+std::string g_vehicle;
 double g_sim = 10.0;
 
 // Sim time of this process (use_sim_time: roscpp follows /clock). Polled every millisecond of
@@ -91,7 +93,15 @@ BENCHMARK_CAPTURE(BM_ClosedLoopRtf, nodelets, std::string("nodelets"))
 }  // namespace
 
 int main(int argc, char** argv) {
-  g_vehicle = trailer_control::bench::takeFlag(&argc, argv, "vehicle", g_vehicle);
+  g_vehicle = trailer_control::bench::takeFlag(&argc, argv, "vehicle", "");
+  try {
+    if (g_vehicle.empty())
+      g_vehicle =
+          trailer_control::findPackageFile("trailer_dynamics", "config/car_trailer_full.yaml");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_closed_loop_rtf: %s; give --vehicle FILE\n", e.what());
+    return 2;
+  }
   const std::string sim = trailer_control::bench::takeFlag(&argc, argv, "sim", "10");
   g_sim = std::atof(sim.c_str());
   if (!(g_sim > 0.0)) {

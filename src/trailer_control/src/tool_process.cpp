@@ -13,6 +13,29 @@ extern char** environ;
 
 namespace trailer_control {
 
+namespace {
+
+std::vector<std::string> pathList(const char* var) {
+  std::vector<std::string> out;
+  if (const char* v = std::getenv(var)) {
+    std::istringstream s(v);
+    std::string dir;
+    while (std::getline(s, dir, ':'))
+      if (!dir.empty()) out.push_back(dir);
+  }
+  return out;
+}
+
+std::string firstReadable(const std::vector<std::string>& tried, const std::string& what) {
+  for (const std::string& f : tried)
+    if (access(f.c_str(), R_OK) == 0) return f;
+  std::string msg = "cannot find " + what + " (looked in:";
+  for (const std::string& f : tried) msg += " " + f;
+  throw std::runtime_error(msg + ")");
+}
+
+}  // namespace
+
 std::string selfPath() {
   char buf[4096];
   const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
@@ -35,18 +58,24 @@ std::string findToolScript(const std::string& pkg, const std::string& name,
   std::vector<std::string> tried;
   const std::string self = selfPath();
   if (!self.empty()) tried.push_back(dirName(dirName(self)) + "/" + pkg + "/" + name);
-  if (const char* cpp = std::getenv("CMAKE_PREFIX_PATH")) {
-    std::istringstream s(cpp);
-    std::string dir;
-    while (std::getline(s, dir, ':'))
-      if (!dir.empty()) tried.push_back(dir + "/lib/" + pkg + "/" + name);
+  for (const std::string& d : pathList("CMAKE_PREFIX_PATH"))
+    tried.push_back(d + "/lib/" + pkg + "/" + name);
+  std::string what = pkg + "'s script " + name;
+  if (env_override) what += std::string(" (or set ") + env_override + " to its path)";
+  return firstReadable(tried, what);
+}
+
+std::string findPackageFile(const std::string& pkg, const std::string& relpath) {
+  std::vector<std::string> tried;
+  for (const std::string& d : pathList("ROS_PACKAGE_PATH")) {
+    tried.push_back(d + "/" + pkg + "/" + relpath);
+    if (d == pkg || (d.size() > pkg.size() &&
+                     d.compare(d.size() - pkg.size() - 1, pkg.size() + 1, "/" + pkg) == 0))
+      tried.push_back(d + "/" + relpath);  // the entry is the package directory itself
   }
-  for (const std::string& f : tried)
-    if (access(f.c_str(), R_OK) == 0) return f;
-  std::string msg = "cannot find " + pkg + "'s script " + name + " (looked in:";
-  for (const std::string& f : tried) msg += " " + f;
-  if (env_override) msg += std::string("; set ") + env_override + " to its path";
-  throw std::runtime_error(msg + ")");
+  for (const std::string& d : pathList("CMAKE_PREFIX_PATH"))
+    tried.push_back(d + "/share/" + pkg + "/" + relpath);
+  return firstReadable(tried, pkg + "'s " + relpath);
 }
 
 int runProcess(const std::vector<std::string>& argv, std::string* captured) {

@@ -2,6 +2,7 @@
 // point) for the 2-state delayed model, 2 threads. Target: <= 2 s.
 #include <benchmark/benchmark.h>
 
+#include "trailer_control/tool_process.h"
 #include "trailer_dynamics/param_file.h"
 #include "vsc_delay/bicycle_model.h"
 #include "vsc_delay/gain_chart.h"
@@ -12,8 +13,8 @@ using namespace vsc_delay;
 
 namespace {
 PlantMatrix plant(const char* file, bool linear) {
-  const VscParams p =
-      VscParams::fromParams(trailer_dynamics::loadParamFile(std::string(CONFIG_DIR) + "/" + file));
+  const VscParams p = VscParams::fromParams(trailer_dynamics::loadParamFile(
+      trailer_control::findPackageFile("vsc_delay", "config/" + std::string(file))));
   if (linear) return linearMatrix(p, 35.0);
   const BicycleModel m(p, TyreKind::kPac2002);
   PlantMatrix M;

@@ -21,6 +21,12 @@ std::string dirName(const std::string& path);
 std::string findToolScript(const std::string& pkg, const std::string& name,
                            const char* env_override);
 
+// A data file of package `pkg` at `relpath` (for example "config/car_trailer_full.yaml"): under
+// each ROS_PACKAGE_PATH entry (<entry>/<pkg>/<relpath>, the source tree or an install's share/),
+// else under each CMAKE_PREFIX_PATH entry (<entry>/share/<pkg>/<relpath>). Throws
+// std::runtime_error naming the places searched when none is readable.
+std::string findPackageFile(const std::string& pkg, const std::string& relpath);
+
 // Runs argv (argv[0] looked up on PATH). Its stdout goes into `captured` when given, else to our
 // stderr (so a tool's --json stdout stays clean). Returns the exit status, or -1 when it could
 // not be started or did not exit normally.
