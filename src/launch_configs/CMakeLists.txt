@@ -73,20 +73,6 @@ if(CATKIN_ENABLE_TESTING)
     ${_rviz_results})
   add_rostest(test/rviz_sim.test ARGS case:=false_indirect software_gl:=false indirect:=true
     expect:=dies ${_rviz_results})
-  # sim.launch in lockstep against the batch run of the same scenario (trailer_control's
-  # ClosedLoop), every state bit-identical. Lives here because it starts this package's launch
-  # files (trailer_control must not depend on launch_configs).
-  find_package(trailer_control REQUIRED)
-  find_package(trailer_msgs REQUIRED)
-  add_executable(test_batch_lockstep EXCLUDE_FROM_ALL test/test_batch_lockstep.cpp)
-  add_dependencies(tests test_batch_lockstep)
-  add_dependencies(test_batch_lockstep ${trailer_msgs_EXPORTED_TARGETS})
-  target_include_directories(test_batch_lockstep SYSTEM PRIVATE ${trailer_control_INCLUDE_DIRS}
-    ${trailer_msgs_INCLUDE_DIRS})
-  target_link_libraries(test_batch_lockstep ${trailer_control_LIBRARIES} ${catkin_LIBRARIES}
-    ${GTEST_LIBRARIES})
-  add_rostest(test/batch_lockstep.test DEPENDENCIES test_batch_lockstep)
-  add_rostest(test/batch_lockstep_lane_change.test DEPENDENCIES test_batch_lockstep)
   # The car-trailer closed loop as users run it (sim.launch, autostart:=false): one test program
   # (plant + controller in sim time and lockstep, checked against eq. (15), the linearised loop's
   # rightmost root and the jackknife event), one .test file per case.
@@ -109,4 +95,17 @@ if(CATKIN_ENABLE_TESTING)
           rig_table2 reconfigure lane_change)
     add_rostest(test/closed_loop_${case}.test DEPENDENCIES test_closed_loop_node)
   endforeach()
+  # sim.launch in lockstep against the batch run of the same scenario (trailer_control's
+  # ClosedLoop), every state bit-identical; the same test dependencies as above. Lives here
+  # because it starts this package's launch files (trailer_control must not depend on
+  # launch_configs).
+  add_executable(test_batch_lockstep EXCLUDE_FROM_ALL test/test_batch_lockstep.cpp)
+  add_dependencies(tests test_batch_lockstep)
+  add_dependencies(test_batch_lockstep ${trailer_msgs_EXPORTED_TARGETS})
+  target_include_directories(test_batch_lockstep SYSTEM PRIVATE ${_closed_loop_includes}
+    ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+  target_link_libraries(test_batch_lockstep ${_closed_loop_libs} ${catkin_LIBRARIES}
+    ${GTEST_LIBRARIES})
+  add_rostest(test/batch_lockstep.test DEPENDENCIES test_batch_lockstep)
+  add_rostest(test/batch_lockstep_lane_change.test DEPENDENCIES test_batch_lockstep)
 endif()

@@ -9,8 +9,8 @@ add_library(${PROJECT_NAME}_stability
   src/boundary_io.cpp
   src/d_boundary.cpp
   src/dde_roots.cpp
-  src/tool_process.cpp
   src/delay_margin.cpp
+  src/tool_process.cpp
   src/trailer_boundary.cpp
   src/trailer_stability.cpp
 )
