@@ -28,7 +28,8 @@ bash "$WS/scripts/build.sh" 2>&1 | tee "$RUN_HOME/build.log"
 set +u  # ROS setup scripts read unset variables
 source "$DEVEL_DIR/setup.bash"
 set -u
-# Build the test executables on every core, then run the tests one at a time.
+# Build the test executables on every core, then run the tests one at a time (-k: a test target
+# that fails does not stop the ones after it; every result is counted below).
 make -C "$BUILD_DIR" -j"${BUILD_JOBS:-$(nproc)}" tests >"$RUN_HOME/tests_build.log" 2>&1 \
   || { tail -40 "$RUN_HOME/tests_build.log" >&2; summary_fail "building the tests failed"; }
 results="$BUILD_DIR/test_results"
@@ -38,7 +39,7 @@ python3 "$WS/scripts/workspace_checks.py" --ws "$WS" --out "$results/workspace_c
   --build-log "$RUN_HOME/build.log" --build-log "$RUN_HOME/tests_build.log" \
   || echo "run_tests: workspace checks reported failures" >&2
 
-make -C "$BUILD_DIR" -j1 run_tests || echo "run_tests: some test targets returned non-zero" >&2
+make -k -C "$BUILD_DIR" -j1 run_tests || echo "run_tests: some test targets returned non-zero" >&2
 # The install space on its own (a temporary prefix, a clean shell with the user's PATH).
 mkdir -p "$results/install_space"
 /usr/bin/python3 "$WS/scripts/install_check.py" --ws "$WS" --build "$BUILD_DIR" \

@@ -17,7 +17,7 @@ rm -rf "$build"
 mkdir -p "$build"
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-clean_env=(env -i HOME="${HOME:-/tmp}" PATH=/usr/bin:/bin CCACHE_BASEDIR=/work)
+clean_env=(env -i HOME="${HOME:-/tmp}" PATH=/usr/bin:/bin)
 "${clean_env[@]}" cmake -S "$src" -B "$build" -DRIG_RT_STANDALONE=ON -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_FLAGS="-Wall -Wextra" "${launcher[@]}" >"$build/configure.log" 2>&1 \
   || fail configure "$build/configure.log"
