@@ -4,6 +4,11 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$WS"
 jobs="${BUILD_JOBS:-$(nproc)}"
+# catkin caches the devel environment (build/catkin_generated/setup_cached.sh, which every test
+# and rosrun from the build runs under) at the first configure, and puts the devel Python path
+# into it only when that directory already exists: on a fresh clone it did not, so the cache held
+# PYTHONPATH='' and no test could import a message or package module. Make it exist first.
+mkdir -p "$DEVEL_DIR/lib/python3/dist-packages"
 catkin_make --source "$WS/src" --build "$BUILD_DIR" \
   -DCATKIN_DEVEL_PREFIX="$DEVEL_DIR" \
   -DPYTHON_EXECUTABLE=/usr/bin/python3 \
