@@ -1,4 +1,4 @@
-# Paper 003, oversteer vehicle (config/oversteer.yaml), linear tyres (C_f, C_r; section 4),
+# Paper 003, oversteer vehicle (vsc_delay/config/vsc_oversteer.yaml), linear tyres (C_f, C_r; section 4),
 # the perturbation scenario of section 5.3 from vsc_delay/launch/vsc_closed_loop.launch
 # (scenario:=os): steady cornering, an impact-like yaw-rate perturbation at t = 1 s,
 # gains of the decay-rate optimum for tau = 0.2 s. Top-level keys are node names; the

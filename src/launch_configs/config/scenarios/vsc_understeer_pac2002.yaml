@@ -1,4 +1,4 @@
-# Paper 003, understeer vehicle (config/understeer.yaml), PAC2002 tyres (section 5),
+# Paper 003, understeer vehicle (vsc_delay/config/vsc_understeer.yaml), PAC2002 tyres (section 5),
 # the perturbation scenario of section 5.3 from vsc_delay/launch/vsc_closed_loop.launch
 # (scenario:=us): steady cornering, an impact-like yaw-rate perturbation at t = 1 s,
 # gains of the decay-rate optimum for tau = 0.2 s. Top-level keys are node names; the

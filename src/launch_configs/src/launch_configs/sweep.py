@@ -180,17 +180,20 @@ def batch_tool():
     return env.split() if env else ["rosrun", "trailer_control", "trailer_batch"]
 
 
-def package_file(*parts):
+def package_file(package, *parts):
+    """A file of a ROS package (source tree or install space)."""
     import rospkg
 
-    return os.path.join(rospkg.RosPack().get_path("launch_configs"), *parts)
+    return os.path.join(rospkg.RosPack().get_path(package), *parts)
 
 
 def run_batch_sweep(out_dir, py_range, ppsi1_range, fixed, threads=2, progress=True):
     """The sweep by trailer_batch (no ROS): out_dir/sweep.csv (+ .meta.json), sweep.png (verdicts
     over the linear boundary), sweep.md. fixed: as run_sweep's. Returns the summary dict."""
-    vehicle = fixed.get("vehicle") or package_file("config", "car_trailer_full.yaml")
-    scenario = package_file("config", "scenarios", fixed["scenario"] + ".yaml")
+    # The vehicle file lives with the model that owns its keys, as in the launch files.
+    vehicle = fixed.get("vehicle") or package_file("trailer_dynamics", "config",
+                                                   "car_trailer_full.yaml")
+    scenario = package_file("launch_configs", "config", "scenarios", fixed["scenario"] + ".yaml")
     csv_path = os.path.join(out_dir, "sweep.csv")
     png = os.path.join(out_dir, "sweep.png")
     cmd = batch_tool() + [
