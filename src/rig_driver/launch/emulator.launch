@@ -22,9 +22,11 @@
   <arg name="seed" default="1"/>
   <arg name="rt_args" default="" doc="more rig_rt arguments, e.g. --set servo_max_rate=4000"/>
   <arg name="respawn" default="false" doc="restart rig_rt when it dies"/>
+  <arg name="respawn_delay" default="0.0" doc="with respawn: wait this long before the restart [s]"/>
   <arg name="output" default="screen"/>
 
   <node pkg="rig_rt" type="rig_rt" name="rig_rt" output="$(arg output)" respawn="$(arg respawn)"
+        respawn_delay="$(arg respawn_delay)"
         args="--hal sim --config $(arg vehicle) --config $(arg config)
               --set rig_host=127.0.0.1 --set rig_port=$(arg rig_port)
               --set driver_host=127.0.0.1 --set driver_port=$(arg driver_port)
