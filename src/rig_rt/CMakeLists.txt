@@ -70,6 +70,15 @@ else()
   endif()
 endif()
 
+# libsodium (HMAC-SHA-256, SHA-256, random bytes) for the authenticated link; Debian
+# libsodium-dev, or a cross-built one under the sysroot for the cRIO.
+find_path(RIG_RT_SODIUM_INCLUDE_DIR sodium.h)
+find_library(RIG_RT_SODIUM_LIBRARY sodium)
+if(NOT RIG_RT_SODIUM_INCLUDE_DIR OR NOT RIG_RT_SODIUM_LIBRARY)
+  message(FATAL_ERROR "rig_rt needs libsodium (Debian: libsodium-dev; a cross build: libsodium "
+                      "in the sysroot)")
+endif()
+
 if(RIG_RT_STATIC_LIBSTDCXX)
   set(CMAKE_EXE_LINKER_FLAGS "${CMAKE_EXE_LINKER_FLAGS} -static-libstdc++ -static-libgcc")
 endif()
@@ -79,15 +88,23 @@ endif()
 add_library(${PROJECT_NAME}_core
   src/config.cpp
   src/fault_injector.cpp
+  src/link_key.cpp
   src/loop_stats.cpp
   src/protocol.cpp
   src/rig_controller.cpp
   src/rig_runtime.cpp
+  src/secure_link.cpp
   src/sequence_tracker.cpp
   src/sim_control.cpp
   src/udp_socket.cpp
 )
 set_target_properties(${PROJECT_NAME}_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${RIG_RT_SODIUM_INCLUDE_DIR})
+target_link_libraries(${PROJECT_NAME}_core ${RIG_RT_SODIUM_LIBRARY})
+
+# rig_keygen: a key file for the link.
+add_executable(rig_keygen src/keygen_main.cpp)
+target_link_libraries(rig_keygen ${PROJECT_NAME}_core)
 
 set(RIG_RT_PROGRAM_LIBS ${PROJECT_NAME}_core)
 set(RIG_RT_DEFS)
@@ -121,13 +138,13 @@ target_compile_definitions(${PROJECT_NAME}_program PRIVATE ${RIG_RT_DEFS})
 target_link_libraries(${PROJECT_NAME}_program ${RIG_RT_PROGRAM_LIBS})
 
 # Tests: gtest under catkin, ctest standalone.
-set(RIG_RT_TESTS config loop_stats protocol rig_controller sequence_tracker)
+set(RIG_RT_TESTS config link_key loop_stats protocol rig_controller secure_link sequence_tracker)
 if(RIG_RT_HAVE_SIM)
   list(APPEND RIG_RT_TESTS simulated_rig)
 endif()
 
 if(NOT RIG_RT_STANDALONE)
-  install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_program ${PROJECT_NAME}_sim
+  install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_program ${PROJECT_NAME}_sim rig_keygen
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -167,6 +184,6 @@ else()
     RIG_RT_BIN="$<TARGET_FILE:${PROJECT_NAME}_program>"
     RIG_RT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" ${RIG_RT_DEFS})
   add_test(NAME program COMMAND ${PROJECT_NAME}_test_program)
-  install(TARGETS ${PROJECT_NAME}_program RUNTIME DESTINATION bin)
+  install(TARGETS ${PROJECT_NAME}_program rig_keygen RUNTIME DESTINATION bin)
   install(DIRECTORY config/ DESTINATION share/rig_rt/config)
 endif()

@@ -20,13 +20,15 @@ if(RIG_RT_CLANGXX AND EXISTS "${RIG_RT_FUZZ_RT}")
   set(RIG_RT_FUZZ_SOURCES
     ${PROJECT_SOURCE_DIR}/fuzz/fuzz_rig_controller.cpp
     ${PROJECT_SOURCE_DIR}/src/config.cpp
+    ${PROJECT_SOURCE_DIR}/src/link_key.cpp
     ${PROJECT_SOURCE_DIR}/src/protocol.cpp
     ${PROJECT_SOURCE_DIR}/src/rig_controller.cpp
+    ${PROJECT_SOURCE_DIR}/src/secure_link.cpp
     ${PROJECT_SOURCE_DIR}/src/sequence_tracker.cpp)
   add_custom_command(OUTPUT ${RIG_RT_FUZZ_BIN}
     COMMAND ${RIG_RT_CLANGXX} -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined
       -fno-sanitize-recover=undefined -I${PROJECT_SOURCE_DIR}/include ${RIG_RT_FUZZ_SOURCES}
-      -o ${RIG_RT_FUZZ_BIN}
+      ${RIG_RT_SODIUM_LIBRARY} -o ${RIG_RT_FUZZ_BIN}
     DEPENDS ${RIG_RT_FUZZ_SOURCES}
     COMMENT "Building the RigController fuzzer with clang (libFuzzer, ASan, UBSan)"
     VERBATIM)

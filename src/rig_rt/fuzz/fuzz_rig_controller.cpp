@@ -3,16 +3,16 @@
 // the servo output is inside [servo_min_pulse, servo_max_pulse], changes by at most
 // servo_max_rate while following the PC, and is neutral unless the rig is armed, not e-stopped,
 // fresh (a command accepted less than command_timeout ago) and fault-free.
-// Random bytes rarely carry a valid CRC, so command events are built from fuzzed fields and
-// encoded (a fraction also sent raw, with flipped bytes, or with fuzzed reserved bytes); under
-// protocol v2 the harness signs them with a fixed test key here, so the logic behind the MAC
-// check is reached too.
+// Random bytes never carry a valid MAC, so command events are built from fuzzed fields and
+// signed by the harness with a fixed test key, as the PC's link endpoint (which reads the
+// controller's measurements, so its echo opens the session); a fraction is sent with flipped
+// bytes or truncated (must be rejected), replayed (must not be accepted), from a second PC
+// session, or raw.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 
-#include "rig_rt/crc32.h"
 #include "rig_rt/rig_controller.h"
 
 using namespace rig_rt;
@@ -26,6 +26,14 @@ struct Reader {
   std::uint32_t u32() { return u16() | (static_cast<std::uint32_t>(u16()) << 16); }
   bool more() const { return i < n; }
 };
+
+LinkConfig testLink() {
+  std::uint8_t b[kKeyBytes];
+  for (std::size_t i = 0; i < kKeyBytes; ++i) b[i] = static_cast<std::uint8_t>(0xA0 + i);
+  LinkConfig c;
+  c.key = makeKey(b);  // the fixed test key of the harness
+  return c;
+}
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -35,7 +43,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   c.command_timeout = 0.002 + 0.001 * (r.u8() % 200);
   c.servo_max_rate = 100.0 + 100.0 * r.u8();
   c.filter_tau = 0.001 * (r.u8() % 50);
+  static const LinkConfig link = testLink();
+  c.link = link;
   RigController k(c);
+  LinkEndpoint pc(link, LinkEndpoint::Receives::kMeasurements);
+  LinkEndpoint pc2(link, LinkEndpoint::Receives::kMeasurements);  // a restarted PC
+  std::uint8_t last[kMaxPacketSize];
+  std::size_t last_n = 0;
   const std::uint16_t lo = static_cast<std::uint16_t>(std::lround(c.servo_min_pulse * 10));
   const std::uint16_t hi = static_cast<std::uint16_t>(std::lround(c.servo_max_pulse * 10));
   HalReadings in;
@@ -43,40 +57,44 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   double t = 0.0, last_accept = -1e9;
   std::uint16_t prev = k.servoPulse();
   bool ticked = false;
-  std::uint8_t meas[kMeasurementSize];
+  std::uint8_t meas[kMaxPacketSize];
   while (r.more()) {
     const std::uint8_t op = r.u8();
     switch (op % 6) {
       case 0:
-      case 1: {  // a well-formed command with fuzzed fields
+      case 1: {  // a signed command with fuzzed fields
         CommandPacket p;
         p.flags = r.u16();
-        p.sequence = r.u32();
         p.heartbeat = r.u32();
         p.servo_pulse = r.u16();
-        std::uint8_t b[kCommandSize];
-        encode(p, b);
         const std::uint8_t how = r.u8();
-        std::size_t n = kCommandSize;
-        if (how % 8 == 1) {  // reserved bytes, CRC valid again
-          b[22] = r.u8();
-          b[23] = r.u8();
-          wire::put32(b + 24, crc32(b, 24));
-        } else if (how % 8 == 2) {  // one flipped byte: must be rejected
-          b[r.u8() % kCommandSize] ^= static_cast<std::uint8_t>(1 + r.u8() % 255);
-        } else if (how % 8 == 3) {
-          n = r.u8() % (kCommandSize + 8);
+        std::uint8_t b[kMaxPacketSize];
+        std::size_t n = (how % 8 == 4 ? pc2 : pc).seal(p, b);
+        bool must_reject = false, must_not_accept = false;
+        if (how % 8 == 2) {  // one flipped byte: must be rejected
+          b[r.u8() % n] ^= static_cast<std::uint8_t>(1 + r.u8() % 255);
+          must_reject = true;
+        } else if (how % 8 == 3) {  // truncated or padded
+          n = r.u8() % (kCommandSizeV2 + 8);
+          must_reject = n != kCommandSizeV2;
+        } else if (how % 8 == 5 && last_n > 0) {  // a replay of the previous command
+          std::memcpy(b, last, last_n);
+          n = last_n;
+          must_not_accept = true;
         }
         const RigController::Input res = k.onDatagram(t, b, n);
-        if (how % 8 == 2 && res == RigController::Input::kAccepted) std::abort();
+        if (must_reject && res != RigController::Input::kRejected) std::abort();
+        if (must_not_accept && res == RigController::Input::kAccepted) std::abort();
         if (res == RigController::Input::kAccepted) last_accept = t;
+        std::memcpy(last, b, n);
+        last_n = n;
         break;
       }
       case 2: {  // raw bytes as a datagram
-        std::uint8_t b[64];
-        const std::size_t n = r.u8() % sizeof b;
+        std::uint8_t b[kMaxPacketSize];
+        const std::size_t n = r.u8() % (sizeof b + 1);
         for (std::size_t i = 0; i < n; ++i) b[i] = r.u8();
-        if (k.onDatagram(t, b, n) == RigController::Input::kAccepted) last_accept = t;
+        if (k.onDatagram(t, b, n) == RigController::Input::kAccepted) std::abort();  // no key
         break;
       }
       case 3: {  // hardware readings
@@ -97,7 +115,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const double step = 0.0005 * (r.u8() % 8);
         for (int i = 0; i < ticks; ++i) {
           t += step;
-          const std::uint16_t out = k.tick(t, in, ok, meas).servo_pulse;
+          const RigController::Tick tk = k.tick(t, in, ok, meas);
+          const std::uint16_t out = tk.servo_pulse;
+          if (tk.measurement) {  // both PCs read it (their echo opens their session)
+            MeasurementPacket m;
+            pc.receive(meas, tk.measurement_size, m);
+            pc2.receive(meas, tk.measurement_size, m);
+          }
           if (out < lo || out > hi) std::abort();
           const bool fresh = t - last_accept < c.command_timeout;
           const bool may_follow =

@@ -30,6 +30,11 @@ void validate(const RigControllerConfig& c) {
   check("servo_max_pulse", c.servo_max_pulse, c.servo_min_pulse, 6000.0);
   check("servo_center", c.servo_center, c.servo_min_pulse, c.servo_max_pulse);
   check("servo_max_rate", c.servo_max_rate, 1.0, 1e7);
+  try {
+    validate(c.link);
+  } catch (const KeyError& e) {
+    throw ConfigError("key_file", std::string("config key 'key_file': ") + e.what());
+  }
 }
 
 RigControllerConfig controllerConfigFrom(Config& m) {
@@ -44,6 +49,13 @@ RigControllerConfig controllerConfigFrom(Config& m) {
   c.servo_max_pulse = m.number("servo_max_pulse", c.servo_max_pulse, c.servo_min_pulse, 6000.0);
   c.servo_center = m.number("servo_center", c.servo_center, c.servo_min_pulse, c.servo_max_pulse);
   c.servo_max_rate = m.number("servo_max_rate", c.servo_max_rate, 1.0, 1e7);
+  const std::string key_file = m.text("key_file", "");
+  const bool allow_v1 = m.flag("allow_unauthenticated", false);
+  try {
+    c.link = linkConfigFrom(key_file, allow_v1);
+  } catch (const KeyError& e) {
+    throw ConfigError("key_file", std::string("config key 'key_file': ") + e.what());
+  }
   validate(c);
   return c;
 }
@@ -52,35 +64,26 @@ RigController::RigController(const RigControllerConfig& c)
     : c_(c),
       center_(tenths(c.servo_center)),
       min_(tenths(c.servo_min_pulse)),
-      max_(tenths(c.servo_max_pulse)) {
-  validate(c_);
+      max_(tenths(c.servo_max_pulse)),
+      link_((validate(c), c.link), LinkEndpoint::Receives::kCommands) {
   out_ = c_.servo_center;
   out_pulse_ = center_;
 }
 
 RigController::Input RigController::onDatagram(double t, const std::uint8_t* d, std::size_t n) {
+  if (!std::isfinite(t)) {
+    ++stats_.not_finite_time;
+    return Input::kRejected;
+  }
   CommandPacket p;
-  switch (decode(d, n, p)) {
-    case DecodeStatus::kOk:
+  switch (link_.receive(d, n, p)) {
+    case LinkEndpoint::Verdict::kAccepted:
       break;
-    case DecodeStatus::kWrongSize:
-      ++stats_.wrong_size;
-      return Input::kRejected;
-    case DecodeStatus::kWrongMagic:
-      ++stats_.wrong_magic;
-      return Input::kRejected;
-    case DecodeStatus::kWrongVersion:
-      ++stats_.wrong_version;
-      return Input::kRejected;
-    case DecodeStatus::kBadCrc:
-      ++stats_.bad_crc;
+    case LinkEndpoint::Verdict::kNotNewest:
+      return Input::kNotNewest;
+    case LinkEndpoint::Verdict::kRejected:
       return Input::kRejected;
   }
-  if (!std::isfinite(t) || !SequenceTracker::isNewest(seq_.update(p.sequence))) {
-    ++stats_.not_newest;
-    return Input::kNotNewest;
-  }
-  ++stats_.accepted;
   have_cmd_ = true;
   last_cmd_t_ = t;
   pc_estop_ = (p.flags & kFlagEstop) != 0;
@@ -171,7 +174,6 @@ RigController::Tick RigController::tick(double t, const HalReadings& in, bool ok
   if (++ticks_ % c_.measurement_every == 0 && meas_out != nullptr) {
     MeasurementPacket p;
     p.status = status_;
-    p.sequence = ++meas_seq_;
     p.controller_time_us = static_cast<std::uint64_t>(std::llround(std::max(0.0, t) * 1e6));
     p.encoder_counts =
         static_cast<std::int32_t>(std::clamp(std::round(f_enc_), -2147483648.0, 2147483647.0));
@@ -181,7 +183,7 @@ RigController::Tick RigController::tick(double t, const HalReadings& in, bool ok
     p.servo_pulse = out_pulse_;
     p.last_command_sequence = last_seq_;
     p.last_command_heartbeat = last_heartbeat_;
-    encode(p, meas_out);
+    out.measurement_size = link_.seal(p, meas_out);
     ++stats_.measurements;
     out.measurement = true;
   }

@@ -22,8 +22,9 @@ RigController::Tick RigRuntime::tick(double t) {
   const RigController::Tick k = ctrl_.tick(t, in_, ok, meas_);
   hal_.writeServoPulse(t, k.servo_pulse);
   if (k.measurement) {
+    meas_size_ = k.measurement_size;
     if (FaultInjector* f = hal_.measurementLink())
-      f->push(t, meas_, kMeasurementSize);
+      f->push(t, meas_, meas_size_);
     else
       meas_pending_ = true;
   }
@@ -35,8 +36,8 @@ std::size_t RigRuntime::popOutgoing(double t, std::uint8_t* out) {
   if (FaultInjector* f = hal_.measurementLink()) return f->pop(t, out);
   if (!meas_pending_) return 0;
   meas_pending_ = false;
-  std::memcpy(out, meas_, kMeasurementSize);
-  return kMeasurementSize;
+  std::memcpy(out, meas_, meas_size_);
+  return meas_size_;
 }
 
 }  // namespace rig_rt

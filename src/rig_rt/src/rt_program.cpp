@@ -138,23 +138,28 @@ struct Counters {
 
 void report(const char* what, const LatencyHistogram& jitter, const LatencyHistogram& rtt,
             const Counters& k, const RigRuntime& rt) {
-  const RigController::Stats& s = rt.controller().stats();
+  const RigController& c = rt.controller();
+  const RigController::Stats& s = c.stats();
+  const LinkStats& l = c.link().stats();
+  auto u = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
   std::fprintf(
       stderr,
-      "rig_rt: %s: loop jitter %s; overruns %llu of %llu ticks; round trip %s; "
-      "commands accepted %llu, not newest %llu, bad CRC %llu, wrong size %llu, "
-      "wrong magic %llu, wrong version %llu, foreign %llu; range clamps %llu, rate "
-      "clamps %llu, watchdog trips %llu, e-stop latches %llu; measurements sent %llu\n",
-      what, jitter.summary().c_str(), static_cast<unsigned long long>(k.overruns),
-      static_cast<unsigned long long>(k.ticks), rtt.summary().c_str(),
-      static_cast<unsigned long long>(s.accepted), static_cast<unsigned long long>(s.not_newest),
-      static_cast<unsigned long long>(s.bad_crc), static_cast<unsigned long long>(s.wrong_size),
-      static_cast<unsigned long long>(s.wrong_magic),
-      static_cast<unsigned long long>(s.wrong_version), static_cast<unsigned long long>(k.foreign),
-      static_cast<unsigned long long>(s.range_clamps),
-      static_cast<unsigned long long>(s.rate_clamps),
-      static_cast<unsigned long long>(s.watchdog_trips),
-      static_cast<unsigned long long>(s.estop_latches), static_cast<unsigned long long>(k.sent));
+      "rig_rt: %s: loop jitter %s; overruns %llu of %llu ticks; round trip %s; protocol v%d, "
+      "key id %s; commands accepted %llu, not newest %llu, stale session %llu, PC sessions "
+      "%llu, unauthenticated (v1) %llu, wrong key %llu, bad MAC %llu, bad CRC %llu, wrong size "
+      "%llu, wrong magic %llu, wrong version %llu, foreign %llu; range clamps %llu, rate clamps "
+      "%llu, watchdog trips %llu, e-stop latches %llu; measurements sent %llu\n",
+      what, jitter.summary().c_str(), u(k.overruns), u(k.ticks), rtt.summary().c_str(),
+      c.link().version(), c.link().keyId().c_str(), u(l.accepted), u(l.not_newest),
+      u(l.stale_session), u(l.sessions), u(l.unauthenticated), u(l.wrong_key), u(l.bad_mac),
+      u(l.bad_crc), u(l.wrong_size), u(l.wrong_magic), u(l.wrong_version), u(k.foreign),
+      u(s.range_clamps), u(s.rate_clamps), u(s.watchdog_trips), u(s.estop_latches), u(k.sent));
+  if (!c.link().authenticated())
+    std::fprintf(stderr,
+                 "rig_rt: WARNING: protocol v1 (allow_unauthenticated): anyone on the network "
+                 "can steer the rig\n");
+  const std::string auth = c.link().authError();
+  if (!auth.empty() && l.accepted == 0) std::fprintf(stderr, "rig_rt: ERROR: %s\n", auth.c_str());
 }
 
 }  // namespace
@@ -175,8 +180,10 @@ const char* usage() {
          "              [--rt-priority P] [--cpu N] [--port-file PATH] [--duration S]\n"
          "\n"
          "The rig's real-time controller: a 1 kHz loop (config key period) that reads the rig's\n"
-         "sensors through a HAL, talks protocol v1 over UDP with rig_driver, and drives the\n"
-         "steering servo (arming, latching e-stop, command watchdog, pulse clamps).\n"
+         "sensors through a HAL, talks protocol v2 (HMAC-SHA-256 with the key of config key\n"
+         "key_file, made by rig_keygen) over UDP with rig_driver, and drives the steering servo\n"
+         "(arming, latching e-stop, command watchdog, pulse clamps). Protocol v1 (no key) only\n"
+         "with allow_unauthenticated: true.\n"
          "\n"
          "  --hal sim|nifpga   hardware layer: sim = the simulated rig (car-trailer model,\n"
          "                     loopback only), nifpga = the cRIO's FPGA (only in builds with\n"
@@ -296,11 +303,18 @@ int runProgram(const ProgramOptions& o) {
   if (!sock->enableTimestamps())
     std::fprintf(stderr, "rig_rt: WARNING: no kernel receive time stamps (SO_TIMESTAMPNS)\n");
   const int bound_port = ntohs(sock->localAddress().sin_port);
-  std::fprintf(stderr, "rig_rt: bound %s (port %d), PC %s%s, hal %s, period %g s\n",
+  std::fprintf(stderr,
+               "rig_rt: bound %s (port %d), PC %s%s, hal %s, period %g s, protocol v%d, key id "
+               "%s\n",
                toString(sock->localAddress()).c_str(), bound_port, net.driver_host.c_str(),
-               learn_port ? ":<port of its first valid command>"
+               learn_port ? ":<port of its first authentic command>"
                           : (":" + std::to_string(net.driver_port)).c_str(),
-               hal->name(), cc.period);
+               hal->name(), cc.period, cc.link.key ? 2 : 1,
+               cc.link.key ? toHex(cc.link.key->id).c_str() : "none");
+  if (!cc.link.key)
+    std::fprintf(stderr,
+                 "rig_rt: WARNING: allow_unauthenticated: protocol v1, no authentication: anyone "
+                 "who can send UDP to this port can steer the rig\n");
   if (!o.port_file.empty() && !writePortFile(o.port_file, bound_port)) {
     std::fprintf(stderr, "rig_rt: cannot write the port file '%s': %s\n", o.port_file.c_str(),
                  std::strerror(errno));
@@ -325,7 +339,8 @@ int runProgram(const ProgramOptions& o) {
   const std::int64_t end = o.duration > 0.0 ? start + std::llround(o.duration * 1e9) : 0;
   std::int64_t last_meas_ns = -1;  // CLOCK_REALTIME of the last measurement sent
   bool answered = true;            // a command has arrived since then
-  double last_peer_cmd_t = -1e9;   // [s] last valid command from the learned peer
+  double last_peer_cmd_t = -1e9;   // [s] last accepted command (or port change)
+  std::uint64_t accepted_seen = 0;
   std::uint8_t buf[kMaxDatagram], out[kMaxDatagram];
 
   while (!g_stop) {
@@ -350,34 +365,37 @@ int runProgram(const ProgramOptions& o) {
       const UdpSocket::Datagram d = sock->receive(buf, sizeof buf, 0);
       if (d.size == 0) break;
       bool from_pc = d.from_peer;
-      CommandPacket probe;
-      const bool valid = decode(buf, d.size, probe) == DecodeStatus::kOk;
+      const bool valid = rt.controller().authentic(buf, d.size);
       if (!from_pc && learn_port && d.from.sin_addr.s_addr == driver.sin_addr.s_addr && valid &&
           (!peer_known || t - last_peer_cmd_t >= cc.command_timeout)) {
-        // A PC (re)starting on a new port: followed only while the known one is silent.
+        // A PC (re)starting on a new port: followed only while no command of the known one has
+        // been accepted for command_timeout. An authentic packet (MAC) is needed, not a fresh
+        // one: the new PC proves its session only in answer to our measurements.
         sockaddr_in p = driver;
         p.sin_port = d.from.sin_port;
         sock->setPeer(p);
         peer_known = from_pc = true;
+        last_peer_cmd_t = t;  // the new port keeps the peer for command_timeout
         std::fprintf(stderr, "rig_rt: PC at %s\n", toString(p).c_str());
       }
       if (!from_pc) {
         ++k.foreign;
         continue;
       }
-      if (valid) {
-        last_peer_cmd_t = t;
-        if (!answered && d.rx_ns > last_meas_ns && last_meas_ns >= 0) {
-          const double us = 1e-3 * static_cast<double>(d.rx_ns - last_meas_ns);
-          rtt_total.add(us);
-          rtt_window.add(us);
-          answered = true;
-        }
+      if (valid && !answered && d.rx_ns > last_meas_ns && last_meas_ns >= 0) {
+        const double us = 1e-3 * static_cast<double>(d.rx_ns - last_meas_ns);
+        rtt_total.add(us);
+        rtt_window.add(us);
+        answered = true;
       }
       rt.onDatagram(t, buf, d.size);
     }
 
     rt.tick(t);
+    if (rt.controller().link().stats().accepted != accepted_seen) {
+      accepted_seen = rt.controller().link().stats().accepted;
+      last_peer_cmd_t = t;  // [s] the newest accepted command
+    }
     for (std::size_t n; (n = rt.popOutgoing(t, out)) != 0;) {
       if (!peer_known) continue;
       if (sock->send(out, n)) {

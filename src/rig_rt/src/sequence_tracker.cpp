@@ -14,8 +14,9 @@ double SequenceTracker::lossRatio() const {
   return total > 0.0 ? static_cast<double>(lost_) / total : 0.0;
 }
 
-SequenceTracker::Result SequenceTracker::update(std::uint32_t seq) {
+SequenceTracker::Result SequenceTracker::update(std::uint64_t seq) {
   ++received_;
+  if (mode_ == Mode::kWrapping32) seq = static_cast<std::uint32_t>(seq);
   if (!started_) {
     started_ = true;
     newest_ = seq;
@@ -24,11 +25,12 @@ SequenceTracker::Result SequenceTracker::update(std::uint32_t seq) {
     ++unique_;
     return Result::kFirst;
   }
-  // Signed distance on the 32-bit circle.
-  const std::int32_t d = static_cast<std::int32_t>(seq - newest_);
-  if (d > 0) {
+  // Signed distance: on the 32-bit circle, or on the line.
+  const bool wraps = mode_ == Mode::kWrapping32;
+  if (wraps ? static_cast<std::int32_t>(static_cast<std::uint32_t>(seq - newest_)) > 0
+            : seq > newest_) {
     far_behind_ = 0;
-    const std::uint32_t ahead = static_cast<std::uint32_t>(d);
+    const std::uint64_t ahead = wraps ? static_cast<std::uint32_t>(seq - newest_) : seq - newest_;
     history_ = ahead >= 64 ? 1u : ((history_ << ahead) | 1u);
     newest_ = seq;
     ++unique_;
@@ -37,7 +39,7 @@ SequenceTracker::Result SequenceTracker::update(std::uint32_t seq) {
     ++gaps_;
     return Result::kGap;
   }
-  const std::uint32_t behind = static_cast<std::uint32_t>(-static_cast<std::int64_t>(d));
+  const std::uint64_t behind = wraps ? static_cast<std::uint32_t>(newest_ - seq) : newest_ - seq;
   if (behind < kWindow) {
     far_behind_ = 0;
     const std::uint64_t bit = std::uint64_t{1} << behind;
@@ -51,8 +53,8 @@ SequenceTracker::Result SequenceTracker::update(std::uint32_t seq) {
     ++out_of_order_;
     return Result::kOutOfOrder;
   }
-  // Far behind: a very late packet, or the sender restarted its counter.
-  if (++far_behind_ >= resync_after_) {
+  // Far behind: a very late packet, or (v1 only) the sender restarted its counter.
+  if (wraps && resync_after_ > 0 && ++far_behind_ >= resync_after_) {
     ++resyncs_;
     newest_ = seq;
     history_ = 1;

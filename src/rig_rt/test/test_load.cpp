@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "rig_rt/protocol.h"
+#include "rig_rt/secure_link.h"
 #include "rig_rt/udp_socket.h"
 
 using namespace rig_rt;
@@ -59,12 +60,17 @@ TEST(Load, ServoStaysSafeUnderCpuHog) {
   const std::string tag = std::to_string(getpid());
   const std::string port_file = "/tmp/rig_rt_load_" + tag + ".port";
   const std::string err = "/tmp/rig_rt_load_" + tag + ".err";
+  const std::string key = "/tmp/rig_rt_load_" + tag + ".key";
+  std::remove(key.c_str());
+  LinkConfig lc;
+  lc.key = generateKeyFile(key);
   const pid_t hog = spawn({STRESS_NG, "--cpu", "0", "--timeout", "14s", "--quiet"}, "");
   ASSERT_GT(hog, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  const pid_t rig = spawn({RIG_RT_BIN, "--hal", "sim", "--config", RIG_RT_CONFIG_DIR "/sim.conf",
-                           "--rt-priority", "80", "--port-file", port_file, "--duration", "30"},
-                          err);
+  const pid_t rig =
+      spawn({RIG_RT_BIN, "--hal", "sim", "--config", RIG_RT_CONFIG_DIR "/sim.conf", "--rt-priority",
+             "80", "--port-file", port_file, "--duration", "30", "--set", "key_file=" + key},
+            err);
   ASSERT_GT(rig, 0);
   int port = 0;
   for (int i = 0; i < 1000 && port == 0; ++i) {
@@ -78,22 +84,24 @@ TEST(Load, ServoStaysSafeUnderCpuHog) {
   const double timeout = 0.1,
                rate = 8000.0;  // sim.conf: command_timeout [s], servo_max_rate [us/s]
   std::vector<MeasurementPacket> got;
-  std::uint8_t buf[kMaxDatagram], cmd[kCommandSize];
+  LinkEndpoint link(lc, LinkEndpoint::Receives::kMeasurements);
+  std::uint8_t buf[kMaxDatagram], cmd[kMaxPacketSize];
   std::uint32_t seq = 0;
   const auto t0 = Clock::now();
   auto drain = [&](int wait_ms) {
     const UdpSocket::Datagram d = pc.receive(buf, sizeof buf, wait_ms);
     MeasurementPacket m;
-    if (d.size > 0 && d.from_peer && decode(buf, d.size, m) == DecodeStatus::kOk) got.push_back(m);
+    if (d.size > 0 && d.from_peer &&
+        link.receive(buf, d.size, m) == LinkEndpoint::Verdict::kAccepted)
+      got.push_back(m);
   };
   while (Clock::now() - t0 < std::chrono::seconds(8)) {
     CommandPacket c;
-    c.sequence = ++seq;
-    c.heartbeat = seq;
+    c.heartbeat = seq + 1;
     c.flags = kFlagArm;
     c.servo_pulse = (seq % 2) ? 5000 : 25000;  // 500 us and 2500 us: both out of range
-    encode(c, cmd);
-    pc.send(cmd, sizeof cmd);
+    pc.send(cmd, link.seal(c, cmd));
+    seq = c.sequence;
     drain(4);
   }
   const std::uint32_t last_seq = seq;
@@ -107,6 +115,7 @@ TEST(Load, ServoStaysSafeUnderCpuHog) {
   close(lock);
   const std::string e = slurp(err);
   std::remove(err.c_str());
+  std::remove(key.c_str());
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << e;
   ASSERT_GT(got.size(), 500u) << e;
 

@@ -3,6 +3,7 @@
 // in, measurements out, statistics on stderr at SIGTERM.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +15,7 @@
 #include <thread>
 
 #include "rig_rt/protocol.h"
+#include "rig_rt/secure_link.h"
 #include "rig_rt/udp_socket.h"
 
 using namespace rig_rt;
@@ -73,31 +75,59 @@ TEST(Program, BadConfigNamesTheKeyAndExitsTwo) {
   Result r = run("--hal sim --config " + cfg);
   EXPECT_EQ(exitCode(r.status), 2);
   EXPECT_NE(r.err.find("servo_max_pulse"), std::string::npos) << r.err;
-  std::ofstream(cfg) << "comand_timeout: 0.1\n";  // misspelt
+  std::ofstream(cfg) << "allow_unauthenticated: 1\ncomand_timeout: 0.1\n";  // misspelt
   r = run("--hal sim --config " + cfg);
   EXPECT_EQ(exitCode(r.status), 2);
   EXPECT_NE(r.err.find("'comand_timeout' is not known"), std::string::npos) << r.err;
   r = run("--hal sim --config /nonexistent.conf");
   EXPECT_EQ(exitCode(r.status), 2);
   EXPECT_NE(r.err.find("/nonexistent.conf"), std::string::npos) << r.err;
-  std::ofstream(cfg) << "rig_host: 10.1.2.3\nrig_port: 0\n";
+  std::ofstream(cfg) << "allow_unauthenticated: 1\nrig_host: 10.1.2.3\nrig_port: 0\n";
   r = run("--hal sim --config " + cfg);
   EXPECT_EQ(exitCode(r.status), 2);
   EXPECT_NE(r.err.find("rig_host"), std::string::npos) << r.err;
   std::remove(cfg.c_str());
 }
 
+TEST(Program, RefusesToStartWithoutAGoodKeyFile) {
+  const std::string cfg = tmpPath("nokey.conf"), key = tmpPath("key");
+  std::ofstream(cfg) << "rig_port: 0\n";
+  Result r = run("--hal sim --config " + cfg);  // no key_file, v1 not allowed
+  EXPECT_EQ(exitCode(r.status), 2);
+  EXPECT_NE(r.err.find("no 'key_file'"), std::string::npos) << r.err;
+  std::ofstream(key) << std::string(32, 'k');
+  chmod(key.c_str(), 0644);  // as git checks a committed key out
+  r = run("--hal sim --config " + cfg + " --set key_file=" + key);
+  EXPECT_EQ(exitCode(r.status), 2);
+  EXPECT_NE(r.err.find("group and others must have no access"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("kkkk"), std::string::npos) << "the key is never printed";
+  chmod(key.c_str(), 0600);
+  std::ofstream(key) << std::string(16, 'k');
+  r = run("--hal sim --config " + cfg + " --set key_file=" + key);
+  EXPECT_EQ(exitCode(r.status), 2);
+  EXPECT_NE(r.err.find("16 bytes"), std::string::npos) << r.err;
+  r = run("--hal sim --config " + cfg + " --set key_file=" + key + ".missing");
+  EXPECT_EQ(exitCode(r.status), 2);
+  EXPECT_NE(r.err.find("cannot open the key file"), std::string::npos) << r.err;
+  std::remove(cfg.c_str());
+  std::remove(key.c_str());
+}
+
 #ifdef RIG_RT_HAVE_SIM
 TEST(Program, SimulatedRigOnAnOsChosenPort) {
-  const std::string port_file = tmpPath("port"), err = tmpPath("run_err");
+  const std::string port_file = tmpPath("port"), err = tmpPath("run_err"), key = tmpPath("key");
   std::remove(port_file.c_str());
+  std::remove(key.c_str());
+  LinkConfig lc;
+  lc.key = generateKeyFile(key);
+  const std::string key_set = "key_file=" + key;
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     freopen(err.c_str(), "w", stderr);
     execl(RIG_RT_BIN, "rig_rt", "--hal", "sim", "--config", RIG_RT_CONFIG_DIR "/sim.conf", "--set",
-          "report_period=0.5", "--port-file", port_file.c_str(), "--duration", "20",
-          static_cast<char*>(nullptr));
+          "report_period=0.5", "--set", key_set.c_str(), "--port-file", port_file.c_str(),
+          "--duration", "20", static_cast<char*>(nullptr));
     _exit(127);
   }
   int port = 0;
@@ -108,7 +138,8 @@ TEST(Program, SimulatedRigOnAnOsChosenPort) {
   }
   ASSERT_GT(port, 0) << slurp(err);
   UdpSocket pc(makeAddress("127.0.0.1", 0, "local"), makeAddress("127.0.0.1", port, "rig"));
-  std::uint8_t buf[kMaxDatagram], cmd[kCommandSize];
+  LinkEndpoint link(lc, LinkEndpoint::Receives::kMeasurements);
+  std::uint8_t buf[kMaxDatagram], cmd[kMaxPacketSize];
   int measurements = 0, armed = 0;
   std::uint32_t seq = 0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -118,11 +149,11 @@ TEST(Program, SimulatedRigOnAnOsChosenPort) {
     c.heartbeat = seq;
     c.flags = kFlagArm;
     c.servo_pulse = 15500;
-    encode(c, cmd);
-    pc.send(cmd, sizeof cmd);
+    pc.send(cmd, link.seal(c, cmd));
     const UdpSocket::Datagram d = pc.receive(buf, sizeof buf, 5);
     MeasurementPacket m;
-    if (d.size > 0 && d.from_peer && decode(buf, d.size, m) == DecodeStatus::kOk) {
+    if (d.size > 0 && d.from_peer &&
+        link.receive(buf, d.size, m) == LinkEndpoint::Verdict::kAccepted) {
       ++measurements;
       // Armed: the pulse ramps from neutral at servo_max_rate to the command.
       EXPECT_GE(m.servo_pulse, 15000);
@@ -141,6 +172,9 @@ TEST(Program, SimulatedRigOnAnOsChosenPort) {
   EXPECT_NE(e.find("last period: loop jitter p50"), std::string::npos) << e;  // periodic
   EXPECT_NE(e.find("at exit (signal): loop jitter p50"), std::string::npos) << e;
   EXPECT_NE(e.find("round trip p50"), std::string::npos) << e;
+  EXPECT_NE(e.find("protocol v2, key id " + toHex(lc.key->id)), std::string::npos) << e;
+  EXPECT_EQ(link.stats().sessions, 1u);
+  std::remove(key.c_str());
   std::ifstream gone(port_file);
   EXPECT_FALSE(gone.good()) << "the port file is removed at exit";
   std::remove(err.c_str());

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "rig_rt/crc32.h"
 #include "rig_rt/rig_controller.h"
@@ -19,7 +20,8 @@ RigControllerConfig config() {
   c.measurement_every = 1;
   c.command_timeout = 100 * kDt;  // 0.09765625 s
   c.filter_tau = 0.0;
-  c.servo_max_rate = 1e7;  // out of the way unless a test sets it
+  c.servo_max_rate = 1e7;               // out of the way unless a test sets it
+  c.link.allow_unauthenticated = true;  // v1 packets built here; v2: test_secure_link, below
   return c;
 }
 
@@ -244,9 +246,9 @@ TEST(RigController, UndecodableDatagramsChangeNothing) {
   EXPECT_EQ(r.c.onDatagram(r.t, bad.data(), bad.size()), RigController::Input::kRejected);
   EXPECT_EQ(r.c.onDatagram(r.t, bad.data(), 5), RigController::Input::kRejected);
   EXPECT_EQ(r.tick(), 1600.0);
-  EXPECT_EQ(r.c.stats().bad_crc, 1u);
-  EXPECT_EQ(r.c.stats().wrong_version, 1u);
-  EXPECT_EQ(r.c.stats().wrong_size, 1u);
+  EXPECT_EQ(r.c.link().stats().bad_crc, 1u);
+  EXPECT_EQ(r.c.link().stats().wrong_version, 1u);
+  EXPECT_EQ(r.c.link().stats().wrong_size, 1u);
 }
 
 TEST(RigController, PcRestartResyncsAfterThreePackets) {
@@ -325,4 +327,93 @@ TEST(RigController, ConfigErrorsNameTheKey) {
   Config n;
   n.setValue("command_timeout", "nan");
   EXPECT_THROW(controllerConfigFrom(n), ConfigError);
+}
+
+// Protocol v2: the controller behind its link endpoint. A PC endpoint with the key reads the
+// measurements (so that its echo opens its session) and seals the commands.
+namespace {
+struct SecureRig {
+  RigControllerConfig cfg = [] {
+    RigControllerConfig c = config();
+    c.link = LinkConfig{};
+    c.link.key = randomKey();
+    return c;
+  }();
+  RigController c{cfg};
+  LinkEndpoint pc{cfg.link, LinkEndpoint::Receives::kMeasurements};
+  HalReadings in;
+  std::uint8_t meas[kMaxPacketSize];
+  double t = 0.0;
+  std::vector<std::vector<std::uint8_t>> sent;
+
+  RigController::Input send(LinkEndpoint& from, double pulse_us, std::uint16_t flags) {
+    CommandPacket p;
+    p.heartbeat = 1 + sent.size();
+    p.servo_pulse = static_cast<std::uint16_t>(std::lround(pulse_us * 10));
+    p.flags = flags;
+    std::uint8_t b[kMaxPacketSize];
+    const std::size_t n = from.seal(p, b);
+    sent.emplace_back(b, b + n);
+    return c.onDatagram(t, b, n);
+  }
+  double tick(LinkEndpoint& reader) {
+    t += kDt;
+    const RigController::Tick k = c.tick(t, in, true, meas);
+    MeasurementPacket m;
+    if (k.measurement) reader.receive(meas, k.measurement_size, m);
+    return 0.1 * k.servo_pulse;
+  }
+};
+}  // namespace
+
+TEST(RigControllerV2, ArmsOnlyAfterTheSessionIsOpenAndIgnoresReplays) {
+  SecureRig r;
+  // Before the PC has seen a measurement its echo is not the rig's challenge: not accepted.
+  EXPECT_EQ(r.send(r.pc, 1700, kFlagArm), RigController::Input::kNotNewest);
+  EXPECT_EQ(r.tick(r.pc), 1500.0);
+  EXPECT_EQ(r.send(r.pc, 1700, kFlagArm), RigController::Input::kAccepted);
+  EXPECT_EQ(r.tick(r.pc), 1700.0);
+  // Replays of every command so far, then a forged copy with one bit flipped: nothing changes.
+  const auto old = r.sent;
+  for (const auto& b : old)
+    EXPECT_NE(r.c.onDatagram(r.t, b.data(), b.size()), RigController::Input::kAccepted);
+  auto forged = old.back();
+  forged[kAuthHeaderSize + 8] ^= 1;  // the servo pulse
+  EXPECT_EQ(r.c.onDatagram(r.t, forged.data(), forged.size()), RigController::Input::kRejected);
+  EXPECT_EQ(r.c.link().stats().bad_mac, 1u);
+  // The watchdog still trips on the genuine command's age: replays do not refresh it. The
+  // command arrived at 1 kDt; ticks 3 .. 100 kDt follow it, 101 kDt (= + command_timeout) trips.
+  for (int i = 3; i <= 100; ++i) {
+    for (const auto& b : old) r.c.onDatagram(r.t, b.data(), b.size());
+    EXPECT_EQ(r.tick(r.pc), 1700.0) << i;
+  }
+  EXPECT_EQ(r.tick(r.pc), 1500.0);
+  EXPECT_TRUE(r.c.watchdogTripped());
+}
+
+TEST(RigControllerV2, ARestartedPcOpensANewSessionWithinOneMeasurement) {
+  SecureRig r;
+  r.tick(r.pc);
+  ASSERT_EQ(r.send(r.pc, 1600, kFlagArm), RigController::Input::kAccepted);
+  r.tick(r.pc);
+  // The PC restarts: a new endpoint (new session id, counter from 1, new challenge).
+  LinkEndpoint pc2(r.cfg.link, LinkEndpoint::Receives::kMeasurements);
+  EXPECT_EQ(r.send(pc2, 1550, kFlagArm), RigController::Input::kNotNewest);  // not fresh yet
+  EXPECT_EQ(r.c.link().stats().stale_session, 1u);
+  r.tick(pc2);  // one measurement carries the rig's challenge to it
+  EXPECT_EQ(r.send(pc2, 1550, kFlagArm), RigController::Input::kAccepted);
+  EXPECT_EQ(r.c.link().stats().sessions, 2u);
+  // The old PC's packets are now a stale session, whatever their counters.
+  EXPECT_NE(r.send(r.pc, 1900, kFlagArm), RigController::Input::kAccepted);
+  EXPECT_EQ(r.tick(pc2), 1550.0);
+}
+
+TEST(RigControllerV2, V1CommandsAreDroppedAndCounted) {
+  SecureRig r;
+  r.tick(r.pc);
+  const auto b = command(1, 1700, kFlagArm);  // a valid v1 command (CRC)
+  EXPECT_EQ(r.c.onDatagram(r.t, b.data(), b.size()), RigController::Input::kRejected);
+  EXPECT_EQ(r.c.link().stats().unauthenticated, 1u);
+  EXPECT_EQ(r.tick(r.pc), 1500.0);
+  EXPECT_FALSE(r.c.armed());
 }

@@ -24,6 +24,7 @@ SimulatedRigConfig quiet() {
 
 RigControllerConfig ctrl(int measurement_every = 4, double filter_tau = 0.0) {
   RigControllerConfig c;
+  c.link.allow_unauthenticated = true;  // v1 commands are built here (v2: test_secure_link)
   c.measurement_every = measurement_every;
   c.filter_tau = filter_tau;
   c.servo_max_rate = 1e6;  // the servo model's own limits are under test here
@@ -156,7 +157,7 @@ TEST(SimulatedRig, DisarmedOrEstopHoldsNeutral) {
   e.hal.setHardwareEstop(false);
   e.rt.onDatagram(e.t, b.data(), b.size());
   e.step();
-  EXPECT_EQ(e.rt.controller().stats().bad_crc, 1u);
+  EXPECT_EQ(e.rt.controller().link().stats().bad_crc, 1u);
   EXPECT_EQ(e.hal.servoPosition(), 0.0);
 }
 
@@ -211,7 +212,7 @@ TEST(SimulatedRig, LinkFaultsApplyToBothDirections) {
   e.step(5);
   MeasurementPacket p;
   EXPECT_FALSE(e.lastMeasurement(p));
-  EXPECT_EQ(e.rt.controller().stats().accepted, 0u);
+  EXPECT_EQ(e.rt.controller().link().stats().accepted, 0u);
   e.hal.setLinkDrop(false);
   e.send(2, 1600, true);
   e.step();

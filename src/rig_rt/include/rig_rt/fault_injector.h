@@ -33,7 +33,7 @@ void validate(const FaultConfig& c);
 class FaultInjector {
  public:
   static constexpr std::size_t kSlots = 256;
-  static constexpr std::size_t kMaxBytes = 64;
+  static constexpr std::size_t kMaxBytes = 128;
 
   FaultInjector(const FaultConfig& c, std::uint64_t seed) : c_(c), rng_(seed) {}
 

@@ -1,13 +1,22 @@
-// Wire protocol between the rig's real-time controller (NI cRIO, or rig_emulator) and the ROS
-// computer, version 1. Specification: doc/protocol.md (keep the two in step).
+// Wire protocol between the rig's real-time controller (rig_rt on the NI cRIO, or with its
+// simulated rig) and the ROS computer. Specification: doc/protocol.md of rig_driver (keep the
+// two in step).
 //
-// UDP datagrams, one packet per datagram, little-endian, fixed layout, no padding, CRC-32 (see
-// crc32.h) over every byte before the CRC field. Encoding and decoding never allocate; decode
-// checks, in this order, size, magic, version and CRC and reports the first failure.
+// UDP datagrams, one packet per datagram, little-endian, fixed layout, no padding.
+// - Version 1 (unauthenticated, only with allow_unauthenticated): CRC-32 (crc32.h) over every
+//   byte before the CRC field; decode checks size, magic, version and CRC.
+// - Version 2 (the default): key id, the sender's session id, a 64-bit counter, the sender's
+//   challenge and the echo of the peer's, then the v1 payload, then HMAC-SHA-256 (libsodium)
+//   truncated to 16 bytes over every byte before it, compared in constant time. decodeV2 checks
+//   size, magic, version, key id and MAC. Replay and session rules: secure_link.h.
+// Encoding and decoding never allocate.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+
+#include "rig_rt/link_key.h"
 
 namespace rig_rt {
 
@@ -17,6 +26,12 @@ constexpr std::uint32_t kCommandMagic = 0x43475254u;      // bytes "TRGC" on the
 constexpr std::size_t kMeasurementSize = 52;              // [bytes]
 constexpr std::size_t kCommandSize = 28;                  // [bytes]
 constexpr std::size_t kMaxDatagram = 1500;                // receive buffer size [bytes]
+constexpr std::uint16_t kProtocolVersion2 = 2;
+constexpr std::size_t kMacBytes = 16;           // truncated HMAC-SHA-256 [bytes]
+constexpr std::size_t kAuthHeaderSize = 44;     // v2 bytes before the payload [bytes]
+constexpr std::size_t kMeasurementSizeV2 = 96;  // [bytes]
+constexpr std::size_t kCommandSizeV2 = 72;      // [bytes]
+constexpr std::size_t kMaxPacketSize = 96;      // largest packet of either version [bytes]
 
 // Status bits of a measurement packet.
 enum MeasurementStatus : std::uint16_t {
@@ -56,8 +71,28 @@ struct CommandPacket {
   std::uint16_t servo_pulse = 0;  // servo setpoint [0.1 us]
 };
 
-enum class DecodeStatus { kOk = 0, kWrongSize, kWrongMagic, kWrongVersion, kBadCrc };
+// kUnauthenticated: a well-formed v1 packet at a v2 endpoint. kWrongKey: a v2 packet with
+// another key id. kBadMac: the right key id, the MAC does not verify.
+enum class DecodeStatus {
+  kOk = 0,
+  kWrongSize,
+  kWrongMagic,
+  kWrongVersion,
+  kBadCrc,
+  kUnauthenticated,
+  kWrongKey,
+  kBadMac
+};
 const char* toString(DecodeStatus s);
+
+// The v2 fields before the payload (after magic, version and status/flags).
+struct AuthFields {
+  KeyId key_id{};
+  std::uint64_t session = 0;    // the sender's random session id (new at every start)
+  std::uint64_t counter = 0;    // +1 per packet the sender sends in this session, from 1
+  std::uint64_t challenge = 0;  // the sender's current challenge to the peer (random)
+  std::uint64_t echo = 0;       // the newest challenge the sender received from the peer, 0: none
+};
 
 // Write exactly kMeasurementSize / kCommandSize bytes to out (which must hold that many).
 void encode(const MeasurementPacket& p, std::uint8_t* out);
@@ -66,6 +101,20 @@ void encode(const CommandPacket& p, std::uint8_t* out);
 // Decode n bytes. On anything but kOk, out is left unchanged.
 DecodeStatus decode(const std::uint8_t* data, std::size_t n, MeasurementPacket& out);
 DecodeStatus decode(const std::uint8_t* data, std::size_t n, CommandPacket& out);
+
+// Version 2: writes kMeasurementSizeV2 / kCommandSizeV2 bytes, the MAC under key last. The
+// packet's sequence field is not sent (decodeV2 sets it to the low 32 bits of the counter).
+void encodeV2(const MeasurementPacket& p, const AuthFields& a, const LinkKey& key,
+              std::uint8_t* out);
+void encodeV2(const CommandPacket& p, const AuthFields& a, const LinkKey& key, std::uint8_t* out);
+// Checks size (a v1 packet gives kUnauthenticated), magic, version, key id, then the MAC in
+// constant time. On anything but kOk, out and a are left unchanged.
+DecodeStatus decodeV2(const std::uint8_t* data, std::size_t n, const LinkKey& key,
+                      MeasurementPacket& out, AuthFields& a);
+DecodeStatus decodeV2(const std::uint8_t* data, std::size_t n, const LinkKey& key,
+                      CommandPacket& out, AuthFields& a);
+// The 16-byte tag of bytes [0, n): HMAC-SHA-256 under key, first 16 bytes.
+void macTag(const LinkKey& key, const std::uint8_t* data, std::size_t n, std::uint8_t* tag);
 
 // Little-endian helpers (exposed for tests and the fuzzer).
 namespace wire {

@@ -1,8 +1,10 @@
-// The rig's real-time controller logic, protocol v1 (rig_rt/protocol.h, doc/protocol.md of
-// rig_driver). Pure logic: time [s] is passed in, no clock, no socket, no allocation after
-// construction. Rules (the table in doc/rig_rt.md):
-// - Commands are decoded; only the newest of the sequence (SequenceTracker, which also resyncs a
-//   restarted PC) is accepted; duplicates, late packets and undecodable datagrams change nothing.
+// The rig's real-time controller logic (protocol v2, or v1 when allowed: rig_rt/protocol.h,
+// secure_link.h, doc/protocol.md of rig_driver). Pure logic: time [s] is passed in, no clock, no
+// socket, no allocation after construction. Rules (the table in doc/rig_rt.md):
+// - Commands go through the link endpoint (LinkEndpoint): only an authentic command (MAC under
+//   the key) that is the newest of the PC's accepted session, or that opens a new PC session by
+//   echoing the rig's fresh challenge, is accepted; duplicates, replays, late packets, forged or
+//   undecodable datagrams change nothing.
 // - The servo follows the PC's pulse only while armed, not e-stopped, fresh and fault-free:
 //   armed = the newest accepted command carries kFlagArm (and not kFlagEstop);
 //   fresh = it was received less than command_timeout ago (the watchdog trips exactly at it).
@@ -25,7 +27,7 @@
 #include "rig_rt/config.h"
 #include "rig_rt/hal.h"
 #include "rig_rt/protocol.h"
-#include "rig_rt/sequence_tracker.h"
+#include "rig_rt/secure_link.h"
 
 namespace rig_rt {
 
@@ -39,10 +41,12 @@ struct RigControllerConfig {
   double servo_min_pulse = 1000.0;        // [us]
   double servo_max_pulse = 2000.0;        // [us]
   double servo_max_rate = 8000.0;         // [us/s]
+  LinkConfig link;                        // key (v2) or allow_unauthenticated (v1)
 };
 
 // Keys period, measurement_every, command_timeout, filter_tau, angle_counts_per_rev,
-// servo_center, servo_min_pulse, servo_max_pulse, servo_max_rate. Throws ConfigError.
+// servo_center, servo_min_pulse, servo_max_pulse, servo_max_rate, key_file,
+// allow_unauthenticated. Throws ConfigError (a key file problem names key_file).
 RigControllerConfig controllerConfigFrom(Config& config);
 void validate(const RigControllerConfig& c);  // throws ConfigError naming the key
 
@@ -55,11 +59,13 @@ class RigController {
   Input onDatagram(double t, const std::uint8_t* data, std::size_t n);
 
   struct Tick {
-    std::uint16_t servo_pulse = 0;  // to write to the servo [0.1 us]
-    bool measurement = false;       // a measurement packet was written to the buffer
+    std::uint16_t servo_pulse = 0;     // to write to the servo [0.1 us]
+    bool measurement = false;          // a measurement packet was written to the buffer
+    std::size_t measurement_size = 0;  // its size [bytes]
   };
   // One period at t [s]: readings in (ok = the HAL could be read), servo pulse out; every
-  // measurement_every ticks writes kMeasurementSize bytes to meas_out.
+  // measurement_every ticks writes a measurement (measurement_size bytes, at most
+  // kMaxPacketSize) to meas_out.
   Tick tick(double t, const HalReadings& in, bool ok, std::uint8_t* meas_out);
 
   // State (after the last tick).
@@ -71,13 +77,15 @@ class RigController {
   std::uint16_t servoPulse() const { return out_pulse_; }
   std::uint16_t neutralPulse() const { return center_; }
   const RigControllerConfig& config() const { return c_; }
-  const SequenceTracker& commandSequence() const { return seq_; }
+  const SequenceTracker& commandSequence() const { return link_.sequence(); }
+  const LinkEndpoint& link() const { return link_; }
+  // Whether a datagram would authenticate, without any state change (port learning).
+  bool authentic(const std::uint8_t* d, std::size_t n) const { return link_.authentic(d, n); }
 
   struct Stats {
-    std::uint64_t accepted = 0, not_newest = 0, wrong_size = 0, wrong_magic = 0, wrong_version = 0,
-                  bad_crc = 0;
-    std::uint64_t range_clamps = 0;  // accepted commands outside [min, max] pulse
-    std::uint64_t rate_clamps = 0;   // ticks where the rate limit held the output back
+    std::uint64_t not_finite_time = 0;  // authentic commands dropped for a non-finite t
+    std::uint64_t range_clamps = 0;     // accepted commands outside [min, max] pulse
+    std::uint64_t rate_clamps = 0;      // ticks where the rate limit held the output back
     std::uint64_t watchdog_trips = 0, estop_latches = 0;
     std::uint64_t measurements = 0;
   };
@@ -88,7 +96,7 @@ class RigController {
 
   RigControllerConfig c_;
   std::uint16_t center_, min_, max_;  // [0.1 us]
-  SequenceTracker seq_;
+  LinkEndpoint link_;
   Stats stats_;
   // Newest accepted command.
   bool have_cmd_ = false, armed_ = false;
@@ -106,7 +114,6 @@ class RigController {
   bool have_tick_ = false;
   double last_tick_t_ = 0.0;
   long ticks_ = 0;
-  std::uint32_t meas_seq_ = 0;
   // Filter state (unwrapped counts).
   bool filt_init_ = false;
   double f_enc_ = 0.0, f_psi1_ = 0.0, f_psi2_ = 0.0;

@@ -31,7 +31,8 @@ class RigRuntime {
   RigController ctrl_;
   Hal& hal_;
   HalReadings in_;
-  std::uint8_t meas_[kMeasurementSize] = {};
+  std::uint8_t meas_[kMaxPacketSize] = {};
+  std::size_t meas_size_ = 0;
   bool meas_pending_ = false;
   std::uint64_t read_failures_ = 0;
 };

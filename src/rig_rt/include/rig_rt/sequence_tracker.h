@@ -1,7 +1,11 @@
-// Classifies the sequence numbers of a packet stream (32-bit, wrapping): in order, after a gap,
-// duplicate, or out of order (older than the newest one seen). Keeps a 64-packet history so that
-// a late packet is told apart from a duplicate, and a lost packet that turns up late is no
-// longer counted as lost. No allocation.
+// Classifies the sequence numbers of a packet stream: in order, after a gap, duplicate, or out
+// of order (older than the newest one seen). Keeps a 64-packet history so that a late packet is
+// told apart from a duplicate, and a lost packet that turns up late is no longer counted as
+// lost. No allocation. Two modes:
+// - kWrapping32 (protocol v1): 32-bit numbers on a circle; several packets in a row far behind
+//   are taken as a restart of the sender (resync).
+// - kMonotonic64 (protocol v2 counters within one session): 64-bit, never wraps, never resyncs:
+//   only a number above the newest is new; the history only classifies what is dropped.
 #pragma once
 
 #include <cstdint>
@@ -22,9 +26,12 @@ class SequenceTracker {
   // taken as a restart of the sender's counter.
   static constexpr std::uint32_t kWindow = 64;
 
-  explicit SequenceTracker(int resync_after = 3) : resync_after_(resync_after) {}
+  enum class Mode { kWrapping32, kMonotonic64 };
 
-  Result update(std::uint32_t seq);
+  explicit SequenceTracker(int resync_after = 3, Mode mode = Mode::kWrapping32)
+      : resync_after_(resync_after), mode_(mode) {}
+
+  Result update(std::uint64_t seq);
   void reset();
 
   // Only kFirst, kInOrder and kGap are newer than everything accepted so far.
@@ -38,15 +45,17 @@ class SequenceTracker {
   std::uint64_t duplicates() const { return duplicates_; }
   std::uint64_t outOfOrder() const { return out_of_order_; }
   std::uint64_t resyncs() const { return resyncs_; }
-  std::uint32_t newest() const { return newest_; }
+  std::uint64_t newest() const { return newest_; }
+  Mode mode() const { return mode_; }
   bool started() const { return started_; }
   // lost / (unique received + lost); 0 before any packet.
   double lossRatio() const;
 
  private:
   int resync_after_;
+  Mode mode_;
   bool started_ = false;
-  std::uint32_t newest_ = 0;
+  std::uint64_t newest_ = 0;
   std::uint64_t history_ = 0;  // bit k: newest_ - k was received
   int far_behind_ = 0;
   std::uint64_t received_ = 0, unique_ = 0, lost_ = 0, gaps_ = 0, duplicates_ = 0,
