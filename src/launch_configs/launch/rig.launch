@@ -22,6 +22,8 @@
   <arg name="rig_port" default="9871" doc="the rig's fixed UDP port (0: from rig_port_file)"/>
   <arg name="local_port" default="9870" doc="the driver's fixed UDP port (0: OS-chosen)"/>
   <arg name="rig_port_file" default="" doc="file with the rig's port (an emulated rig)"/>
+  <arg name="key_file" default="$(optenv HOME /tmp)/.ros/rig_link.key"
+       doc="the rig link's key (rig_keygen --out FILE, mode 0600; the rig's rig_rt has a copy)"/>
   <arg name="record" default="false"/>
   <arg name="bag" default=""/>
   <arg name="bag_dir" default="$(optenv HOME /tmp)"/>
@@ -34,6 +36,7 @@
     <arg name="rig_port" value="$(arg rig_port)"/>
     <arg name="local_port" value="$(arg local_port)"/>
     <arg name="rig_port_file" value="$(arg rig_port_file)"/>
+    <arg name="key_file" value="$(arg key_file)"/>
   </include>
 
   <!-- the vehicle, so that the bag carries it (the rig has no plant node to hold it) -->

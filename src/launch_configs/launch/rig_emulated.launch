@@ -3,7 +3,8 @@
      rig (Table 2 at 1 kHz, sensor quantisation and noise, exponential filtering, servo lag) as
      its own process on loopback. No hardware needed; otherwise identical to a rig run. The link
      uses OS-chosen ports (rig_rt writes its port to port_file for the driver), so two emulated
-     rigs run side by side (each in its own namespace or with its own master).
+     rigs run side by side (each in its own namespace or with its own master). The link is
+     authenticated (protocol v2) with a key generated fresh for this launch (port_file + .key).
        roslaunch launch_configs rig_emulated.launch record:=true bag:=/tmp/emulated.bag -->
 <launch>
   <arg name="scenario" default="rig_straight"/>
@@ -39,5 +40,6 @@
     <arg name="rig_port" value="0"/>
     <arg name="local_port" value="0"/>
     <arg name="rig_port_file" value="$(arg port_file)"/>
+    <arg name="key_file" value="$(arg port_file).key"/>
   </include>
 </launch>

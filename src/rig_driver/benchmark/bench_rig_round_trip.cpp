@@ -26,21 +26,27 @@ static void BM_LoopbackRoundTrip(benchmark::State& state) {
   emu_sock.setPeer(drv_sock.localAddress());
   drv_sock.setPeer(emu_sock.localAddress());
 
+  // Protocol v2 on both ends (one random key), as deployed.
+  rig_rt::LinkConfig link;
+  link.key = rig_rt::randomKey();
   std::atomic<bool> stop{false};
   std::thread driver([&] {
-    RigDriverCore core{DriverConfig{}};
-    std::uint8_t buf[kMaxDatagram], cmd[kCommandSize];
+    DriverConfig dc;
+    dc.link = link;
+    RigDriverCore core{dc};
+    std::uint8_t buf[kMaxDatagram], cmd[kMaxPacketSize];
     bool armed = false;
     while (!stop) {
       const UdpSocket::Datagram d = drv_sock.receive(buf, sizeof buf, 50);
       if (d.size == 0 || !d.from_peer) continue;
       const double t = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
       RigSample s;
-      if (core.onDatagram(t, buf, d.size, &s) != RigDriverCore::Input::kMeasurement) continue;
-      if (!armed) armed = core.arm(t);
-      core.onSteering(t, -(8.0 * s.psi1 + 10.0 * s.psi2 - 10.0 * s.Y));
-      core.makeCommand(t, cmd);
-      drv_sock.send(cmd, sizeof cmd);
+      if (core.onDatagram(t, buf, d.size, &s) == RigDriverCore::Input::kMeasurement) {
+        if (!armed) armed = core.arm(t);
+        core.onSteering(t, -(8.0 * s.psi1 + 10.0 * s.psi2 - 10.0 * s.Y));
+      }
+      core.makeCommand(t, cmd);  // also before the sessions are open (the handshake)
+      drv_sock.send(cmd, core.commandSize());
     }
   });
 
@@ -48,6 +54,7 @@ static void BM_LoopbackRoundTrip(benchmark::State& state) {
   rig_rt::SimulatedRig hal(ec);
   rig_rt::RigControllerConfig rc;
   rc.measurement_every = 1;
+  rc.link = link;
   rig_rt::RigRuntime emu(rc, hal);
   double t_emu = 0.0;
   std::vector<double> samples;
@@ -82,7 +89,7 @@ static void BM_LoopbackRoundTrip(benchmark::State& state) {
     state.counters["median_us"] = 1e6 * q(0.5);
     state.counters["p99_us"] = 1e6 * q(0.99);
     state.counters["max_us"] = 1e6 * samples.back();
-    state.counters["accepted_cmds"] = static_cast<double>(emu.controller().stats().accepted);
+    state.counters["accepted_cmds"] = static_cast<double>(emu.controller().link().stats().accepted);
   }
 }
 BENCHMARK(BM_LoopbackRoundTrip)->UseManualTime()->Iterations(20000)->Unit(benchmark::kMicrosecond);

@@ -54,10 +54,15 @@ std::string run(const std::string& bin, const std::string& config, double second
   const std::string tag = std::to_string(getpid());
   const std::string port_file = "/tmp/rig_rt_bench_" + tag + ".port";
   const std::string err = "/tmp/rig_rt_bench_" + tag + ".err";
+  const std::string key = "/tmp/rig_rt_bench_" + tag + ".key";
   std::remove(port_file.c_str());
-  const pid_t rig = spawn({bin, "--hal", "sim", "--config", config, "--rt-priority", "80",
-                           "--port-file", port_file, "--set", "report_period=0"},
-                          err);
+  std::remove(key.c_str());
+  DriverConfig dc;
+  dc.link.key = rig_rt::generateKeyFile(key);  // protocol v2, as deployed
+  const pid_t rig =
+      spawn({bin, "--hal", "sim", "--config", config, "--rt-priority", "80", "--port-file",
+             port_file, "--set", "report_period=0", "--set", "key_file=" + key},
+            err);
   int port = 0;
   for (int i = 0; i < 1000 && port == 0; ++i) {
     std::ifstream f(port_file);
@@ -70,8 +75,8 @@ std::string run(const std::string& bin, const std::string& config, double second
     return "no port file: " + slurp(err);
   }
   UdpSocket sock(makeAddress("127.0.0.1", 0, "local"), makeAddress("127.0.0.1", port, "rig"));
-  RigDriverCore core{DriverConfig{}};
-  std::uint8_t buf[kMaxDatagram], cmd[kCommandSize];
+  RigDriverCore core{dc};
+  std::uint8_t buf[kMaxDatagram], cmd[kMaxPacketSize];
   const auto end = Clock::now() + std::chrono::duration<double>(seconds);
   double last_send = 0.0;
   bool armed = false;
@@ -88,7 +93,7 @@ std::string run(const std::string& bin, const std::string& config, double second
     }
     if (send || t - last_send >= 0.01) {
       core.makeCommand(t, cmd);
-      sock.send(cmd, sizeof cmd);
+      sock.send(cmd, core.commandSize());
       last_send = t;
     }
   }
@@ -96,6 +101,7 @@ std::string run(const std::string& bin, const std::string& config, double second
   waitpid(rig, nullptr, 0);
   const std::string e = slurp(err);
   std::remove(err.c_str());
+  std::remove(key.c_str());
   const std::size_t at = e.find("at exit");
   return at == std::string::npos ? "no report: " + e : e.substr(at);
 }

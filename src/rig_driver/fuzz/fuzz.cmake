@@ -22,7 +22,9 @@ if(RIG_CLANGXX AND EXISTS "${RIG_FUZZ_RT}" AND EXISTS "${trailer_dynamics_SOURCE
   set(RIG_FUZZ_BIN ${CMAKE_CURRENT_BINARY_DIR}/fuzz_decoder)
   set(RIG_FUZZ_SOURCES
     ${PROJECT_SOURCE_DIR}/fuzz/fuzz_decoder.cpp
+    ${rig_rt_SOURCE_PREFIX}/src/link_key.cpp
     ${rig_rt_SOURCE_PREFIX}/src/protocol.cpp
+    ${rig_rt_SOURCE_PREFIX}/src/secure_link.cpp
     ${rig_rt_SOURCE_PREFIX}/src/sequence_tracker.cpp
     ${PROJECT_SOURCE_DIR}/src/calibration.cpp
     ${PROJECT_SOURCE_DIR}/src/command_limiter.cpp
@@ -36,7 +38,7 @@ if(RIG_CLANGXX AND EXISTS "${RIG_FUZZ_RT}" AND EXISTS "${trailer_dynamics_SOURCE
   endforeach()
   add_custom_command(OUTPUT ${RIG_FUZZ_BIN}
     COMMAND ${RIG_CLANGXX} -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined
-      -fno-sanitize-recover=undefined ${RIG_FUZZ_INCLUDES} ${RIG_FUZZ_SOURCES} -o ${RIG_FUZZ_BIN}
+      -fno-sanitize-recover=undefined ${RIG_FUZZ_INCLUDES} ${RIG_FUZZ_SOURCES} -lsodium -o ${RIG_FUZZ_BIN}
     DEPENDS ${RIG_FUZZ_SOURCES}
     COMMENT "Building the decoder fuzzer with clang (libFuzzer, ASan, UBSan)"
     VERBATIM)

@@ -10,6 +10,10 @@
   <arg name="rig_host" default="127.0.0.1" doc="the rig's controller (only source accepted)"/>
   <arg name="rig_port" default="9871" doc="0: read it from rig_port_file"/>
   <arg name="rig_port_file" default="" doc="file with the rig's port (rig_rt --port-file)"/>
+  <arg name="key_file" default=""
+       doc="the link key (rig_keygen --out FILE, mode 0600; the rig has the same file)"/>
+  <arg name="allow_unauthenticated" default="false"
+       doc="true: protocol v1 without a key (anyone on the network can steer the rig)"/>
   <arg name="local_host" default="127.0.0.1" doc="address to bind (0.0.0.0 for a real rig)"/>
   <arg name="local_port" default="9870" doc="0: OS-chosen (set as ~bound_port)"/>
   <arg name="config" default="$(find rig_driver)/config/rig_calibration.yaml"
@@ -27,6 +31,8 @@
     <param name="rig_host" value="$(arg rig_host)"/>
     <param name="rig_port" value="$(arg rig_port)"/>
     <param name="rig_port_file" value="$(arg rig_port_file)"/>
+    <param name="key_file" value="$(arg key_file)"/>
+    <param name="allow_unauthenticated" value="$(arg allow_unauthenticated)"/>
     <param name="local_host" value="$(arg local_host)"/>
     <param name="local_port" value="$(arg local_port)"/>
     <param name="calibration_file" value="$(arg calibration_file)"/>

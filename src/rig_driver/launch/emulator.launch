@@ -7,7 +7,10 @@
      config/rig_calibration.yaml (the driver's default) matches.
      Ports: OS-chosen by default (rig_port 0); rig_rt writes its port to port_file, which the
      driver reads (driver.launch rig_port:=0 rig_port_file:=...), so two emulated rigs run side
-     by side. Fault injection:
+     by side. The link is authenticated (protocol v2): every launch writes a fresh key (mode
+     0600, rig_rt's rig_keygen) to key_file, named for this launch (port_file + .key) so that two
+     emulated rigs never share one; the driver gets the same path (driver.launch key_file:=...).
+     Fault injection:
        roslaunch rig_driver emulator.launch loss:=0.05
        rosrun dynamic_reconfigure dynparam set /rig_emulator link_drop true -->
 <launch>
@@ -20,6 +23,8 @@
   <arg name="V" default="-0.3" doc="signed speed: treadmill 0.3 m/s reversing"/>
   <arg name="loss" default="0.0" doc="measurement and command loss probability"/>
   <arg name="seed" default="1"/>
+  <arg name="key_file" default="$(arg port_file).key"
+       doc="the link key, generated fresh (0600) at every launch; give it to the driver"/>
   <arg name="rt_args" default="" doc="more rig_rt arguments, e.g. --set servo_max_rate=4000"/>
   <arg name="respawn" default="false" doc="restart rig_rt when it dies"/>
   <arg name="respawn_delay" default="0.0" doc="with respawn: wait this long before the restart [s]"/>
@@ -31,7 +36,11 @@
               --set rig_host=127.0.0.1 --set rig_port=$(arg rig_port)
               --set driver_host=127.0.0.1 --set driver_port=$(arg driver_port)
               --set V=$(arg V) --set seed=$(arg seed) --set control_socket=$(arg port_file).ctl
-              --port-file $(arg port_file) $(arg rt_args)"/>
+              --set key_file=$(arg key_file)
+              --port-file $(arg port_file) $(arg rt_args)">
+    <!-- runs when the launch is read, before any node starts: the key id (never the key) -->
+    <param name="key_id" command="rosrun rig_rt rig_keygen --force --out $(arg key_file)"/>
+  </node>
   <node pkg="rig_driver" type="rig_emulator" name="rig_emulator" output="$(arg output)">
     <param name="control_socket" value="$(arg port_file).ctl"/>
     <param name="port_file" value="$(arg port_file)"/>

@@ -16,6 +16,14 @@ DriverConfig driverConfigFromMap(const trailer_dynamics::ParamMap& m) {
   c.estimator_tau = checkedParam(m, "estimator_tau", Range::closed(0.0, 1.0), c.estimator_tau);
   c.jackknife_limit = checkedParam(m, "jackknife_limit", Range{0.0, 3.141592653589793, true, false},
                                    c.jackknife_limit);
+  const std::string key_file = trailer_dynamics::textParam(m, "key_file", "");
+  const bool allow_v1 = checkedParam(m, "allow_unauthenticated", Range::closed(0, 1), 0.0) != 0.0;
+  try {
+    c.link = rig_rt::linkConfigFrom(key_file, allow_v1);
+  } catch (const rig_rt::KeyError& e) {
+    throw trailer_dynamics::ParamError("key_file",
+                                       std::string("parameter 'key_file': ") + e.what());
+  }
   return c;
 }
 
@@ -40,7 +48,11 @@ double LatencyWindow::max() const {
 }
 
 RigDriverCore::RigDriverCore(const DriverConfig& c)
-    : c_(c), safety_(c.safety), limiter_(c.limits), est_(c.estimator_tau) {
+    : c_(c),
+      link_(c.link, rig_rt::LinkEndpoint::Receives::kMeasurements),
+      safety_(c.safety),
+      limiter_(c.limits),
+      est_(c.estimator_tau) {
   validate(c_.calibration);
   validate(c_.limits);
   validate(c_.safety);
@@ -50,24 +62,14 @@ RigDriverCore::Input RigDriverCore::onDatagram(double t, const std::uint8_t* d, 
                                                RigSample* out) {
   ++stats_.datagrams;
   MeasurementPacket p;
-  switch (decode(d, n, p)) {
-    case DecodeStatus::kOk:
+  switch (link_.receive(d, n, p)) {
+    case rig_rt::LinkEndpoint::Verdict::kAccepted:
       break;
-    case DecodeStatus::kWrongSize:
-      ++stats_.wrong_size;
-      return Input::kRejected;
-    case DecodeStatus::kWrongMagic:
-      ++stats_.wrong_magic;
-      return Input::kRejected;
-    case DecodeStatus::kWrongVersion:
-      ++stats_.wrong_version;
-      return Input::kRejected;
-    case DecodeStatus::kBadCrc:
-      ++stats_.bad_crc;
+    case rig_rt::LinkEndpoint::Verdict::kNotNewest:
+      return Input::kNotNewest;
+    case rig_rt::LinkEndpoint::Verdict::kRejected:
       return Input::kRejected;
   }
-  if (!SequenceTracker::isNewest(seq_.update(p.sequence))) return Input::kNotNewest;
-  ++stats_.accepted;
   safety_.onMeasurement(t, p.status);
 
   const RigCalibration& cal = c_.calibration;
@@ -122,9 +124,8 @@ SafetySupervisor::Output RigDriverCore::makeCommand(double t, std::uint8_t* out)
     c.servo_pulse = pulseFromSteering(0.0, c_.calibration);
   }
   if (o.estop) c.flags = kFlagEstop;
-  c.sequence = ++cmd_seq_;
   c.heartbeat = toMicros(t);
-  encode(c, out);
+  link_.seal(c, out);
   ++stats_.commands_sent;
   return o;
 }
@@ -135,9 +136,8 @@ void RigDriverCore::makeNeutralDisarm(double t, std::uint8_t* out) {
   CommandPacket c;
   c.flags = safety_.estopLatched() ? kFlagEstop : 0;
   c.servo_pulse = pulseFromSteering(0.0, c_.calibration);
-  c.sequence = ++cmd_seq_;
   c.heartbeat = toMicros(t);
-  encode(c, out);
+  link_.seal(c, out);
   ++stats_.commands_sent;
 }
 

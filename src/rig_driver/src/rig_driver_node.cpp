@@ -1,6 +1,7 @@
 // rig_driver node: the ROS side of the treadmill rig. Publishes what the simulation plant
 // publishes (state, joint_states, odom, tf) plus rig_raw, subscribes steering_cmd, and talks to
-// the rig's real-time controller over UDP (protocol v1, doc/protocol.md). All decisions are made
+// the rig's real-time controller over UDP (protocol v2 with the key of ~key_file, or v1 with
+// ~allow_unauthenticated; doc/protocol.md). All decisions are made
 // by RigDriverCore; this file wires sockets, topics, services, diagnostics and reconfigure.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
@@ -97,10 +98,15 @@ class DriverNode {
                  toString(socket_.localAddress()).c_str(), bound);
     ROS_INFO(
         "rig_driver: bound %s, rig %s, command_timeout %g s, link_timeout %g s, "
-        "max_steering %g rad, max_rate %g rad/s; disarmed until ~arm is called",
+        "max_steering %g rad, max_rate %g rad/s, protocol v%d, key id %s; disarmed until ~arm "
+        "is called",
         toString(socket_.localAddress()).c_str(), toString(socket_.peer()).c_str(),
         p_.core.safety.command_timeout, p_.core.safety.link_timeout, p_.core.limits.max_steering,
-        p_.core.limits.max_rate);
+        p_.core.limits.max_rate, core_.link().version(), core_.link().keyId().c_str());
+    if (!core_.link().authenticated())
+      ROS_WARN(
+          "rig_driver: allow_unauthenticated: protocol v1 without authentication: anyone "
+          "on the rig's network can forge the state and steer the rig");
     io_ = std::thread([this] { ioLoop(); });
   }
 
@@ -108,13 +114,13 @@ class DriverNode {
   void shutdown() {
     if (stop_.exchange(true)) return;
     if (io_.joinable()) io_.join();
-    std::uint8_t b[kCommandSize];
+    std::uint8_t b[kMaxPacketSize];
     for (int i = 0; i < 3; ++i) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         core_.makeNeutralDisarm(monotonicNow(), b);
       }
-      socket_.send(b, sizeof b);
+      socket_.send(b, core_.commandSize());
     }
     ROS_INFO("rig_driver: sent neutral steering and disarm to the rig");
   }
@@ -123,7 +129,7 @@ class DriverNode {
 
  private:
   void ioLoop() {
-    std::uint8_t buf[kMaxDatagram], cmd[kCommandSize];
+    std::uint8_t buf[kMaxDatagram], cmd[kMaxPacketSize];
     double last_send = 0.0, last_port_check = 0.0;
     bool link_was_up = false;
     while (!stop_) {
@@ -168,7 +174,7 @@ class DriverNode {
                       core_.safety().config().link_timeout);
           }
           link_was_up = o.link_up;
-          socket_.send(cmd, sizeof cmd);
+          socket_.send(cmd, core_.commandSize());
         }
       }
       if (sample) publish(*sample, now);
@@ -264,9 +270,9 @@ class DriverNode {
     std::lock_guard<std::mutex> lock(mutex_);
     core_.estop("estop service");
     // Tell the rig at once (not at the next measurement): it holds neutral from its next period.
-    std::uint8_t b[kCommandSize];
+    std::uint8_t b[kMaxPacketSize];
     core_.makeCommand(monotonicNow(), b);
-    socket_.send(b, sizeof b);
+    socket_.send(b, core_.commandSize());
     res.success = true;
     res.message = "e-stop latched: disarmed, neutral steering; reset_estop, then arm to resume";
     ROS_ERROR("rig_driver: E-STOP latched");
@@ -346,25 +352,34 @@ class DriverNode {
     std::lock_guard<std::mutex> lock(mutex_);
     const double t = monotonicNow();
     const DriverStats& s = core_.stats();
+    const rig_rt::LinkStats& ls = core_.link().stats();
     const SequenceTracker& q = core_.sequence();
     const SafetySupervisor& sv = core_.safety();
     const double dt = last_diag_t_ > 0.0 ? t - last_diag_t_ : 0.0;
-    const double rate = dt > 0.0 ? (s.accepted - last_accepted_) / dt : 0.0;
+    const double rate = dt > 0.0 ? (ls.accepted - last_accepted_) / dt : 0.0;
     const std::uint64_t d_lost = q.lost() - std::min(q.lost(), last_lost_);
-    const std::uint64_t d_got = s.accepted - last_accepted_;
+    const std::uint64_t d_got = ls.accepted - last_accepted_;
+    const bool auth_failing = ls.authFailures() != last_auth_failures_;
+    last_auth_failures_ = ls.authFailures();
     const double recent_loss = d_got + d_lost > 0 ? double(d_lost) / double(d_got + d_lost) : 0.0;
     LatencyWindow& lw = core_.latencies();
     const double lat_med = lw.quantile(0.5), lat_p99 = lw.quantile(0.99), lat_max = lw.max();
     lw.clear();
     last_diag_t_ = t;
-    last_accepted_ = s.accepted;
+    last_accepted_ = ls.accepted;
     last_lost_ = q.lost();
 
     const bool link = sv.linkUp();
-    if (!link) {
+    if (!link && auth_failing) {
+      // A key mismatch (or a v1 rig) shows as what it is, not as a timeout.
+      st.summary(diagnostic_msgs::DiagnosticStatus::ERROR, core_.link().authError());
+    } else if (!link) {
       st.summary(
           diagnostic_msgs::DiagnosticStatus::ERROR,
-          s.accepted == 0 ? "no link: no measurement from the rig yet" : "link lost: disarmed");
+          ls.accepted == 0 ? "no link: no measurement from the rig yet" : "link lost: disarmed");
+    } else if (!core_.link().authenticated()) {
+      st.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                 "UNAUTHENTICATED link (protocol v1, allow_unauthenticated)");
     } else if (sv.estopLatched()) {
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "e-stop latched");
     } else if (recent_loss > p_.loss_warn) {
@@ -385,10 +400,20 @@ class DriverNode {
     st.add("lost packets", q.lost());
     st.add("duplicates", q.duplicates());
     st.add("out of order", q.outOfOrder());
-    st.add("CRC errors", s.bad_crc);
-    st.add("wrong size", s.wrong_size);
-    st.add("wrong magic", s.wrong_magic);
-    st.add("wrong version", s.wrong_version);
+    st.add("protocol version", core_.link().version());
+    st.add("key id", core_.link().keyId());
+    st.add("authentication",
+           core_.link().authError().empty() ? std::string("ok") : core_.link().authError());
+    st.add("rig sessions", ls.sessions);
+    st.add("stale session packets", ls.stale_session);
+    st.add("replayed or old packets", ls.not_newest);
+    st.add("bad MAC", ls.bad_mac);
+    st.add("wrong key id", ls.wrong_key);
+    st.add("unauthenticated (v1) packets", ls.unauthenticated);
+    st.add("CRC errors", ls.bad_crc);
+    st.add("wrong size", ls.wrong_size);
+    st.add("wrong magic", ls.wrong_magic);
+    st.add("wrong version", ls.wrong_version);
     st.add("foreign datagrams", s.foreign);
     st.addf("round trip median [ms]", "%.3f", 1e3 * lat_med);
     st.addf("round trip p99 [ms]", "%.3f", 1e3 * lat_p99);
@@ -421,7 +446,7 @@ class DriverNode {
   bool calibrating_ = false;
   std::atomic<bool> stop_{false}, force_diag_{false};
   double last_diag_t_ = 0.0;
-  std::uint64_t last_accepted_ = 0, last_lost_ = 0;
+  std::uint64_t last_accepted_ = 0, last_lost_ = 0, last_auth_failures_ = 0;
   std::thread io_;
 };
 

@@ -44,6 +44,7 @@ class RigShutdown(unittest.TestCase):
         # OS-chosen ports on both sides: the driver reads the rig's from its port file.
         rospy.set_param(NAME + "/rig_port", 0)
         rospy.set_param(NAME + "/rig_port_file", rospy.get_param("~port_file"))
+        rospy.set_param(NAME + "/key_file", rospy.get_param("~port_file") + ".key")
         rospy.set_param(NAME + "/local_port", 0)
         drv = subprocess.Popen(["rosrun", "rig_driver", "rig_driver", "__name:=rig_driver_sd"])
         try:

@@ -34,14 +34,17 @@ Outcome run(double loss, bool arm, double seconds) {
   ec.command_faults.loss = loss;
   ec.seed = 11;
   rig_rt::SimulatedRig hal(ec);
-  rig_rt::RigRuntime emu(rig_rt::RigControllerConfig{}, hal);
+  rig_rt::RigControllerConfig rc;
+  rc.link.key = rig_rt::randomKey();  // protocol v2, as deployed
+  rig_rt::RigRuntime emu(rc, hal);
   DriverConfig dc;
+  dc.link = rc.link;
   dc.calibration.psi1_offset = 12000;
   dc.calibration.psi2_offset = 50;
   dc.calibration.y_offset = -3000;
   RigDriverCore drv(dc);
   Outcome r;
-  std::uint8_t buf[FaultInjector::kMaxBytes], cmd[kCommandSize];
+  std::uint8_t buf[FaultInjector::kMaxBytes], cmd[kMaxPacketSize];
   const int steps = static_cast<int>(seconds / ec.dt);
   bool armed_once = false;
   for (int i = 0; i < steps; ++i) {
@@ -49,11 +52,13 @@ Outcome run(double loss, bool arm, double seconds) {
     emu.tick(t);
     for (std::size_t n; (n = emu.popOutgoing(t, buf)) != 0;) {
       RigSample s;
-      if (drv.onDatagram(t, buf, n, &s) != RigDriverCore::Input::kMeasurement) continue;
-      if (arm && !armed_once) armed_once = drv.arm(t);
-      drv.onSteering(t, -(kP1 * s.psi1 + kP2 * s.psi2 + kPY * s.Y));  // eq. (15)
+      if (drv.onDatagram(t, buf, n, &s) == RigDriverCore::Input::kMeasurement) {
+        if (arm && !armed_once) armed_once = drv.arm(t);
+        drv.onSteering(t, -(kP1 * s.psi1 + kP2 * s.psi2 + kPY * s.Y));  // eq. (15)
+      }
+      // Answered also before the sessions are open (the handshake's first round trip).
       drv.makeCommand(t, cmd);
-      emu.onDatagram(t, cmd, sizeof cmd);
+      emu.onDatagram(t, cmd, drv.commandSize());
     }
     const td::State& x = hal.state();
     r.peak_psi2 = std::max(r.peak_psi2, std::abs(x[td::kPsi2]));

@@ -43,6 +43,7 @@ void feed(RigDriverCore& d, double t, std::uint32_t seq, std::uint16_t status = 
 
 DriverConfig config() {
   DriverConfig c;
+  c.link.allow_unauthenticated = true;  // v1 packets are built here (v2: rig_rt's tests)
   c.limits.max_steering = 0.4;
   c.limits.max_rate = 1000.0;  // effectively no rate limit unless a test sets one
   return c;
@@ -185,7 +186,7 @@ TEST(Safety, OldAndDuplicateMeasurementsAreNotUsed) {
   EXPECT_EQ(d.onDatagram(0.001, dup.data(), dup.size(), nullptr), RigDriverCore::Input::kNotNewest);
   std::uint8_t junk[kMeasurementSize] = {1, 2, 3};
   EXPECT_EQ(d.onDatagram(0.001, junk, sizeof junk, nullptr), RigDriverCore::Input::kRejected);
-  EXPECT_EQ(d.stats().wrong_magic, 1u);
+  EXPECT_EQ(d.link().stats().wrong_magic, 1u);
 }
 
 TEST(CommandLimiter, RateLimitAndClamp) {

@@ -15,6 +15,7 @@
 #include "rig_driver/safety_supervisor.h"
 #include "rig_driver/sequence_tracker.h"
 #include "rig_driver/state_estimator.h"
+#include "rig_rt/secure_link.h"
 #include "trailer_dynamics/param_map.h"
 
 namespace rig_driver {
@@ -25,9 +26,11 @@ struct DriverConfig {
   SafetyConfig safety;
   double estimator_tau = 0.02;   // filter of the finite-difference speeds [s]
   double jackknife_limit = 1.2;  // |psi2| beyond this latches the jackknife flag [rad]
+  rig_rt::LinkConfig link;       // key (protocol v2) or allow_unauthenticated (v1)
 };
 
-// Every key of the parts above plus estimator_tau [0, 1], jackknife_limit (0, pi].
+// Every key of the parts above plus estimator_tau [0, 1], jackknife_limit (0, pi], key_file
+// (the rig link's key, loaded and checked here) and allow_unauthenticated.
 DriverConfig driverConfigFromMap(const trailer_dynamics::ParamMap& map);
 
 // One measurement in SI units.
@@ -44,11 +47,11 @@ struct RigSample {
   double latency = -1.0;  // round trip command -> echo in this packet [s], < 0 if none new
 };
 
+// What the driver counts beyond the link's own counters (link().stats(): accepted, dropped by
+// reason).
 struct DriverStats {
   std::uint64_t datagrams = 0;  // every datagram handed to onDatagram
-  std::uint64_t accepted = 0;   // newest measurements used
-  std::uint64_t wrong_size = 0, wrong_magic = 0, wrong_version = 0, bad_crc = 0;
-  std::uint64_t foreign = 0;  // from an address other than the rig (node counts)
+  std::uint64_t foreign = 0;    // from an address other than the rig (node counts)
   std::uint64_t commands_sent = 0;
   double latency_last = -1.0;  // [s]
 };
@@ -88,7 +91,8 @@ class RigDriverCore {
   void estop(const std::string& reason) { safety_.estop(reason); }
   void resetEstop() { safety_.resetEstop(); }
 
-  // Runs the watchdogs and the limiter at t and writes a command packet (kCommandSize bytes).
+  // Runs the watchdogs and the limiter at t and writes a command packet (commandSize() bytes,
+  // at most kMaxPacketSize).
   // Returns the supervisor's output (what was decided).
   SafetySupervisor::Output makeCommand(double t, std::uint8_t* out);
   // A neutral, disarmed command (shutdown).
@@ -101,7 +105,9 @@ class RigDriverCore {
 
   const DriverConfig& config() const { return c_; }
   const DriverStats& stats() const { return stats_; }
-  const SequenceTracker& sequence() const { return seq_; }
+  const SequenceTracker& sequence() const { return link_.sequence(); }
+  const rig_rt::LinkEndpoint& link() const { return link_; }
+  std::size_t commandSize() const { return link_.packetSize(); }
   const SafetySupervisor& safety() const { return safety_; }
   LatencyWindow& latencies() { return lat_; }
   double lastSetpoint() const { return limiter_.output(); }  // [rad], after limiting
@@ -110,13 +116,12 @@ class RigDriverCore {
 
  private:
   DriverConfig c_;
-  SequenceTracker seq_;
+  rig_rt::LinkEndpoint link_;
   SafetySupervisor safety_;
   CommandLimiter limiter_;
   StateEstimator est_;
   DriverStats stats_;
   LatencyWindow lat_;
-  std::uint32_t cmd_seq_ = 0;
   std::uint64_t last_echo_ = 0;
   bool jackknifed_ = false;
 };
