@@ -129,6 +129,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rig_loss.test)
   add_rostest(test/rig_shutdown.test)
   add_rostest(test/rig_rt_link.test)
+  add_rostest(test/rig_attack.test)
+  add_rostest(test/rig_wrong_key.test)
   # The same closed loop with the real controller node, when it is in the workspace.
   find_package(trailer_control QUIET)
   if(trailer_control_FOUND)

@@ -26,7 +26,7 @@ import rostest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from rig_test_common import (DRIVER, EMULATOR, Monitor, call_trigger,  # noqa: E402
-                             set_emulator_state, wait_param, window_max)
+                             own_rig_rt_pid, set_emulator_state, wait_param, window_max)
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 
 COMMAND_TIMEOUT = 0.1  # rig_driver/config/emulator.yaml [s]
@@ -34,30 +34,10 @@ PERIOD = 0.001         # rig_rt's period [s]
 MEAS_PERIOD = 0.004    # measurement_every 4 [s]
 
 
-def own_rig_rt_pid(port_file):
-    """The pid of the rig_rt this test's launch started (its command line names our port file)."""
-    for d in os.listdir("/proc"):
-        if not d.isdigit():
-            continue
-        try:
-            with open("/proc/%s/cmdline" % d, "rb") as f:
-                args = f.read().split(b"\0")
-        except OSError:
-            continue
-        if args and os.path.basename(args[0]) == b"rig_rt" and port_file.encode() in args:
-            return int(d)
-    return None
-
-
 def node_pid(name):
     master = rosgraph.Master("/rig_rt_link_test")
     code, _, pid = xmlrpc.client.ServerProxy(master.lookupNode(name)).getPid("/rig_rt_link_test")
     return pid
-
-
-FLAKY = ("skipped: failed in about one run in three on a loaded 2-core machine (timed out waiting "
-         "for the link loss or for steering); kept out of the test command until the race is "
-         "found, see rig_rt/doc/rig_rt.md, known issues")
 
 
 class RigRtLink(unittest.TestCase):
@@ -91,6 +71,11 @@ class RigRtLink(unittest.TestCase):
 
     def test_2_estop_neutral_within_one_period(self):
         set_emulator_state(psi2=0.05)  # a large steering command is being applied
+        # Whatever the outcome, the e-stop is reset afterwards: a latch left behind by a failed
+        # assertion made every later test fail (arm refused), which was the "flaky" restart and
+        # driver-kill cases of issue 13.
+        self.addCleanup(set_emulator_state)
+        self.addCleanup(call_trigger, DRIVER + "/reset_estop")
         self.m.wait(lambda m: m.raw.servo_pulse != 15000, 2.0, "a non-neutral servo pulse")
         r = call_trigger(DRIVER + "/estop")
         t_return = time.monotonic()
@@ -104,10 +89,12 @@ class RigRtLink(unittest.TestCase):
             self.assertEqual(raw.servo_pulse, 15000)
             self.assertTrue(raw.status & 1, "e-stop bit")
         self.assertLess(after[0].controller_time_us * 1e-6 - t_return, MEAS_PERIOD + 0.002)
-        self.assertTrue(call_trigger(DRIVER + "/reset_estop").success)
-        set_emulator_state()
 
-    @unittest.skip(FLAKY)
+    def ready_to_arm(self):
+        """Each test starts from a known driver state, not from what the previous one left."""
+        call_trigger(DRIVER + "/reset_estop")
+        self.m.wait(lambda m: m.diag_value("link up") == "True", 20.0, "the link")
+
     def test_3_rig_rt_restart_resyncs(self):
         pid = own_rig_rt_pid(self.port_file)
         self.assertIsNotNone(pid, "rig_rt of this launch not found")
@@ -123,10 +110,14 @@ class RigRtLink(unittest.TestCase):
         if new_port == old_port:
             print("note: the OS gave rig_rt the same port again")
         self.m.wait(lambda m: m.truth is not None and m.state is not None, 5.0, "state again")
+        self.assertEqual(self.m.diag_value("rig sessions"), "2")  # v2: the restart is a session
+        self.ready_to_arm()
         self.hold_straight("after the restart")
 
-    @unittest.skip(FLAKY)
     def test_4_driver_killed_rig_watchdog(self):
+        self.ready_to_arm()
+        if self.m.diag_value("armed") != "True":
+            self.assertTrue(call_trigger(DRIVER + "/arm").success)
         set_emulator_state(psi2=0.05)
         self.m.wait(lambda m: abs(m.target) > 0.01, 2.0, "steering applied")
         pid = node_pid(DRIVER)

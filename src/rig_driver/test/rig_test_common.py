@@ -1,5 +1,6 @@
 """Helpers shared by the rig rostests: topic monitors, service calls, UDP garbage."""
 import math
+import os
 import threading
 import time
 
@@ -24,6 +25,7 @@ class Monitor(object):
         self.raw = None
         self.target = None
         self.diag = None
+        self.state_hist = []   # (wall time, state msg)
         self.truth_hist = []   # (wall time, truth msg)
         self.target_hist = []  # (wall time, servo target)
         self.raw_hist = []
@@ -39,6 +41,8 @@ class Monitor(object):
         with self.lock:
             self.state = m
             self.states += 1
+            self.state_hist.append((time.time(), m))
+            del self.state_hist[:-20000]
 
     def _on_truth(self, m):
         with self.lock:
@@ -119,3 +123,18 @@ def window_max(hist, t0, t1, f):
 
 def finite(x):
     return not (math.isnan(x) or math.isinf(x))
+
+
+def own_rig_rt_pid(port_file):
+    """The pid of the rig_rt this test's launch started (its command line names our port file)."""
+    for d in os.listdir("/proc"):
+        if not d.isdigit():
+            continue
+        try:
+            with open("/proc/%s/cmdline" % d, "rb") as f:
+                args = f.read().split(b"\0")
+        except OSError:
+            continue
+        if args and os.path.basename(args[0]) == b"rig_rt" and port_file.encode() in args:
+            return int(d)
+    return None

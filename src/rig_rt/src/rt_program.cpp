@@ -300,6 +300,7 @@ int runProgram(const ProgramOptions& o) {
   }
   const bool learn_port = net.driver_port == 0;
   bool peer_known = !learn_port;
+  bool provisional = false;  // sending to a PC under another key (learn_port, none authentic yet)
   if (!sock->enableTimestamps())
     std::fprintf(stderr, "rig_rt: WARNING: no kernel receive time stamps (SO_TIMESTAMPNS)\n");
   const int bound_port = ntohs(sock->localAddress().sin_port);
@@ -365,9 +366,29 @@ int runProgram(const ProgramOptions& o) {
       const UdpSocket::Datagram d = sock->receive(buf, sizeof buf, 0);
       if (d.size == 0) break;
       bool from_pc = d.from_peer;
-      const bool valid = rt.controller().authentic(buf, d.size);
+      const DecodeStatus st = rt.controller().link().check(buf, d.size);
+      const bool valid = st == DecodeStatus::kOk;
+      if (!from_pc && learn_port && !peer_known && !provisional &&
+          d.from.sin_addr.s_addr == driver.sin_addr.s_addr &&
+          (st == DecodeStatus::kWrongKey || st == DecodeStatus::kUnauthenticated)) {
+        // A PC under another key (or speaking v1) while no authentic one is known: our
+        // measurements go there too, so that it can report the mismatch with both key ids
+        // rather than a silent link. They carry nothing secret, and any authentic command
+        // takes the peer over at once.
+        sockaddr_in p = driver;
+        p.sin_port = d.from.sin_port;
+        sock->setPeer(p);
+        provisional = true;
+        std::fprintf(stderr, "rig_rt: ERROR: %s from %s\n",
+                     st == DecodeStatus::kWrongKey
+                         ? ("authentication failed (key id " + rt.controller().link().keyId() +
+                            " vs " + toHex(KeyId{buf[8], buf[9], buf[10], buf[11]}) + ")")
+                               .c_str()
+                         : "authentication failed (the PC sends unauthenticated protocol v1)",
+                     toString(p).c_str());
+      }
       if (!from_pc && learn_port && d.from.sin_addr.s_addr == driver.sin_addr.s_addr && valid &&
-          (!peer_known || t - last_peer_cmd_t >= cc.command_timeout)) {
+          (!peer_known || provisional || t - last_peer_cmd_t >= cc.command_timeout)) {
         // A PC (re)starting on a new port: followed only while no command of the known one has
         // been accepted for command_timeout. An authentic packet (MAC) is needed, not a fresh
         // one: the new PC proves its session only in answer to our measurements.
@@ -375,6 +396,7 @@ int runProgram(const ProgramOptions& o) {
         p.sin_port = d.from.sin_port;
         sock->setPeer(p);
         peer_known = from_pc = true;
+        provisional = false;
         last_peer_cmd_t = t;  // the new port keeps the peer for command_timeout
         std::fprintf(stderr, "rig_rt: PC at %s\n", toString(p).c_str());
       }
@@ -397,7 +419,7 @@ int runProgram(const ProgramOptions& o) {
       last_peer_cmd_t = t;  // [s] the newest accepted command
     }
     for (std::size_t n; (n = rt.popOutgoing(t, out)) != 0;) {
-      if (!peer_known) continue;
+      if (!peer_known && !provisional) continue;
       if (sock->send(out, n)) {
         ++k.sent;
         last_meas_ns = nowNs(CLOCK_REALTIME);

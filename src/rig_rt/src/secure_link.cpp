@@ -147,16 +147,14 @@ LinkEndpoint::Verdict LinkEndpoint::receive(const std::uint8_t* d, std::size_t n
   return receiveImpl(d, n, out);
 }
 
-bool LinkEndpoint::authentic(const std::uint8_t* d, std::size_t n) const {
+DecodeStatus LinkEndpoint::check(const std::uint8_t* d, std::size_t n) const {
   AuthFields a;
   if (rx_ == Receives::kMeasurements) {
     MeasurementPacket p;
-    return key_ ? decodeV2(d, n, *key_, p, a) == DecodeStatus::kOk
-                : decode(d, n, p) == DecodeStatus::kOk;
+    return key_ ? decodeV2(d, n, *key_, p, a) : decode(d, n, p);
   }
   CommandPacket p;
-  return key_ ? decodeV2(d, n, *key_, p, a) == DecodeStatus::kOk
-              : decode(d, n, p) == DecodeStatus::kOk;
+  return key_ ? decodeV2(d, n, *key_, p, a) : decode(d, n, p);
 }
 
 template <class P>

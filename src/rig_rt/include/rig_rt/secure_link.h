@@ -70,8 +70,12 @@ class LinkEndpoint {
   // an authentic packet of a stale session).
   Verdict receive(const std::uint8_t* data, std::size_t n, MeasurementPacket& out);
   Verdict receive(const std::uint8_t* data, std::size_t n, CommandPacket& out);
-  // Whether the datagram would authenticate (MAC or CRC), without any state change or count.
-  bool authentic(const std::uint8_t* data, std::size_t n) const;
+  // How the datagram decodes (kOk: it authenticates, by MAC or CRC), without any state change
+  // or count.
+  DecodeStatus check(const std::uint8_t* data, std::size_t n) const;
+  bool authentic(const std::uint8_t* data, std::size_t n) const {
+    return check(data, n) == DecodeStatus::kOk;
+  }
 
   // Seals the next packet: sets p.sequence (the low 32 bits of the counter), writes
   // packetSize() bytes to out and returns that size.
