@@ -23,6 +23,11 @@ LinkKey makeKey(const std::uint8_t* bytes) {
   std::uint8_t h[crypto_hash_sha256_BYTES];
   crypto_hash_sha256(h, k.bytes.data(), kKeyBytes);
   std::memcpy(k.id.data(), h, kKeyIdBytes);
+  static_assert(sizeof(crypto_auth_hmacsha256_state) == kHmacStateBytes, "libsodium's state");
+  crypto_auth_hmacsha256_state st;
+  crypto_auth_hmacsha256_init(&st, k.bytes.data(), kKeyBytes);
+  std::memcpy(k.hmac.data(), &st, sizeof st);
+  sodium_memzero(&st, sizeof st);
   return k;
 }
 

@@ -171,7 +171,7 @@ static_assert(12 + kMeasBody + 4 == kMeasurementSize && 12 + kCmdBody + 4 == kCo
 void macTag(const LinkKey& key, const std::uint8_t* data, std::size_t n, std::uint8_t* tag) {
   std::uint8_t full[crypto_auth_hmacsha256_BYTES];
   crypto_auth_hmacsha256_state st;
-  crypto_auth_hmacsha256_init(&st, key.bytes.data(), kKeyBytes);
+  std::memcpy(&st, key.hmac.data(), sizeof st);  // = crypto_auth_hmacsha256_init(key)
   crypto_auth_hmacsha256_update(&st, data, n);
   crypto_auth_hmacsha256_final(&st, full);
   std::memcpy(tag, full, kMacBytes);

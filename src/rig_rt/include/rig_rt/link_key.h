@@ -25,9 +25,14 @@ class KeyError : public std::runtime_error {
 // Initialises libsodium once (thread-safe); throws KeyError when it cannot.
 void initCrypto();
 
+constexpr std::size_t kHmacStateBytes = 208;  // sizeof(crypto_auth_hmacsha256_state)
+
 struct LinkKey {
   std::array<std::uint8_t, kKeyBytes> bytes{};
   KeyId id{};  // first 4 bytes of SHA-256(bytes)
+  // HMAC-SHA-256 state after the key (inner and outer pad absorbed), copied per packet so that
+  // each MAC costs 3 SHA-256 blocks instead of 5; the same tag as crypto_auth_hmacsha256.
+  alignas(8) std::array<std::uint8_t, kHmacStateBytes> hmac{};
 };
 
 // The key from 32 bytes (computes its id).
