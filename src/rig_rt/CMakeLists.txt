@@ -75,8 +75,8 @@ endif()
 find_path(RIG_RT_SODIUM_INCLUDE_DIR sodium.h)
 find_library(RIG_RT_SODIUM_LIBRARY sodium)
 if(NOT RIG_RT_SODIUM_INCLUDE_DIR OR NOT RIG_RT_SODIUM_LIBRARY)
-  message(FATAL_ERROR "rig_rt needs libsodium (Debian: libsodium-dev; a cross build: libsodium "
-                      "in the sysroot)")
+  message(FATAL_ERROR "${PROJECT_NAME} needs libsodium (Debian: libsodium-dev; a cross build: "
+                      "libsodium in the sysroot)")
 endif()
 
 if(RIG_RT_STATIC_LIBSTDCXX)
@@ -144,7 +144,7 @@ if(RIG_RT_HAVE_SIM)
 endif()
 
 if(NOT RIG_RT_STANDALONE)
-  install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_program ${PROJECT_NAME}_sim rig_keygen
+  install(TARGETS rig_keygen ${PROJECT_NAME}_core ${PROJECT_NAME}_program ${PROJECT_NAME}_sim
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

@@ -4,7 +4,7 @@
   <version>0.1.0</version>
   <description>The real-time side of the 1:10 car-trailer treadmill rig (paper 000, section 4):
     a portable C++17 program (rig_rt) for the rig's computer (NI CompactRIO or any Linux box)
-    with the protocol v1 codec shared with rig_driver, the controller logic (arming, latching
+    with the rig link's protocol library (v2: HMAC-SHA-256 with replay protection and fresh sessions; v1 on request) shared with rig_driver, rig_keygen, the controller logic (arming, latching
     e-stop, command watchdog, servo pulse clamps, measurement filter), a hardware layer with an
     NI FPGA implementation and a simulated rig (the emulator), and a 1 kHz loop that measures
     its own jitter. Builds standalone (no ROS) or as this catkin package.</description>
@@ -14,6 +14,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>eigen</build_depend>
   <build_export_depend>eigen</build_export_depend>
+  <depend>libsodium-dev</depend>
   <depend>trailer_dynamics</depend>
   <test_depend>rosunit</test_depend>
 </package>
