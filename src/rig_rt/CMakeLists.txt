@@ -161,7 +161,7 @@ if(NOT RIG_RT_STANDALONE)
     endforeach()
     catkin_add_gtest(${PROJECT_NAME}_test_program test/test_program.cpp)
     target_link_libraries(${PROJECT_NAME}_test_program ${PROJECT_NAME}_core gtest_main)
-    add_dependencies(${PROJECT_NAME}_test_program ${PROJECT_NAME}_program)
+    add_dependencies(${PROJECT_NAME}_test_program ${PROJECT_NAME}_program rig_keygen)
     target_compile_definitions(${PROJECT_NAME}_test_program PRIVATE
       RIG_RT_BIN="$<TARGET_FILE:${PROJECT_NAME}_program>"
       RIG_RT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" ${RIG_RT_DEFS})
@@ -183,6 +183,7 @@ else()
   target_compile_definitions(${PROJECT_NAME}_test_program PRIVATE
     RIG_RT_BIN="$<TARGET_FILE:${PROJECT_NAME}_program>"
     RIG_RT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" ${RIG_RT_DEFS})
+  add_dependencies(${PROJECT_NAME}_test_program ${PROJECT_NAME}_program rig_keygen)
   add_test(NAME program COMMAND ${PROJECT_NAME}_test_program)
   install(TARGETS ${PROJECT_NAME}_program rig_keygen RUNTIME DESTINATION bin)
   install(DIRECTORY config/ DESTINATION share/rig_rt/config)

@@ -37,10 +37,11 @@ struct Result {
   std::string out, err;
 };
 
-Result run(const std::string& args) {
+// bin: rig_rt, or another program of its directory (rig_keygen).
+Result run(const std::string& args, const std::string& bin = RIG_RT_BIN) {
   const std::string o = tmpPath("out"), e = tmpPath("err");
   Result r;
-  r.status = std::system((std::string(RIG_RT_BIN) + " " + args + " >" + o + " 2>" + e).c_str());
+  r.status = std::system((bin + " " + args + " >" + o + " 2>" + e).c_str());
   r.out = slurp(o);
   r.err = slurp(e);
   std::remove(o.c_str());
@@ -87,6 +88,31 @@ TEST(Program, BadConfigNamesTheKeyAndExitsTwo) {
   EXPECT_EQ(exitCode(r.status), 2);
   EXPECT_NE(r.err.find("rig_host"), std::string::npos) << r.err;
   std::remove(cfg.c_str());
+}
+
+TEST(Keygen, WritesA0600KeyAndPrintsOnlyItsId) {
+  std::string bin = RIG_RT_BIN;
+  bin = bin.substr(0, bin.rfind('/') + 1) + "rig_keygen";
+  EXPECT_EQ(exitCode(run("--help", bin).status), 0);
+  EXPECT_EQ(exitCode(run("", bin).status), 2);
+  EXPECT_EQ(exitCode(run("--out", bin).status), 2);
+  const std::string key = tmpPath("keygen.key");
+  std::remove(key.c_str());
+  Result r = run("--out " + key, bin);
+  ASSERT_EQ(exitCode(r.status), 0) << r.err;
+  struct stat st {};
+  ASSERT_EQ(stat(key.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
+  EXPECT_EQ(st.st_size, 32);
+  const LinkKey k = loadKeyFile(key);
+  EXPECT_EQ(r.out, toHex(k.id) + "\n");  // the key id, nothing else
+  EXPECT_NE(r.err.find(toHex(k.id)), std::string::npos);
+  EXPECT_EQ(exitCode(run("--out " + key, bin).status), 2) << "an existing key is kept";
+  EXPECT_EQ(loadKeyFile(key).bytes, k.bytes);
+  r = run("--force --out " + key, bin);
+  EXPECT_EQ(exitCode(r.status), 0);
+  EXPECT_NE(loadKeyFile(key).bytes, k.bytes);
+  std::remove(key.c_str());
 }
 
 TEST(Program, RefusesToStartWithoutAGoodKeyFile) {
