@@ -115,7 +115,8 @@ class RigClosedLoop(unittest.TestCase):
         if self.loss > 0:
             self.m.wait(lambda m: float(m.diag_value("loss (total)") or 0) > 0.02, 5.0,
                         "loss visible in the diagnostics")
-            for key in ("CRC errors", "duplicates", "out of order"):
+            # Corrupted packets fail the MAC (protocol v2) where v1 counted CRC errors.
+            for key in ("bad MAC", "duplicates", "out of order"):
                 self.assertGreater(int(self.m.diag_value(key)), 0, key)
 
     def test_4_nan_command_rejected(self):
