@@ -14,6 +14,8 @@ is replayed from the new rig's address and port: rejected as a stale session.
 
 With ~mode wrong_key (rig_wrong_key.test) the driver holds another key: the link stays down
 with diagnostics ERROR "authentication failed (key id <driver's> vs <rig's>)"."""
+import collections
+import ctypes
 import os
 import random
 import signal
@@ -50,14 +52,24 @@ def raw_send(src_port, dst_port, payload):
 
 
 class Sniffer(object):
-    """Keeps the UDP payloads seen on lo between two ports, per direction."""
+    """Keeps the UDP payloads seen on lo from two ports, per (source, destination) port. A
+    classic BPF filter in the kernel passes only UDP from those ports, so that the test does not
+    parse (and burn CPU on) the ROS traffic on lo."""
 
-    def __init__(self):
+    def __init__(self, port_a, port_b):
         self.sock = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.ntohs(0x0003))
+        # ldh [12]; jeq IPv4; ldb [23]; jeq UDP; ldh [34] (source port, IHL 5); jeq a; jeq b
+        code = [(0x28, 0, 0, 12), (0x15, 0, 6, 0x0800), (0x30, 0, 0, 23), (0x15, 0, 4, 17),
+                (0x28, 0, 0, 34), (0x15, 1, 0, port_a), (0x15, 0, 1, port_b),
+                (0x06, 0, 0, 0xFFFF), (0x06, 0, 0, 0)]
+        prog = b"".join(struct.pack("HBBI", *c) for c in code)
+        self.buf = ctypes.create_string_buffer(prog)
+        fprog = struct.pack("HL", len(code), ctypes.addressof(self.buf))
+        self.sock.setsockopt(socket.SOL_SOCKET, 26, fprog)  # SO_ATTACH_FILTER
         self.sock.bind(("lo", 0))
         self.sock.settimeout(0.1)
         self.lock = threading.Lock()
-        self.got = []  # (time, src port, dst port, payload)
+        self.got = {}  # (src port, dst port) -> deque of (time, payload)
         self.stop = False
         self.thread = threading.Thread(target=self.run, daemon=True)
         self.thread.start()
@@ -71,18 +83,18 @@ class Sniffer(object):
             if addr[2] != socket.PACKET_HOST or len(frame) < 14 + 28:
                 continue  # each loopback packet is seen twice (outgoing and host)
             ip = frame[14:]
-            if ip[0] >> 4 != 4 or ip[9] != socket.IPPROTO_UDP:
-                continue
             ihl = 4 * (ip[0] & 15)
             sport, dport, ulen, _ = struct.unpack("!HHHH", ip[ihl:ihl + 8])
             with self.lock:
-                self.got.append((time.time(), sport, dport, bytes(ip[ihl + 8:ihl + ulen])))
-                del self.got[:-20000]
+                q = self.got.setdefault((sport, dport), collections.deque(maxlen=5000))
+                q.append((time.time(), bytes(ip[ihl + 8:ihl + ulen])))
 
-    def between(self, sport, dport, t0=0.0, size=None):
+    def between(self, sport, dport, size, n=None):
+        """The payloads of that size from sport to dport (the newest n)."""
         with self.lock:
-            return [p for (t, s, d, p) in self.got
-                    if s == sport and d == dport and t >= t0 and (size is None or len(p) == size)]
+            q = list(self.got.get((sport, dport), ()))[-n:] if n else \
+                list(self.got.get((sport, dport), ()))
+        return [p for (_, p) in q if len(p) == size]
 
     def close(self):
         self.stop = True
@@ -148,7 +160,7 @@ class RigAttack(unittest.TestCase):
         drv_port = wait_param(DRIVER + "/bound_port")
         rig_port = wait_param(EMULATOR + "/rig_port")
         key_id = bytes.fromhex(rospy.get_param("/rig_rt/key_id").strip())
-        sniff = Sniffer()
+        sniff = Sniffer(rig_port, drv_port)
         try:
             self.assertTrue(call_trigger(DRIVER + "/arm").success)
             set_emulator_state(Y=0.01, psi2=0.03)
@@ -160,8 +172,8 @@ class RigAttack(unittest.TestCase):
                         window_max(m.truth_hist, now - 1.0, now, lambda x: abs(x.psi2)) < 0.01 and
                         window_max(m.truth_hist, now - 1.0, now, lambda x: abs(x.Y)) < 0.005)
             self.m.wait(settled, 30.0, "the genuine loop holding the trailer straight")
-            meas_a = sniff.between(rig_port, drv_port, size=MEAS_V2)
-            cmds_a = sniff.between(drv_port, rig_port, size=CMD_V2)
+            meas_a = sniff.between(rig_port, drv_port, MEAS_V2)
+            cmds_a = sniff.between(drv_port, rig_port, CMD_V2)
             self.assertGreater(len(meas_a), 100)
             self.assertGreater(len(cmds_a), 100)
             before = {k: diag_int(self.m, k) for k in
@@ -181,16 +193,14 @@ class RigAttack(unittest.TestCase):
                          v2_forged(b"TRGM", os.urandom(4), MEAS_V2, forged_meas_payload()))
                 raw_send(rig_port, drv_port,
                          v2_forged(b"TRGM", key_id, MEAS_V2, forged_meas_payload()))
-                recent = sniff.between(rig_port, drv_port, t0=time.time() - 0.05, size=MEAS_V2)
-                for p in recent[-3:]:
+                for p in sniff.between(rig_port, drv_port, MEAS_V2, n=3):
                     raw_send(rig_port, drv_port, p)  # replayed at once
                     raw_send(rig_port, drv_port, flipped(p))
                 # As the driver, to the rig.
                 raw_send(drv_port, rig_port, v1_command(seq, 20000))
                 raw_send(drv_port, rig_port,
                          v2_forged(b"TRGC", key_id, CMD_V2, forged_cmd_payload()))
-                rc = sniff.between(drv_port, rig_port, t0=time.time() - 0.05, size=CMD_V2)
-                for p in rc[-3:]:
+                for p in sniff.between(drv_port, rig_port, CMD_V2, n=3):
                     raw_send(drv_port, rig_port, p)
                     raw_send(drv_port, rig_port, flipped(p))
                 if late and time.time() > t0 + 3.0:  # seconds later, 10 per round
