@@ -42,6 +42,7 @@ HELP_TOOLS = (
     ("launch_configs", "gain_sweep", []),
     ("launch_configs", "run_info", []),
     ("rig_driver", "rig_calibrate", []),
+    ("rig_rt", "rig_keygen", []),
     ("trailer_description", "generate_urdf.py", []),
     ("trailer_description", "joint_sliders.py", []),
     ("trailer_description", "rviz_screenshot.py", []),

@@ -8,8 +8,9 @@
    within one measurement period. The rig's controller time is CLOCK_MONOTONIC, as is
    time.monotonic() here.
 3. rig_rt killed (SIGKILL): the driver reports the link lost; roslaunch restarts rig_rt on a new
-   OS-chosen port (port file); the driver follows, resyncs the sequence and reports the link back;
-   it can be armed again and holds the trailer.
+   OS-chosen port (port file); the driver follows, opens the restarted rig's new session
+   (protocol v2: one challenge/echo round trip) and reports the link back; it can be armed again
+   and holds the trailer.
 4. The driver killed (SIGKILL, no goodbye): rig_rt goes neutral by its own watchdog within
    command_timeout plus one period of the driver's last command (as seen on the emulator's
    telemetry, which adds its own transport delay)."""
