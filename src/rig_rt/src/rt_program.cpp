@@ -404,6 +404,10 @@ int runProgram(const ProgramOptions& o) {
         ++k.foreign;
         continue;
       }
+      if (valid && provisional) {  // the provisional PC turned out to hold the key
+        peer_known = true;
+        provisional = false;
+      }
       if (valid && !answered && d.rx_ns > last_meas_ns && last_meas_ns >= 0) {
         const double us = 1e-3 * static_cast<double>(d.rx_ns - last_meas_ns);
         rtt_total.add(us);
