@@ -17,7 +17,7 @@ install(TARGETS ${PROJECT_NAME}_core recorder
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-catkin_install_python(PROGRAMS nodes/run_info scripts/bag_report scripts/gain_sweep
+catkin_install_python(PROGRAMS nodes/run_info nodes/rig_perturb scripts/bag_report scripts/gain_sweep
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/main_job.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -23,6 +23,8 @@
   <arg name="local_port" default="9870" doc="the driver's fixed UDP port (0: OS-chosen)"/>
   <arg name="rig_port_file" default="" doc="file with the rig's port (an emulated rig)"/>
   <arg name="record" default="false"/>
+  <arg name="record_topics" default="state steering_cmd odom joint_states run_info /tf /diagnostics rig_raw rig_perturb/push"
+       doc="topics of the bag (rig_raw: the raw readings and the command round trip)"/>
   <arg name="bag" default=""/>
   <arg name="bag_dir" default="$(optenv HOME /tmp)"/>
   <arg name="rviz" default="false"/>
@@ -64,6 +66,7 @@
     <arg name="bag" value="$(arg bag)"/>
     <arg name="bag_dir" value="$(arg bag_dir)"/>
     <arg name="prefix" value="$(arg scenario)"/>
+    <arg name="topics" value="$(arg record_topics)"/>
   </include>
 
   <include file="$(find launch_configs)/launch/rviz.launch" if="$(arg rviz)">

@@ -4,7 +4,11 @@
      its own process on loopback. No hardware needed; otherwise identical to a rig run. The link
      uses OS-chosen ports (rig_rt writes its port to port_file for the driver), so two emulated
      rigs run side by side (each in its own namespace or with its own master).
-       roslaunch launch_configs rig_emulated.launch record:=true bag:=/tmp/emulated.bag -->
+       roslaunch launch_configs rig_emulated.launch record:=true bag:=/tmp/emulated.bag
+     Pushes without hardware (rig_perturb: psi2 by +-A every N s through rig_emulator/reset),
+     5 % packet loss both ways, armed at once, the run (and its bag) ending after 40 s:
+       roslaunch launch_configs rig_emulated.launch record:=true bag:=/tmp/pushed.bag \
+         perturb:=0.1 perturb_every:=10 loss:=0.05 arm:=true duration:=40 -->
 <launch>
   <arg name="scenario" default="rig_straight"/>
   <arg name="speed" default=""/>
@@ -19,10 +23,30 @@
   <arg name="rviz" default="false"/>
   <arg name="software_gl" default="auto" doc="rviz OpenGL: auto (probe the display) | true (software) | false (the display's)"/>
   <arg name="port_file" default="$(optenv ROS_HOME /tmp)/rig_rt_$(anon rig_emulated).port"/>
+  <arg name="loss" default="0.0" doc="emulated packet loss probability, both directions"/>
+  <arg name="seed" default="1" doc="the emulator's random seed (noise, loss)"/>
+  <arg name="perturb" default="0" doc="push amplitude A [rad] of psi2 (rig_perturb), 0 = no pushes"/>
+  <arg name="perturb_every" default="10" doc="seconds between pushes"/>
+  <arg name="perturb_first" default="$(arg perturb_every)" doc="seconds to the first push"/>
+  <arg name="perturb_count" default="0" doc="number of pushes, 0 = until shut down"/>
+  <arg name="arm" default="false" doc="arm the driver at the start (rig_perturb does it)"/>
+  <arg name="duration" default="0" doc="> 0: the run ends after this many seconds (rig_perturb)"/>
+  <arg name="_perturb_node" value="$(eval float(perturb) > 0 or arm or float(duration) > 0)"/>
 
   <include file="$(find rig_driver)/launch/emulator.launch">
     <arg name="port_file" value="$(arg port_file)"/>
+    <arg name="loss" value="$(arg loss)"/>
+    <arg name="seed" value="$(arg seed)"/>
   </include>
+  <node if="$(arg _perturb_node)" pkg="launch_configs" type="rig_perturb" name="rig_perturb"
+        output="screen" required="$(eval float(duration) > 0)">
+    <param name="amplitude" value="$(arg perturb)"/>
+    <param name="every" value="$(arg perturb_every)"/>
+    <param name="first" value="$(arg perturb_first)"/>
+    <param name="count" value="$(arg perturb_count)"/>
+    <param name="arm" value="$(arg arm)"/>
+    <param name="duration" value="$(arg duration)"/>
+  </node>
   <include file="$(find launch_configs)/launch/rig.launch">
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="speed" value="$(arg speed)"/>

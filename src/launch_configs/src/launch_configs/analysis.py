@@ -129,9 +129,12 @@ def _linfit(x, y, w=None):
     y = np.asarray(y, dtype=float)
     w = np.ones_like(x) if w is None else np.asarray(w, dtype=float)
     sw = np.sqrt(w)
-    A = np.vstack([x, np.ones_like(x)]).T
+    # centred abscissa: wall-clock stamps (~1.7e9 s) would swamp the slope in the least squares
+    x0 = float(x[0]) if x.size else 0.0
+    A = np.vstack([x - x0, np.ones_like(x)]).T
     coef, _, _, _ = np.linalg.lstsq(A * sw[:, None], y * sw, rcond=None)
     yhat = A @ coef
+    coef = np.array([coef[0], coef[1] - coef[0] * x0])
     ybar = float(np.sum(w * y) / np.sum(w))
     ss_res = float(np.sum(w * (y - yhat) ** 2))
     ss_tot = float(np.sum(w * (y - ybar) ** 2))

@@ -130,6 +130,11 @@ def analyse(run, params):
     }
     st = [v for v in summary["settling_time"].values()]
     summary["settling_time_overall"] = None if any(v is None for v in st) else max(st)
+    # perturbation events (rig runs: pushes at any time): the headline becomes theirs unless the
+    # run is one perturbation at the start of the bag (simulation) or a lane change
+    from . import rig_report
+
+    rig_report.add_events(summary, run, params, lane)
     if lane:
         m = analysis.lane_change_metrics(t, run["Y"], lane["width"], lane["start"])
         if m:
@@ -191,7 +196,8 @@ def _plt():
 
 def plot_time_histories(run, summary, path):
     plt = _plt()
-    t = run["t"]
+    t0 = summary.get("time_origin", 0.0)
+    t = run["t"] - t0
     fig, axs = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
     lane = summary.get("lane_change")
     for ax, (key, label) in zip(axs, (("Y", "Y [m]"), ("psi1", "psi1 [rad]"),
@@ -199,16 +205,20 @@ def plot_time_histories(run, summary, path):
         ax.plot(t, run[key], lw=1.0, label=key)
         if key == "Y" and lane:
             ax.axhline(lane["width"], color="0.5", ls="--", lw=0.8, label="target lane")
-            ax.axvline(lane["start"], color="0.5", ls=":", lw=0.8)
+            ax.axvline(lane["start"] - t0, color="0.5", ls=":", lw=0.8)
         if key == "delta" and run.get("command") is not None:
             c = run["command"]
-            ax.plot(c["t"], c["steering_angle"], lw=0.6, alpha=0.7, label="command")
+            ax.plot(c["t"] - t0, c["steering_angle"], lw=0.6, alpha=0.7, label="command")
             ax.legend(loc="upper right", fontsize=8)
         for e in summary["jackknife_events"]:
-            ax.axvline(e["t"], color="r", lw=0.8)
+            ax.axvline(e["t"] - t0, color="r", lw=0.8)
+        for e in summary.get("events") or [] if summary.get("analysis_mode") == "events" else []:
+            ax.axvline(e["onset"] - t0, color="g", lw=0.6, ls="--")
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
-    axs[-1].set_xlabel("t [s]")
+    start = summary.get("t_start_utc")
+    axs[-1].set_xlabel("t [s] from the start of the recording" +
+                       (" (%s)" % start if start else ""))
     axs[0].set_title("%s: %s" % (os.path.basename(run["path"]), summary["verdict"]))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -238,7 +248,8 @@ def plot_path(run, params, path):
 def plot_decay(run, summary, path):
     plt = _plt()
     fig, ax = plt.subplots(figsize=(8, 4))
-    t = run["t"]
+    t0 = summary.get("time_origin", 0.0)
+    t = run["t"] - t0
     for s in ("psi2", "psi1", "Y"):
         f = summary["fits"][s]
         y = np.abs(run[s] - ((summary["lane_change"] or {}).get("width", 0.0)
@@ -246,15 +257,15 @@ def plot_decay(run, summary, path):
         y = np.where(y > 0, y, np.nan)
         line, = ax.semilogy(t, y, lw=0.8, label="|%s|" % s)
         if f["rate"] is not None:
-            tt = np.linspace(f["t_from"], f["t_to"], 50)
-            ax.semilogy(tt, f["amplitude"] * np.exp(-f["rate"] * (tt - f["t_from"])), "--",
+            tt = np.linspace(f["t_from"], f["t_to"], 50) - t0
+            ax.semilogy(tt, f["amplitude"] * np.exp(-f["rate"] * (tt + t0 - f["t_from"])), "--",
                         color=line.get_color(), lw=1.5,
                         label="fit %s: %.4g 1/s" % (s, f["rate"]))
     th = summary.get("theory")
     ax.set_title("decay: fitted rate %s%s" % (
         "n/a" if summary["decay_rate"] is None else "%.4g 1/s" % summary["decay_rate"],
         "" if not th else ", theory %.4g 1/s" % th["decay_rate"]))
-    ax.set_xlabel("t [s]")
+    ax.set_xlabel("t [s] from the start of the recording")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
@@ -336,6 +347,9 @@ def write_markdown(summary, path, figures):
     L.append("| state topic | `%s`, %d samples, t = %.3f ... %.3f s, period %.4g s |" % (
         summary["state_topic"], summary["samples"], summary["t_start"], summary["t_end"],
         summary["sample_period"]))
+    if summary.get("t_start_utc"):
+        L.append("| recording start | %s (times below are from this start) |"
+                 % summary["t_start_utc"])
     L.append("| V | %s m/s |" % _f(p["V"]))
     L.append("| gains P_Y, P_psi1, P_psi2 | %s, %s, %s |" % (_f(p["P_Y"]), _f(p["P_psi1"]),
                                                           _f(p["P_psi2"])))
@@ -352,7 +366,8 @@ def write_markdown(summary, path, figures):
         _f(st["Y"], "%.3f") if st["Y"] is not None else "not settled"))
     L.append("- peak hitch angle |psi2|: %.4g rad (%.2f deg) at t = %.3f s" % (
         summary["peak_hitch_angle"], np.degrees(summary["peak_hitch_angle"]),
-        summary["peak_hitch_time"]))
+        summary["peak_hitch_time"] - (summary.get("time_origin") or 0.0)
+        if summary.get("t_start_utc") else summary["peak_hitch_time"]))
     if summary["jackknife_events"]:
         L.append("- jackknife events: " + "; ".join(
             "t = %.3f s (psi2 = %.3f rad, %s)" % (e["t"], e["psi2"], e["source"])
@@ -367,16 +382,20 @@ def write_markdown(summary, path, figures):
                      "%.3f s" % lc["settling_time"] if lc["settling_time"] is not None
                      else "not settled"))
     m = summary.get("modal") or {}
-    if m.get("rate") is not None:
+    if m.get("rate") is not None and summary.get("analysis_mode") != "events":
         L.append("- poles of the free response (matrix pencil on psi2, psi1, Y over %.2f ... "
                  "%.2f s, order %d, relative residual %.2g): %s" % (
                      m["t_from"], m["t_to"], m["order"], m["residual"] or 0.0,
                      ", ".join("%.5g%+.5gi (share %.2g)" % p for p in m["poles"]
                                if p[2] >= 1e-2)))
-    L.append("\nPeak fits (log of the |x| peaks, one per half-cycle), per signal:")
-    L.append("\n| signal | rate [1/s] | method | points | r^2 | window [s] | omega [rad/s] |")
-    L.append("|---|---|---|---|---|---|---|")
-    for s, f in summary["fits"].items():
+    from . import rig_report
+
+    L.extend(rig_report.markdown(summary))
+    if summary.get("analysis_mode") != "events":
+        L.append("\nPeak fits (log of the |x| peaks, one per half-cycle), per signal:")
+        L.append("\n| signal | rate [1/s] | method | points | r^2 | window [s] | omega [rad/s] |")
+        L.append("|---|---|---|---|---|---|---|")
+    for s, f in (summary["fits"] if summary.get("analysis_mode") != "events" else {}).items():
         L.append("| %s | %s | %s | %d | %s | %s | %s |" % (
             s, _f(f["rate"]), f["method"] or f["message"], f["points"], _f(f["r2"], "%.6f"),
             "n/a" if f["t_from"] is None else "%.2f ... %.2f" % (f["t_from"], f["t_to"]),
@@ -421,7 +440,7 @@ def _jsonable(o):
 
 
 def make_report(run, out_dir, overrides=None, tool=None, theory_enabled=True, chart=True,
-                chart_ranges=None, figures=True):
+                chart_ranges=None, figures=True, identify=True):
     """Analyses a run (from bag_io.read_run), writes out_dir/report.md, summary.json and PNGs.
     out_dir must exist (see prepare_output). Returns the summary."""
     params = apply_overrides(run_parameters(run), overrides)
@@ -431,6 +450,10 @@ def make_report(run, out_dir, overrides=None, tool=None, theory_enabled=True, ch
     else:
         summary["theory"] = None
         summary["theory_error"] = "theory not requested (--no-theory)"
+    from . import rig_report
+
+    rig_report.add_link_and_identification(summary, run, params, out_dir, tool,
+                                           identify and theory_enabled)
     figs = []
     if figures:
         plot_time_histories(run, summary, os.path.join(out_dir, "time_histories.png"))
@@ -441,6 +464,8 @@ def make_report(run, out_dir, overrides=None, tool=None, theory_enabled=True, ch
         figs.append(("Decay-rate fit", "decay.png"))
         if plot_chart_point(summary, os.path.join(out_dir, "chart.png")):
             figs.append(("Gain point on the stability chart", "chart.png"))
+        if rig_report.plot_events(run, summary, os.path.join(out_dir, "events.png")):
+            figs.append(("Perturbation events from their onsets", "events.png"))
     write_markdown(summary, os.path.join(out_dir, "report.md"), figs)
     js = _jsonable(summary)
     with open(os.path.join(out_dir, "summary.json"), "w") as f:

@@ -4,7 +4,8 @@ Interface (doc/interfaces.md):
   trailer_stability roots --params F --speed V --gains PY,Ppsi1,Ppsi2 [--delay TAU] --json
   trailer_stability chart --params F --speed V --ppsi2 P --py A:B:N --ppsi1 A:B:N [--delay TAU]
                           --out chart.csv
-plus the extension flags --filter T_f and --sample T_s (issue 4), passed only when non-zero.
+plus the extension flags --filter T_f, --sample T_s (issue 4) and --lag T_a (actuator lag),
+passed only when non-zero.
 The tool is found with `rosrun trailer_control trailer_stability` unless $TRAILER_STABILITY or
 the tool argument names an executable.
 """
@@ -38,12 +39,14 @@ def write_vehicle_file(vehicle, path):
     return path
 
 
-def _loop_flags(tau, T_f, T_s):
+def _loop_flags(tau, T_f, T_s, T_a=0.0):
     flags = ["--delay", repr(float(tau or 0.0))]
     if T_f:
         flags += ["--filter", repr(float(T_f))]
     if T_s:
         flags += ["--sample", repr(float(T_s))]
+    if T_a:
+        flags += ["--lag", repr(float(T_a))]
     return flags
 
 
@@ -61,11 +64,12 @@ def _run(cmd, timeout):
     return r
 
 
-def roots(params_file, V, gains, tau=0.0, T_f=0.0, T_s=0.0, count=6, tool=None, timeout=120):
+def roots(params_file, V, gains, tau=0.0, T_f=0.0, T_s=0.0, count=6, tool=None, timeout=120,
+          T_a=0.0):
     """Rightmost roots: dict roots [(re, im)], max_re, stable, command."""
     cmd = tool_command(tool) + ["roots", "--params", params_file, "--speed", repr(float(V)),
                                 "--gains", "%r,%r,%r" % tuple(float(g) for g in gains),
-                                "--count", str(int(count)), "--json"] + _loop_flags(tau, T_f, T_s)
+                                "--count", str(int(count)), "--json"] + _loop_flags(tau, T_f, T_s, T_a)
     r = _run(cmd, timeout)
     try:
         j = json.loads(r.stdout)
@@ -77,14 +81,14 @@ def roots(params_file, V, gains, tau=0.0, T_f=0.0, T_s=0.0, count=6, tool=None, 
 
 
 def chart(params_file, V, P_psi2, py_range, ppsi1_range, out_csv, tau=0.0, T_f=0.0, T_s=0.0,
-          tool=None, timeout=1800):
+          tool=None, timeout=1800, T_a=0.0):
     """Stability chart over (P_Y, P_psi1): dict PY (1-D), Ppsi1 (1-D), max_re (2-D [i_psi1, i_py]),
     unstable (2-D), command. Ranges are (a, b, n)."""
     rng = lambda r: "%r:%r:%d" % (float(r[0]), float(r[1]), int(r[2]))  # noqa: E731
     cmd = tool_command(tool) + ["chart", "--params", params_file, "--speed", repr(float(V)),
                                 "--ppsi2", repr(float(P_psi2)), "--py", rng(py_range),
                                 "--ppsi1", rng(ppsi1_range), "--out", out_csv] + \
-        _loop_flags(tau, T_f, T_s)
+        _loop_flags(tau, T_f, T_s, T_a)
     _run(cmd, timeout)
     res = read_chart_csv(out_csv)
     res["command"] = " ".join(shlex.quote(c) for c in cmd)
@@ -94,7 +98,7 @@ def chart(params_file, V, P_psi2, py_range, ppsi1_range, out_csv, tau=0.0, T_f=0
     bcmd = tool_command(tool) + ["boundary", "--params", params_file, "--speed", repr(float(V)),
                                  "--ppsi2", repr(float(P_psi2)), "--py", win(py_range),
                                  "--ppsi1", win(ppsi1_range), "--out", bcsv, "--json"] + \
-        _loop_flags(tau, T_f, T_s)
+        _loop_flags(tau, T_f, T_s, T_a)
     try:
         j = json.loads(_run(bcmd, timeout).stdout)
         res["regions"] = [(int(g["unstable_roots"]), [g["vertices"]] + list(g["holes"]))

@@ -1,0 +1,438 @@
+"""Perturbation events in a recording: onset detection, noise floor, per-event free-response
+analysis and the run summary (numpy only, no ROS; used by bag_report for rig runs).
+
+A rig run is a quiet straight motion interrupted by pushes of the trailer, by hand or through the
+emulator's reset service, at any moment, often several per recording, with sensor noise on
+every signal. The simulated runs' single perturbation at t = 0 is the special case of one event
+at the start of the bag.
+
+Noise floor. The quiet parts of a recording are where every signal stays near its resting value;
+the floor of a signal is NOISE_K times the robust spread (1.4826 MAD) of its quiet samples, i.e.
+the amplitude that noise alone practically never exceeds. It is found iteratively: the spread of
+the whole signal first (pushes are short against the quiet time, the MAD ignores them), then of
+the samples that are not within QUIET_PAD s of a departure.
+
+Onsets. An onset is a departure of psi2, psi1 or Y above ONSET_K floors after a quiet period of
+at least QUIET_MIN s (or from the first sample: the bag starts perturbed), or a jump: a step of
+psi2 (or psi1, Y) between two consecutive samples larger than JUMP_K floors and larger than what
+the signal's own motion explains (a reset of the emulated rig, or a push during a response).
+The onset time is moved back to the last sample still within the floor.
+
+Per event: the free response from the onset to the next onset (or the end, or a jackknife),
+cut where it has decayed into the floor (the fit window is set by the noise floor). Decay rate
+by the matrix pencil on psi2, psi1, Y (analysis.modal_fit_auto), cross-checked by the peak fit
+on psi2 whose floor is the noise floor (peaks at the floor are not fitted); peak |psi2|,
+settling time (into max(2 % of the peak, floor)), verdict with a reason a person can act on.
+"""
+import math
+
+import numpy as np
+
+from . import analysis
+
+SIGNALS = ("psi2", "psi1", "Y")
+NOISE_K = 4.0      # floor = NOISE_K x robust noise spread [-]
+ONSET_K = 3.0      # a departure above ONSET_K floors starts an event [-]
+JUMP_K = 5.0       # a sample-to-sample step above JUMP_K floors is a jump [-]
+QUIET_MIN = 0.5    # quiet time needed before an onset [s]
+QUIET_PAD = 1.0    # samples this close to a departure do not count as quiet [s]
+MIN_WINDOW = 3.0   # shorter free responses are not analysed [s]
+MIN_PEAK_FLOORS = 5.0  # a response whose peak is below this many floors is too small to fit
+MODAL_RESIDUAL = 0.05  # the pencil's rate is used when its relative residual is below this
+
+
+def robust_spread(x):
+    """1.4826 x median absolute deviation about the median (std of Gaussian noise)."""
+    x = np.asarray(x, dtype=float)
+    if x.size == 0:
+        return 0.0
+    return float(1.4826 * np.median(np.abs(x - np.median(x))))
+
+
+def _quantum(x):
+    """Smallest non-zero step between distinct values (the sensor's quantisation), 0 if none."""
+    u = np.unique(np.round(np.asarray(x, dtype=float), 12))
+    if u.size < 2:
+        return 0.0
+    d = np.diff(u)
+    d = d[d > 0]
+    return float(np.min(d)) if d.size else 0.0
+
+
+def _dilate(mask, t, pad):
+    """mask widened by pad [s] on both sides (sorted t)."""
+    out = mask.copy()
+    idx = np.where(mask)[0]
+    if idx.size == 0:
+        return out
+    lo = np.searchsorted(t, t[idx] - pad, side="left")
+    hi = np.searchsorted(t, t[idx] + pad, side="right")
+    diff = np.zeros(t.size + 1, dtype=int)
+    np.add.at(diff, lo, 1)
+    np.add.at(diff, hi, -1)
+    return np.cumsum(diff[:-1]) > 0
+
+
+def _window_sigma(t, x, width=0.5):
+    """Noise spread from the quietest short windows: the residual spread about a straight line
+    in windows of width [s]; the median of the quietest quarter of the windows. Works when the
+    responses fill most of the recording (no long quiet part to take the MAD of)."""
+    edges = np.arange(t[0], t[-1] + width, width)
+    idx = np.searchsorted(t, edges)
+    sig, mean = [], []
+    for a, b in zip(idx[:-1], idx[1:]):
+        if b - a < 8:
+            continue
+        tt, xx = t[a:b] - t[a], x[a:b]
+        c = np.polyfit(tt, xx, 1)
+        sig.append(float(np.std(xx - np.polyval(c, tt))))
+        mean.append(float(np.mean(np.abs(xx))))
+    if not sig:
+        return robust_spread(x), float(np.median(x))
+    sig = np.array(sig)
+    sig = sig[sig > 0] if np.any(sig > 0) else sig  # a signal held constant (not yet armed)
+    k = max(1, sig.size // 4)
+    order = np.argsort(sig)[:k]
+    return float(np.median(sig[order])), 0.0
+
+
+def noise_floors(t, signals, iterations=4, exclude=None):
+    """Per-signal resting value, noise spread and floor from the quiet parts.
+
+    signals: dict name -> array. Returns (floors dict name -> {base, sigma, floor, quantum},
+    quiet mask). A noise-free signal (simulation) gets a floor of 1e-9 x its largest deviation
+    (at least 1e-12), so that only numerical noise counts as quiet.
+    """
+    t = np.asarray(t, dtype=float)
+    ok = np.ones(t.size, dtype=bool) if exclude is None else ~np.asarray(exclude, dtype=bool)
+    # first guess: the quietest short windows; quiet = within that floor of zero
+    loud = ~ok
+    sg0 = {}
+    for name, x in signals.items():
+        x = np.asarray(x, dtype=float)
+        sg, _ = _window_sigma(t, x)
+        sg0[name] = sg
+        loud |= np.abs(x) > max(NOISE_K * sg, _quantum(x[: min(x.size, 5000)]), 1e-12)
+    quiet = ~_dilate(loud, t, QUIET_PAD) & ok
+    if np.count_nonzero(quiet) < max(20, 0.02 * t.size):
+        # no quiet part (responses fill the recording): the quietest windows decide
+        floors = {}
+        for name, x in signals.items():
+            x = np.asarray(x, dtype=float)
+            q = _quantum(x[: min(x.size, 5000)])
+            scale = float(np.max(np.abs(x))) if x.size else 0.0
+            floors[name] = {"base": 0.0, "sigma": sg0[name], "quantum": q,
+                            "floor": max(NOISE_K * sg0[name], 2.0 * q, 1e-9 * scale, 1e-12)}
+        return floors, quiet
+    floors = {}
+    for _ in range(iterations):
+        floors = {}
+        loud = np.zeros(t.size, dtype=bool)
+        for name, x in signals.items():
+            x = np.asarray(x, dtype=float)
+            q = x[quiet] if np.count_nonzero(quiet) >= 20 else x
+            base = float(np.median(q))
+            # the std, not the MAD: a quantised resting signal sits on one count most of the
+            # time (MAD 0) and the few counts around it are the noise
+            sigma = float(np.std(q - base))
+            quantum = _quantum(q[: min(q.size, 5000)])
+            # a quantised resting signal may sit on one count: the floor is at least one count
+            scale = float(np.max(np.abs(x - base))) if x.size else 0.0
+            floor = max(NOISE_K * sigma, NOISE_K * sg0[name], 2.0 * quantum, 1e-9 * scale,
+                        1e-12)
+            floors[name] = {"base": base, "sigma": sigma, "floor": floor, "quantum": quantum}
+            loud |= np.abs(x - base) > floor
+        new_quiet = ~_dilate(loud | ~ok, t, QUIET_PAD)
+        enough = max(20, 0.02 * t.size)
+        if np.count_nonzero(new_quiet) < enough or np.array_equal(new_quiet, quiet):
+            if np.count_nonzero(new_quiet) >= enough:
+                quiet = new_quiet
+            break
+        quiet = new_quiet
+    return floors, quiet
+
+
+def detect_onsets(t, signals, floors, t_end_limit=None):
+    """Onsets: list of dicts {t, index, kind ('start' | 'departure' | 'jump'), signal, size}
+    (size: the departure's or jump's size in floors)."""
+    t = np.asarray(t, dtype=float)
+    n = t.size
+    act = np.zeros(n)  # activity: largest deviation in floors
+    act_sig = np.zeros(n, dtype=int)
+    names = list(signals)
+    jumps = np.zeros(n)
+    jump_sig = np.zeros(n, dtype=int)
+    for k, name in enumerate(names):
+        x = np.asarray(signals[name], dtype=float)
+        f = floors[name]
+        a = np.abs(x - f["base"]) / f["floor"]
+        if name != "psi2":
+            a[1:] = np.minimum(a[1:], 1.0)  # later departures: a push acts on psi2
+            a[0] = a[0] if a[0] > ONSET_K else 0.0
+        better = a > act
+        act[better] = a[better]
+        act_sig[better] = k
+        if n > 12 and name == "psi2":  # a push acts on the hitch angle
+            # steps over 3 samples: the rig's filter spreads a reset over a few samples
+            d = np.zeros(n - 1)
+            d[:-2] = np.abs(x[3:] - x[:-3])
+            dt = np.diff(t)
+            dt3 = np.zeros(n - 1)
+            dt3[:-2] = t[3:] - t[:-3]
+            dt3[-2:] = dt[-2:]
+            rate = np.abs(np.diff(x)) / dt
+            # the signal's own motion: the median rate of change of the neighbours (a response
+            # moves little per sample, a reset a lot in one; a gap of lost samples is a longer
+            # step at the same rate)
+            pad = np.concatenate([np.full(5, rate[0]), rate, np.full(5, rate[-1])])
+            win = np.lib.stride_tricks.sliding_window_view(pad, 11)
+            loc = np.median(np.delete(win, 5, axis=1), axis=1)
+            # and against the amplitude of the last 0.5 s: a push is a sizeable step
+            amp = np.abs(x - f["base"])
+            k_back = max(1, int(round(0.5 / max(float(np.median(dt)), 1e-6))))
+            recent = np.maximum.accumulate(amp)  # placeholder replaced below
+            recent = np.array([amp[max(0, i - k_back):i + 1].max() for i in range(n)]) \
+                if n < 200000 else recent
+            j = np.zeros(n)
+            j[1:] = d / np.maximum(f["floor"] + 3.0 * loc * dt3, 0.15 * recent[:-1])
+            better = j > jumps
+            jumps[better] = j[better]
+            jump_sig[better] = k
+    onsets = []
+    quiet_since = t[0]
+    inside = False
+    last_onset_t = -math.inf
+    for i in range(n):
+        if act[i] <= 1.0:
+            if inside:
+                inside = False
+                quiet_since = t[i]
+            continue
+        # above the floor
+        if not inside:
+            if act[i] > ONSET_K and (i == 0 or t[i] - quiet_since >= QUIET_MIN):
+                # back to the last sample within the floor
+                k = i
+                while k > 0 and act[k - 1] > 1.0:
+                    k -= 1
+                kind = "start" if k == 0 else "departure"
+                onsets.append({"t": float(t[k]), "index": int(k), "kind": kind,
+                               "signal": names[act_sig[i]], "size": float(act[i])})
+                last_onset_t = t[k]
+                inside = True
+                continue
+            if act[i] > ONSET_K:
+                inside = True  # a departure right after a quiet spell too short: part of before
+            continue
+        if jumps[i] > JUMP_K and t[i] - last_onset_t > MIN_WINDOW:
+            onsets.append({"t": float(t[i - 1]), "index": int(i - 1), "kind": "jump",
+                           "signal": names[jump_sig[i]], "size": float(jumps[i])})
+            last_onset_t = t[i]
+    return onsets
+
+
+def _decayed_end(t, x, floor, i0, i1, hold=0.5):
+    """End of the useful part of a free response: the first time after its peak from which
+    |x| stays within 2 floors for hold [s] (plus a margin of hold), else i1."""
+    a = np.abs(x[i0:i1])
+    if a.size == 0:
+        return i1
+    ipk = int(np.argmax(a))
+    below = a <= 2.0 * floor
+    for j in range(ipk, a.size):
+        if below[j]:
+            k = np.searchsorted(t[i0:i1], t[i0 + j] + hold)
+            if k >= a.size:
+                return i1
+            if np.all(below[j:k]):
+                return min(i1, i0 + int(np.searchsorted(t[i0:i1], t[i0 + j] + 2 * hold)))
+    return i1
+
+
+def analyse_event(t, run, floors, i0, i1, jackknife_limit=1.2, number=0, onset=None):
+    """Free response of one event on samples [i0, i1). Returns the event dict."""
+    tt = t[i0:i1]
+    ev = {"number": number, "onset": float(t[i0]), "kind": (onset or {}).get("kind", "start"),
+          "trigger": (onset or {}).get("signal", ""), "window": [float(tt[0]), float(tt[-1])],
+          "verdict": "inconclusive", "reason": "", "decay_rate": None, "omega": None,
+          "rate_method": None, "peak_psi2": None, "peak_time": None, "settling_time": None,
+          "jackknife": None, "fit_window": None, "peak_fit": None, "modal": None,
+          "peak_floors": None}
+    sig = {s: run[s][i0:i1] - floors[s]["base"] for s in SIGNALS}
+    fl = floors["psi2"]["floor"]
+    a2 = np.abs(sig["psi2"])
+    ipk = int(np.argmax(a2))
+    ev["peak_psi2"] = float(run["psi2"][i0 + ipk])
+    ev["peak_time"] = float(tt[ipk] - tt[0])
+    ev["peak_floors"] = float(a2[ipk] / fl)
+    flag = run["jackknifed"][i0:i1]
+    if flag.size and flag[0]:
+        flag = None  # the flag is still set from before this event (latched): |psi2| decides
+    jk = analysis.jackknife_events(tt, run["psi2"][i0:i1], flag, jackknife_limit)
+    span = float(tt[-1] - tt[0])
+    if jk:
+        ev["jackknife"] = jk[0]
+        ev["verdict"] = "jackknife"
+        ev["reason"] = "jackknife %.2f s after the onset (%s)" % (jk[0]["t"] - tt[0],
+                                                                  jk[0]["source"])
+    # fit window: onset to the jackknife or to where the response has reached the floor
+    j_end = len(tt)
+    if jk:
+        j_end = max(2, int(np.searchsorted(tt, jk[0]["t"])))
+    floors_sig = {s: floors[s]["floor"] for s in SIGNALS}
+    ends = [_decayed_end(tt, sig[s], floors_sig[s], 0, j_end) for s in SIGNALS]
+    j_fit = max(ends) if not jk else j_end
+    j_fit = max(j_fit, min(j_end, 10))
+    tf0, tf1 = float(tt[0]), float(tt[j_fit - 1])
+    ev["fit_window"] = [tf0, tf1]
+    # settling: into max(2 % of the peak, floor), from the onset
+    band = max(analysis.SETTLING_BAND * a2[ipk], fl)
+    out = np.where(a2 > band)[0]
+    if out.size and out[-1] < a2.size - 1:
+        ev["settling_time"] = float(tt[out[-1] + 1] - tt[0])
+    elif not out.size:
+        ev["settling_time"] = 0.0
+    if a2[ipk] < MIN_PEAK_FLOORS * fl and not jk:
+        ev["reason"] = ("the response peaks at |psi2| = %.3g rad, only %.1f x the noise floor "
+                        "%.3g rad: push harder (at least %.3g rad) to get a decay rate"
+                        % (a2[ipk], a2[ipk] / fl, fl, 2 * MIN_PEAK_FLOORS * fl))
+        return ev
+    if span < MIN_WINDOW and not jk:
+        ev["reason"] = ("only %.2f s recorded after this onset (until the next push or the end "
+                        "of the recording): leave at least %.1f s after each push"
+                        % (span, 2 * MIN_WINDOW))
+        return ev
+    # peak fit on psi2: floor = the noise floor, so peaks in the noise are not fitted
+    pf = analysis.fit_decay_rate(tt[:j_fit], sig["psi2"][:j_fit], floor=fl, name="psi2") \
+        if j_fit >= 10 else {"rate": None, "message": "window too short"}
+    ev["peak_fit"] = {k: pf.get(k) for k in ("rate", "method", "points", "r2", "t_from",
+                                             "t_to", "omega", "amplitude", "message")}
+    modal = None
+    if j_fit >= 20 and tf1 - tf0 > 0.2:
+        modal = analysis.modal_fit_auto(tt, [sig[s] for s in SIGNALS], tf0, tf1)
+        ev["modal"] = {k: modal.get(k) for k in ("rate", "omega", "poles", "order", "t_from",
+                                                 "t_to", "residual", "message")}
+    use_modal = modal is not None and modal["rate"] is not None and \
+        modal["residual"] is not None and modal["residual"] < MODAL_RESIDUAL
+    if use_modal:
+        ev.update(decay_rate=modal["rate"], omega=modal["omega"], rate_method="matrix pencil")
+    elif pf.get("rate") is not None and (pf.get("r2") or 0) > 0.9:
+        ev.update(decay_rate=pf["rate"], omega=pf.get("omega"), rate_method="peaks")
+    if jk:
+        return ev
+    rate = ev["decay_rate"]
+    # amplitudes: the peak against the end of the window, both compared above the floor
+    tail = a2[max(0, int(0.9 * a2.size)):]
+    a_end = float(np.max(tail)) if tail.size else 0.0
+    a_pk = float(a2[ipk])
+    if rate is not None and rate > 1e-3:
+        if a_end > a_pk and a_end > fl:
+            ev["verdict"], ev["reason"] = "inconclusive", (
+                "fitted decay %.4g 1/s but |psi2| is larger at the end of the window (%.3g rad) "
+                "than at its peak after the onset (%.3g rad): a second push or a disturbance "
+                "inside the window" % (rate, a_end, a_pk))
+        else:
+            ev["verdict"], ev["reason"] = "stable", (
+                "decay rate %.4g 1/s (%s), |psi2| from %.3g rad to %s" % (
+                    rate, ev["rate_method"], a_pk,
+                    "the noise floor" if a_end <= fl else "%.3g rad" % a_end))
+    elif rate is not None and rate < -1e-3:
+        ev["verdict"], ev["reason"] = "unstable", "growth rate %.4g 1/s (%s)" % (
+            -rate, ev["rate_method"])
+    elif rate is not None:
+        ev["verdict"], ev["reason"] = "marginal", "rate %.3g 1/s within +-0.001 of zero" % rate
+    elif a_end <= fl and ev["settling_time"] is not None:
+        ev["verdict"], ev["reason"] = "stable", (
+            "|psi2| fell from %.3g rad into the noise floor %.3g rad (settled after %.2f s; no "
+            "clean exponential to fit)" % (a_pk, fl, ev["settling_time"]))
+    elif a_end > 2 * a_pk:
+        ev["verdict"], ev["reason"] = "unstable", "amplitude more than doubled within the window"
+    else:
+        ev["reason"] = ("no clean exponential in the %.2f s window (peak fit: %s; pencil "
+                        "residual %s): record longer between pushes" % (
+                            tf1 - tf0, pf.get("message") or "r^2 %.3f" % (pf.get("r2") or 0),
+                            "n/a" if modal is None or modal["residual"] is None
+                            else "%.3g" % modal["residual"]))
+    return ev
+
+
+def analyse_events(run, jackknife_limit=1.2, t_end=None):
+    """All events of a run (bag_io.read_run's dict). Returns dict floors, onsets, events, summary.
+    t_end: analyse only up to this time (a lane change starts there)."""
+    t = np.asarray(run["t"], dtype=float)
+    n_all = t.size
+    if t_end is not None:
+        n_all = int(np.searchsorted(t, t_end, side="right"))
+    t = t[:n_all]
+    signals = {s: np.asarray(run[s], dtype=float)[:n_all] for s in SIGNALS}
+    jk = np.asarray(run["jackknifed"], dtype=bool)[:n_all] | \
+        (np.abs(signals["psi2"]) > jackknife_limit)
+    floors, quiet = noise_floors(t, signals, exclude=jk)
+    onsets = detect_onsets(t, signals, floors)
+    sub = dict(run)
+    for s in SIGNALS:
+        sub[s] = signals[s]
+    sub["jackknifed"] = np.asarray(run["jackknifed"], dtype=bool)[:n_all]
+    events = []
+    for k, o in enumerate(onsets):
+        i0 = o["index"]
+        i1 = onsets[k + 1]["index"] if k + 1 < len(onsets) else n_all
+        if i1 - i0 < 10:
+            continue
+        events.append(analyse_event(t, sub, floors, i0, i1, jackknife_limit, len(events) + 1, o))
+    return {"floors": floors, "quiet_fraction": float(np.mean(quiet)) if quiet.size else 0.0,
+            "onsets": onsets, "events": events, "summary": summarise(events, floors, t)}
+
+
+def summarise(events, floors, t):
+    """Run summary over the events: verdict, median rate, spread."""
+    s = {"events": len(events), "verdicts": {}, "median_rate": None, "rate_spread": None,
+         "rate_min": None, "rate_max": None, "rate_iqr": None, "median_omega": None,
+         "median_peak_psi2": None, "median_settling_time": None, "verdict": None, "reason": ""}
+    for e in events:
+        s["verdicts"][e["verdict"]] = s["verdicts"].get(e["verdict"], 0) + 1
+    if not events:
+        f = floors.get("psi2", {})
+        s["verdict"] = "quiet"
+        s["reason"] = ("no perturbation in the %.1f s recording: psi2, psi1 and Y stay within "
+                       "their noise floors (psi2 +-%.3g rad); push the trailer (or use "
+                       "rig_emulated.launch perturb:=A) to measure a decay"
+                       % (float(t[-1] - t[0]) if len(t) else 0.0, f.get("floor", 0.0)))
+        return s
+    rates = np.array([e["decay_rate"] for e in events if e["decay_rate"] is not None
+                      and e["verdict"] in ("stable", "unstable", "marginal")])
+    if rates.size:
+        s["median_rate"] = float(np.median(rates))
+        s["rate_min"], s["rate_max"] = float(rates.min()), float(rates.max())
+        s["rate_spread"] = float(np.std(rates, ddof=1)) if rates.size > 1 else 0.0
+        q1, q3 = np.percentile(rates, [25, 75])
+        s["rate_iqr"] = float(q3 - q1)
+    om = [e["omega"] for e in events if e["omega"] is not None and e["verdict"] == "stable"]
+    if om:
+        s["median_omega"] = float(np.median(om))
+    s["median_peak_psi2"] = float(np.median([abs(e["peak_psi2"]) for e in events]))
+    st = [e["settling_time"] for e in events if e["settling_time"] is not None]
+    if st:
+        s["median_settling_time"] = float(np.median(st))
+    v = s["verdicts"]
+    bad = v.get("unstable", 0) + v.get("jackknife", 0)
+    good = v.get("stable", 0)
+    if bad and not good:
+        s["verdict"] = "unstable"
+        s["reason"] = "%d of %d events unstable or jackknifed" % (bad, len(events))
+    elif good and not bad:
+        s["verdict"] = "stable"
+        s["reason"] = "%d of %d events stable, median decay rate %s 1/s" % (
+            good, len(events), "n/a" if s["median_rate"] is None else "%.4g" % s["median_rate"])
+    elif good and bad:
+        s["verdict"] = "inconclusive"
+        s["reason"] = ("events disagree: %d stable, %d unstable or jackknifed: the gain point "
+                       "is near the boundary or the pushes differ in size (see the event table)"
+                       % (good, bad))
+    elif v.get("marginal"):
+        s["verdict"] = "marginal"
+        s["reason"] = "%d events with a rate within +-0.001 1/s of zero" % v["marginal"]
+    else:
+        s["verdict"] = "inconclusive"
+        s["reason"] = "; ".join(sorted(set(e["reason"] for e in events)))
+    return s
