@@ -97,6 +97,27 @@ def _group_chart(gi, key, pts, out_dir, tool, theory_enabled, n, ranges=None, pn
             info["error"] = str(e)
     elif theory_enabled:
         info["error"] = "vehicle, V or P_psi2 unknown"
+    ident, chart_id = None, None
+    rig_pts = [s for s in pts if s.get("analysis_mode") == "events" and s.get("events")]
+    if theory_enabled and chart is not None and rig_pts:
+        # the rig's own delay and lag, identified from all stable events of the group, and the
+        # boundary with them (paper 000 Fig. 5: measured points, ideal and "real" boundary)
+        from . import rig_ident
+
+        try:
+            ident = rig_ident.identify([{
+                "params_file": pf, "V": V, "T_f": T_f, "T_s": T_s, "bag": s["bag"],
+                "gains": (s["parameters"]["P_Y"], s["parameters"]["P_psi1"], P2),
+                "events": s["events"]} for s in rig_pts], tool=tool)
+            ident.pop("grids", None)
+            if ident.get("tau") is not None:
+                chart_id = theory.chart(pf, V, P2, rng_y, rng_1,
+                                        os.path.join(tdir, "chart_identified.csv"),
+                                        tau + ident["tau"], T_f, T_s, tool=tool,
+                                        T_a=ident["lag"])
+        except theory.TheoryError as e:
+            info["error"] = "identified-delay chart: %s" % e
+    info["identification"] = ident
     if chart is not None:
         # theory verdict at each measured point, by nearest grid cell
         agree = 0
@@ -120,8 +141,25 @@ def _group_chart(gi, key, pts, out_dir, tool, theory_enabled, n, ranges=None, pn
         ax.set_title(title + " (no theory)")
         ax.set_xlabel("P_Y [rad/m]")
         ax.set_ylabel("P_psi1 [-]")
+    if chart_id is not None and chart_id.get("boundary"):
+        first = True
+        for kind, xs, ys in chart_id["boundary"]:
+            if kind != "static":
+                ax.plot(xs, ys, color="m", lw=1.5, ls="--",
+                        label="boundary, identified tau %.3g s + T_a %.3g s"
+                        % (ident["tau"], ident["lag"]) if first else None)
+                first = False
+    # one marker per event of the rig runs (spread a little around the gain point)
+    for s in rig_pts:
+        n = len(s["events"])
+        for k, e in enumerate(s["events"]):
+            dx = (k - 0.5 * (n - 1)) * 0.01 * (rng_y[1] - rng_y[0])
+            m, c = {"stable": ("o", "g"), "unstable": ("x", "r"),
+                    "jackknife": ("X", "darkred")}.get(e["verdict"], ("^", "0.4"))
+            ax.plot([s["parameters"]["P_Y"] + dx], [s["parameters"]["P_psi1"]], m, color=c,
+                    ms=4, mew=1, ls="none", alpha=0.8)
     style = {"stable": ("o", "g"), "unstable": ("x", "r"), "marginal": ("s", "orange"),
-             "inconclusive": ("^", "0.4")}
+             "inconclusive": ("^", "0.4"), "quiet": ("d", "0.6")}
     for v, (m, c) in style.items():
         sel = [s for s in pts if s["verdict"] == v]
         if sel:
@@ -158,6 +196,14 @@ def _write_md(folder, points, skipped, charts, path):
         if c["agree"] is not None:
             L.append("measured verdict equals the linear theory at %d of %d points.\n"
                      % (c["agree"], c["n"]))
+        idf = c.get("identification")
+        if idf and idf.get("tau") is not None:
+            L.append("identified from %d stable events: tau = %.4g s +- %s s, T_a = %.4g s +- "
+                     "%s s (dashed boundary).\n" % (
+                         idf["events_used"], idf["tau"],
+                         "n/a" if idf["tau_error"] is None else "%.2g" % idf["tau_error"],
+                         idf["lag"],
+                         "n/a" if idf["lag_error"] is None else "%.2g" % idf["lag_error"]))
         L.append("![chart](%s)\n" % c["png"])
     L.append("| bag | P_Y | P_psi1 | verdict | decay rate [1/s] | peak psi2 [rad] |")
     L.append("|---|---|---|---|---|---|")

@@ -20,25 +20,29 @@ The onset time is moved back to the last sample still within the floor.
 
 Per event: the free response from the onset to the next onset (or the end, or a jackknife),
 cut where it has decayed into the floor (the fit window is set by the noise floor). Decay rate
-by the matrix pencil on psi2, psi1, Y (analysis.modal_fit_auto), cross-checked by the peak fit
-on psi2 whose floor is the noise floor (peaks at the floor are not fitted); peak |psi2|,
-settling time (into max(2 % of the peak, floor)), verdict with a reason a person can act on.
+by a fit of the slow modes (a real root and/or a pair) to psi2, psi1, Y from SKIP s after the
+onset (free_response.fit_modes); the matrix pencil (analysis.modal_fit_auto) and the peak fit
+on psi2 whose floor is the noise floor (peaks at the floor are not fitted) are kept as
+cross-checks and stand in when the mode fit fails; peak |psi2|, settling time (into max(2 % of
+the peak, floor)), verdict with a reason a person can act on.
 """
 import math
 
 import numpy as np
 
-from . import analysis
+from . import analysis, free_response
 
 SIGNALS = ("psi2", "psi1", "Y")
 NOISE_K = 4.0      # floor = NOISE_K x robust noise spread [-]
-ONSET_K = 3.0      # a departure above ONSET_K floors starts an event [-]
-JUMP_K = 5.0       # a sample-to-sample step above JUMP_K floors is a jump [-]
+ONSET_K = 5.0      # a departure above ONSET_K floors starts an event [-]
+JUMP_K = 2.5       # a 3-sample step this many times what noise and motion explain is a jump [-]
 QUIET_MIN = 0.5    # quiet time needed before an onset [s]
 QUIET_PAD = 1.0    # samples this close to a departure do not count as quiet [s]
 MIN_WINDOW = 3.0   # shorter free responses are not analysed [s]
 MIN_PEAK_FLOORS = 5.0  # a response whose peak is below this many floors is too small to fit
 MODAL_RESIDUAL = 0.05  # the pencil's rate is used when its relative residual is below this
+SKIP = 0.5         # the mode fit starts this long after the onset (the push, the fast roots) [s]
+MODE_RESIDUAL = 0.3  # the mode fit's rate is used when its relative residual is below this
 
 
 def robust_spread(x):
@@ -184,9 +188,10 @@ def detect_onsets(t, signals, floors, t_end_limit=None):
             # the signal's own motion: the median rate of change of the neighbours (a response
             # moves little per sample, a reset a lot in one; a gap of lost samples is a longer
             # step at the same rate)
-            pad = np.concatenate([np.full(5, rate[0]), rate, np.full(5, rate[-1])])
-            win = np.lib.stride_tricks.sliding_window_view(pad, 11)
-            loc = np.median(np.delete(win, 5, axis=1), axis=1)
+            # (41 samples: the filtered step of a reset, a few samples long, does not move it)
+            pad = np.concatenate([np.full(20, rate[0]), rate, np.full(20, rate[-1])])
+            win = np.lib.stride_tricks.sliding_window_view(pad, 41)
+            loc = np.median(win, axis=1)
             # and against the amplitude of the last 0.5 s: a push is a sizeable step
             amp = np.abs(x - f["base"])
             k_back = max(1, int(round(0.5 / max(float(np.median(dt)), 1e-6))))
@@ -194,7 +199,7 @@ def detect_onsets(t, signals, floors, t_end_limit=None):
             recent = np.array([amp[max(0, i - k_back):i + 1].max() for i in range(n)]) \
                 if n < 200000 else recent
             j = np.zeros(n)
-            j[1:] = d / np.maximum(f["floor"] + 3.0 * loc * dt3, 0.15 * recent[:-1])
+            j[1:] = d / np.maximum(f["floor"] + 1.5 * loc * dt3, 0.02 * recent[:-1])
             better = j > jumps
             jumps[better] = j[better]
             jump_sig[better] = k
@@ -203,6 +208,14 @@ def detect_onsets(t, signals, floors, t_end_limit=None):
     inside = False
     last_onset_t = -math.inf
     for i in range(n):
+        # a jump (a reset, a push during a response) starts an event wherever it happens
+        if onsets and jumps[i] > JUMP_K and t[i] - last_onset_t > MIN_WINDOW:
+            k = min(n - 1, i + 2)  # after the (3-sample) step: the free response starts there
+            onsets.append({"t": float(t[k]), "index": int(k), "kind": "jump",
+                           "signal": names[jump_sig[i]], "size": float(jumps[i])})
+            last_onset_t = t[i]
+            inside = True
+            continue
         if act[i] <= 1.0:
             if inside:
                 inside = False
@@ -210,11 +223,16 @@ def detect_onsets(t, signals, floors, t_end_limit=None):
             continue
         # above the floor
         if not inside:
-            if act[i] > ONSET_K and (i == 0 or t[i] - quiet_since >= QUIET_MIN):
-                # back to the last sample within the floor
+            at_start = not onsets and t[i] - t[0] < QUIET_MIN
+            if act[i] > ONSET_K and (at_start or t[i] - quiet_since >= QUIET_MIN) and \
+                    t[i] - last_onset_t > MIN_WINDOW:
+                # back to the last sample within the floor; a departure within the first
+                # QUIET_MIN s is the run's initial perturbation (simulation: t = 0)
                 k = i
                 while k > 0 and act[k - 1] > 1.0:
                     k -= 1
+                if at_start:
+                    k = 0
                 kind = "start" if k == 0 else "departure"
                 onsets.append({"t": float(t[k]), "index": int(k), "kind": kind,
                                "signal": names[act_sig[i]], "size": float(act[i])})
@@ -224,10 +242,6 @@ def detect_onsets(t, signals, floors, t_end_limit=None):
             if act[i] > ONSET_K:
                 inside = True  # a departure right after a quiet spell too short: part of before
             continue
-        if jumps[i] > JUMP_K and t[i] - last_onset_t > MIN_WINDOW:
-            onsets.append({"t": float(t[i - 1]), "index": int(i - 1), "kind": "jump",
-                           "signal": names[jump_sig[i]], "size": float(jumps[i])})
-            last_onset_t = t[i]
     return onsets
 
 
@@ -257,7 +271,7 @@ def analyse_event(t, run, floors, i0, i1, jackknife_limit=1.2, number=0, onset=N
           "verdict": "inconclusive", "reason": "", "decay_rate": None, "omega": None,
           "rate_method": None, "peak_psi2": None, "peak_time": None, "settling_time": None,
           "jackknife": None, "fit_window": None, "peak_fit": None, "modal": None,
-          "peak_floors": None}
+          "mode_fit": None, "peak_floors": None}
     sig = {s: run[s][i0:i1] - floors[s]["base"] for s in SIGNALS}
     fl = floors["psi2"]["floor"]
     a2 = np.abs(sig["psi2"])
@@ -314,7 +328,25 @@ def analyse_event(t, run, floors, i0, i1, jackknife_limit=1.2, number=0, onset=N
                                                  "t_to", "residual", "message")}
     use_modal = modal is not None and modal["rate"] is not None and \
         modal["residual"] is not None and modal["residual"] < MODAL_RESIDUAL
-    if use_modal:
+    # the headline: a few slow modes fitted to psi2, psi1, Y after the push (free_response)
+    mf = None
+    j_skip = int(np.searchsorted(tt, tf0 + SKIP))
+    if j_fit - j_skip >= 50 and tf1 - tt[j_skip] > 1.0:
+        guesses = []
+        if pf.get("rate") is not None and pf.get("omega"):
+            guesses.append((pf["rate"], pf["omega"]))
+        if use_modal:
+            guesses.append((modal["rate"], modal["omega"] or 0.0))
+        ts = tt[j_skip:j_fit] - tt[j_skip]
+        mf = free_response.fit_modes(ts, [sig[s][j_skip:j_fit] for s in SIGNALS],
+                                     [floors_sig[s] for s in SIGNALS], guesses)
+        if mf is not None:
+            mf["t_from"], mf["t_to"] = float(tt[j_skip]), tf1
+            ev["mode_fit"] = mf
+    if mf is not None and mf["residual"] < MODE_RESIDUAL:
+        ev.update(decay_rate=mf["rate"], omega=mf["omega"], rate_method="mode fit (%s)"
+                  % mf["model"])
+    elif use_modal:
         ev.update(decay_rate=modal["rate"], omega=modal["omega"], rate_method="matrix pencil")
     elif pf.get("rate") is not None and (pf.get("r2") or 0) > 0.9:
         ev.update(decay_rate=pf["rate"], omega=pf.get("omega"), rate_method="peaks")

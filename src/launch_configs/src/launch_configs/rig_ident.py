@@ -29,6 +29,7 @@ from . import theory
 TAU_GRID = np.round(np.arange(0.0, 0.0801, 0.008), 6)  # [s]
 LAG_GRID = np.round(np.arange(0.0, 0.1001, 0.01), 6)  # [s]
 MIN_SHARE = 0.05  # measured poles carrying less of the response are not fitted [-]
+IM_WEIGHT = 0.3   # weight of the frequency in matching a measured pole to a root [-]
 
 
 def _stats(x):
@@ -112,7 +113,10 @@ def default_tool(tool=None):
 
 def measured_poles(ev):
     """The poles of an event's free response worth fitting: list of complex (upper half-plane
-    for a pair), from its matrix-pencil fit."""
+    for a pair), from its mode fit (free_response), else from its matrix-pencil fit."""
+    mf = ev.get("mode_fit") or {}
+    if mf.get("poles") and mf.get("residual") is not None and mf["residual"] < 0.3:
+        return [complex(re, im) for re, im in mf["poles"] if -15.0 < re < 5.0]
     m = ev.get("modal") or {}
     if not m.get("poles") or m.get("residual") is None or m["residual"] > 0.05:
         return []
@@ -131,8 +135,13 @@ def _cost(meas, th_roots):
     th = np.array([complex(r[0], abs(r[1])) for r in th_roots])
     c = 0.0
     for s in meas:
-        d = np.min(np.abs(th - s)) / max(abs(s), 1e-3)
-        c += d * d
+        # nearest root; the decay (real part) is what is fitted, the frequency only picks the
+        # matching root (IM_WEIGHT): the emulated and the real rig oscillate a little slower
+        # than any delay and lag explain, and that must not pull the decay off
+        d = np.abs(th.real - s.real) + IM_WEIGHT * np.abs(th.imag - s.imag)
+        k = int(np.argmin(d))
+        e = (th[k].real - s.real) / max(abs(s.real), 1e-3)
+        c += e * e
     return c
 
 
