@@ -1,18 +1,22 @@
 #!/usr/bin/python3
 """bag_report on emulated-rig bags recorded here in real time (issue 17): rig_emulated.launch
-with the sensor noise of the emulator, 5 % packet loss both ways, armed at once, pushed by
-rig_perturb (perturb:=A, psi2 by +-A every 10 s, 3 pushes), each run ending after 33 s; one
-quiet bag (armed, no push). Own master on an OS-chosen port per bag (sweep.run_point's way).
+with the emulator's sensor noise and quantisation, 5 % packet loss both ways, armed at once,
+pushed by rig_perturb (perturb:=A: psi2 by +-0.03 rad every 12 s, 3 pushes), each run ending
+after 39 s; an unstable point (3 pushes, 33 s) and a quiet bag (armed, no push, 15 s). Four
+bags, own master on an OS-chosen port each (sweep.start_master).
 
-Expected numbers come from the engine (trailer_stability roots, called here), not from
-bag_report:
-- stable point (P_Y -10, P_psi1 11, P_psi2 10, V -0.3): every push found, every event stable;
-  the linear theory with the delay and lag bag_report identified, computed here with
-  trailer_stability, has the measured median decay within 5 %, each event within 10 %;
-- unstable point (P_psi1 12.5, unstable in the theory with and without delay): every event
-  unstable or jackknife;
+Expected numbers come from the engine (trailer_stability roots, called here through
+launch_configs.theory), not from bag_report's own output:
+- stable points (P_psi2 10, V -0.3 m/s; P_Y, P_psi1 = -12, 11.5 and -14, 11.5): every push is
+  found, every event is stable, and the engine's decay for the run's gains with the delay and
+  lag bag_report identified is within 5 % of every event's measured decay; the ideal theory (no
+  delay, no lag) is more than 15 % off (the mismatch the identification explains);
+- the batch view identifies one delay and lag from both stable bags; with them the engine's
+  decay is within 5 % of each stable bag's median;
+- unstable point (-10, 12.5: unstable in the ideal theory): every event unstable or jackknife;
 - quiet bag: verdict quiet, no event, no decay rate.
 """
+import csv
 import json
 import os
 import shutil
@@ -25,8 +29,10 @@ from launch_configs import sweep
 HERE = os.path.dirname(os.path.abspath(__file__))
 BAG_REPORT = os.path.join(os.path.dirname(HERE), "scripts", "bag_report")
 COMMON = ["loss:=0.05", "arm:=true"]
-PUSHES = ["perturb:=0.03", "perturb_every:=10", "perturb_first:=3", "perturb_count:=3",
-          "duration:=33"]
+PUSHES = ["perturb:=0.03", "perturb_every:=12", "perturb_first:=3", "perturb_count:=3",
+          "duration:=39"]
+UNSTABLE_PUSHES = ["perturb:=0.03", "perturb_every:=10", "perturb_first:=3",
+                   "perturb_count:=3", "duration:=33"]
 
 
 def record(bag, args, timeout=150):
@@ -54,6 +60,13 @@ def report(bag, out):
         return json.load(f), r
 
 
+def batch(folder, out):
+    r = subprocess.run(["/usr/bin/python3", BAG_REPORT, "--batch", folder, "--out", out,
+                        "--force", "--json"], capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stderr[-3000:]
+    return json.loads(r.stdout)
+
+
 def tool():
     from launch_configs import rig_ident
 
@@ -61,6 +74,7 @@ def tool():
 
 
 def theory_rate(summary, tau, lag):
+    """The engine's decay rate and stability for the run's vehicle and gains."""
     from launch_configs import theory
 
     p = summary["parameters"]
@@ -70,15 +84,22 @@ def theory_rate(summary, tau, lag):
     return -r["max_re"], r["stable"]
 
 
+def rel(a, b):
+    return abs(a - b) / abs(b)
+
+
 class RigBags(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.dir = tempfile.mkdtemp(prefix="rig_bags_")
-        cls.stable = record(os.path.join(cls.dir, "stable.bag"),
-                            PUSHES + ["P_Y:=-10", "P_psi1:=11"])
-        cls.unstable = record(os.path.join(cls.dir, "unstable.bag"),
-                              PUSHES + ["P_Y:=-10", "P_psi1:=12.5"])
-        cls.quiet = record(os.path.join(cls.dir, "quiet.bag"), ["duration:=15"])
+        bags = os.path.join(cls.dir, "bags")
+        os.makedirs(bags)
+        cls.stable = [record(os.path.join(bags, "stable_%d.bag" % k), PUSHES + g) for k, g in
+                      enumerate((["P_Y:=-12", "P_psi1:=11.5"], ["P_Y:=-14", "P_psi1:=11.5"]))]
+        cls.unstable = record(os.path.join(bags, "unstable.bag"),
+                              UNSTABLE_PUSHES + ["P_Y:=-10", "P_psi1:=12.5"])
+        cls.quiet = record(os.path.join(bags, "quiet.bag"), ["duration:=15"])
+        cls.bags = bags
 
     @classmethod
     def tearDownClass(cls):
@@ -86,8 +107,9 @@ class RigBags(unittest.TestCase):
             return
         shutil.rmtree(cls.dir, ignore_errors=True)
 
-    def test_stable_point(self):
-        s, _ = report(self.stable, os.path.join(self.dir, "stable_report"))
+    def check_stable(self, k):
+        out = os.path.join(self.dir, "stable_%d_report" % k)
+        s, _ = report(self.stable[k], out)
         self.assertEqual(s["analysis_mode"], "events")
         ev = s["events"]
         self.assertEqual(len(ev), 3, [(e["onset"], e["verdict"], e["reason"]) for e in ev])
@@ -96,27 +118,57 @@ class RigBags(unittest.TestCase):
         self.assertEqual(s["verdict"], "stable")
         # the relative time axes and the absolute start in the header
         self.assertTrue(s["t_start_utc"].startswith("20"))
-        md = open(os.path.join(self.dir, "stable_report", "report.md")).read()
+        md = open(os.path.join(out, "report.md")).read()
         self.assertIn("recording start", md)
-        self.assertTrue(os.path.isfile(os.path.join(self.dir, "stable_report", "events.png")))
+        self.assertIn("Effective delay and actuator lag", md)
+        self.assertTrue(os.path.isfile(os.path.join(out, "events.png")))
         lat = s["latency"]
-        self.assertIsNotNone(lat["controller"])
-        self.assertIsNotNone(lat["round_trip"])
         self.assertLess(lat["controller"]["median"], 0.05)
+        self.assertLess(lat["round_trip"]["median"], 0.05)
+        self.assertEqual(lat["round_trip_source"], "rig_raw latency")
         idf = s["identification"]
         self.assertIsNotNone(idf["tau"], idf.get("message"))
+        self.assertIsNotNone(idf["total_error"])
         rate, stable = theory_rate(s, idf["tau"], idf["lag"])
         self.assertTrue(stable)
-        med = s["event_summary"]["median_rate"]
-        self.assertLess(abs(med - rate) / rate, 0.05, (med, rate, idf))
         for e in ev:
-            self.assertLess(abs(e["decay_rate"] - rate) / rate, 0.10, (e["decay_rate"], rate))
+            self.assertLess(rel(e["decay_rate"], rate), 0.05, (e["decay_rate"], rate, idf))
+        ideal, _ = theory_rate(s, 0.0, 0.0)
+        self.assertGreater(rel(s["event_summary"]["median_rate"], ideal), 0.15)
+        return s
+
+    def test_stable_point_0(self):
+        self.check_stable(0)
+
+    def test_stable_point_1(self):
+        self.check_stable(1)
+
+    def test_batch_identifies_one_delay_and_lag(self):
+        j = batch(self.bags, os.path.join(self.dir, "batch"))
+        self.assertEqual(j["runs"], 4)
+        self.assertEqual(len(j["charts"]), 1)
+        idf = j["charts"][0]["identification"]
+        self.assertIsNotNone(idf["tau"], idf)
+        self.assertEqual(idf["events_used"], 6)
+        self.assertTrue(os.path.isfile(os.path.join(self.dir, "batch", "chart_0.png")))
+        from launch_configs import theory
+
+        vehicle = os.path.join(self.dir, "batch", "theory_0", "vehicle.yaml")
+        with open(os.path.join(self.dir, "batch", "points.csv")) as f:
+            rows = [r for r in csv.DictReader(f) if r["verdict"] == "stable"]
+        self.assertEqual(len(rows), 2)
+        for r in rows:
+            th = theory.roots(vehicle, float(r["V"]), (float(r["P_Y"]), float(r["P_psi1"]),
+                                                       float(r["P_psi2"])),
+                              idf["tau"], tool=tool(), T_a=idf["lag"])
+            self.assertLess(rel(float(r["decay_rate"]), -th["max_re"]), 0.05,
+                            (r["bag"], r["decay_rate"], th["max_re"], idf))
 
     def test_unstable_point(self):
         s, _ = report(self.unstable, os.path.join(self.dir, "unstable_report"))
         _, stable0 = theory_rate(s, 0.0, 0.0)
         self.assertFalse(stable0)  # the point lies beyond the ideal boundary
-        self.assertGreaterEqual(len(s["events"]), 1)
+        self.assertGreaterEqual(len(s["events"]), 2)
         for e in s["events"]:
             self.assertIn(e["verdict"], ("unstable", "jackknife"), e["reason"])
         self.assertEqual(s["verdict"], "unstable")

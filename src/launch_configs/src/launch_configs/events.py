@@ -224,8 +224,11 @@ def detect_onsets(t, signals, floors, t_end_limit=None):
         # above the floor
         if not inside:
             at_start = not onsets and t[i] - t[0] < QUIET_MIN
-            if act[i] > ONSET_K and (at_start or t[i] - quiet_since >= QUIET_MIN) and \
-                    t[i] - last_onset_t > MIN_WINDOW:
+            # a push is big: the departure reaches 2 ONSET_K floors within 1 s (noise and the
+            # wander of a settled loop do not)
+            big = act[i:int(np.searchsorted(t, t[i] + 1.0))].max() >= 2 * ONSET_K
+            if act[i] > ONSET_K and big and (at_start or t[i] - quiet_since >= QUIET_MIN) \
+                    and t[i] - last_onset_t > MIN_WINDOW:
                 # back to the last sample within the floor; a departure within the first
                 # QUIET_MIN s is the run's initial perturbation (simulation: t = 0)
                 k = i

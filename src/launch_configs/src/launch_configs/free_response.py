@@ -34,7 +34,8 @@ def _basis(t, model, p, offset=False):
 
 
 def _residual(t, Y, model, p):
-    B = _basis(t, model, p)
+    with np.errstate(over="ignore", invalid="ignore"):
+        B = _basis(t, model, p)
     if not np.all(np.isfinite(B)):
         return np.full(Y.size, 1e6)
     coef, _, _, _ = np.linalg.lstsq(B, Y, rcond=None)

@@ -200,7 +200,7 @@ def identify(points, tool=None, progress=True):
     out = {"tau": None, "lag": None, "tau_error": None, "lag_error": None, "total": None,
            "total_error": None, "per_event": [], "events_used": 0, "cost": None,
            "at_grid_edge": False, "message": "", "method":
-           "trailer_stability roots --delay --lag fitted to the pencil poles of the events"}
+           "trailer_stability roots --delay --lag fitted to the poles of the events' mode fits"}
     grids, total = [], None
     for p in points:
         evs = [e for e in p["events"] if e["verdict"] == "stable" and measured_poles(e)]
@@ -209,9 +209,15 @@ def identify(points, tool=None, progress=True):
         g = TheoryGrid(p["params_file"], p["V"], p["gains"], p.get("T_f", 0.0),
                        p.get("T_s", 0.0), tool=tool, progress=progress)
         grids.append(g)
+        # weight of this gain point in the joint fit: 1 / (relative scatter of its events'
+        # rates)^2 (at least 1 %): a point measured precisely counts more
+        rates = np.array([e["decay_rate"] for e in evs if e.get("decay_rate") is not None])
+        rel = 0.05
+        if rates.size >= 2 and abs(np.mean(rates)) > 0:
+            rel = max(0.01, float(np.std(rates, ddof=1) / abs(np.mean(rates))))
         for e in evs:
             C = g.cost(measured_poles(e))
-            total = C if total is None else total + C
+            total = C / rel ** 2 if total is None else total + C / rel ** 2
             tau, lag, c, edge = _argmin_refined(C, g.taus, g.lags)
             out["per_event"].append({"bag": p.get("bag", ""), "event": e["number"],
                                      "tau": tau, "lag": lag, "cost": c, "at_grid_edge": edge})
