@@ -141,6 +141,8 @@ def _group_chart(gi, key, pts, out_dir, tool, theory_enabled, n, ranges=None, pn
         ax.set_title(title + " (no theory)")
         ax.set_xlabel("P_Y [rad/m]")
         ax.set_ylabel("P_psi1 [-]")
+    if chart is not None and chart.get("boundary"):
+        ax.plot([], [], color="b", lw=1.5, label="boundary, ideal (no delay, no lag)")
     if chart_id is not None and chart_id.get("boundary"):
         first = True
         for kind, xs, ys in chart_id["boundary"]:

@@ -210,9 +210,14 @@ def detect_onsets(t, signals, floors, t_end_limit=None):
     for i in range(n):
         # a jump (a reset, a push during a response) starts an event wherever it happens
         if onsets and jumps[i] > JUMP_K and t[i] - last_onset_t > MIN_WINDOW:
-            k = min(n - 1, i + 2)  # after the (3-sample) step: the free response starts there
+            k = i  # after the step (3-sample steps, a filtered reset takes a few samples)
+            while k < n - 1 and jumps[k + 1] > JUMP_K:
+                k += 1
+            k = min(n - 1, k + 3)
+            # the step starts at i - 1: the previous event ends there
             onsets.append({"t": float(t[k]), "index": int(k), "kind": "jump",
-                           "signal": names[jump_sig[i]], "size": float(jumps[i])})
+                           "signal": names[jump_sig[i]], "size": float(jumps[i]),
+                           "step_index": int(max(0, i - 1))})
             last_onset_t = t[i]
             inside = True
             continue
@@ -411,7 +416,8 @@ def analyse_events(run, jackknife_limit=1.2, t_end=None):
     events = []
     for k, o in enumerate(onsets):
         i0 = o["index"]
-        i1 = onsets[k + 1]["index"] if k + 1 < len(onsets) else n_all
+        i1 = onsets[k + 1].get("step_index", onsets[k + 1]["index"]) \
+            if k + 1 < len(onsets) else n_all
         if i1 - i0 < 10:
             continue
         events.append(analyse_event(t, sub, floors, i0, i1, jackknife_limit, len(events) + 1, o))

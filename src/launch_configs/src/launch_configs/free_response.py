@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-MODELS = ("pair", "real", "real+pair")
+MODELS = ("pair", "real", "real+pair")  # the order of the fits (the last starts from the others)
 
 
 def _basis(t, model, p, offset=False):
@@ -97,7 +97,11 @@ def fit_modes(t, signals, scales, guesses=()):
         elif model == "pair":
             starts = [[r, w] for r in rates for w in omegas]
         else:
-            starts = [[ra, r, w] for ra in (0.2, 0.5, 1.0) for r in rates[:4] for w in omegas]
+            # from the single-mode fits: their pair with a few real roots, their real root
+            # with a few pairs
+            pr, rr = results["pair"][0], results["real"][0]
+            starts = [[ra, pr[0], pr[1]] for ra in (0.2, 0.5, 1.0, 2.0, rr[0])] + \
+                [[rr[0], r, w] for r in (0.1, 0.3, 1.0) for w in omegas]
         best = None
         for s in starts:
             p, c = _lm(t, Y, model, s, iters=25)

@@ -153,10 +153,7 @@ def add_theory(summary, params, out_dir, tool=None, chart_ranges=None, chart=Tru
         summary["theory_error"] = ("theory not computed: %s unknown (no run_info in the bag, or "
                                    "pass them on the command line)" % ", ".join(missing))
         return summary
-    tdir = os.path.join(out_dir, "theory")
-    os.makedirs(tdir, exist_ok=True)
-    pfile = theory.write_vehicle_file(params["vehicle"], os.path.join(tdir, "vehicle.yaml"))
-    gains = (params["P_Y"], params["P_psi1"], params["P_psi2"])
+    pfile, gains = theory.run_inputs(params, out_dir)
     try:
         r = theory.roots(pfile, params["V"], gains, params.get("tau"), params.get("T_f"),
                          params.get("T_s"), tool=tool)
@@ -174,7 +171,7 @@ def add_theory(summary, params, out_dir, tool=None, chart_ranges=None, chart=Tru
         py_r, p1_r = chart_ranges or theory.default_chart_ranges(params["P_Y"], params["P_psi1"])
         try:
             c = theory.chart(pfile, params["V"], params["P_psi2"], py_r, p1_r,
-                             os.path.join(tdir, "chart.csv"), params.get("tau"),
+                             os.path.join(out_dir, "theory", "chart.csv"), params.get("tau"),
                              params.get("T_f"), params.get("T_s"), tool=tool)
             th["chart"] = c
             th["chart_command"] = c["command"]

@@ -19,7 +19,6 @@ error of those across events (the spread of the rig's responses, not of the opti
 import math
 import os
 import shlex
-import subprocess
 import sys
 
 import numpy as np

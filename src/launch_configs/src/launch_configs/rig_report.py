@@ -3,7 +3,6 @@ event analysis in the summary, the identified delay and lag with their theory, t
 and the event plots. report.py calls these hooks; the analysis itself is events.py and
 rig_ident.py."""
 import datetime
-import os
 
 import numpy as np
 
@@ -66,10 +65,7 @@ def add_link_and_identification(summary, run, params, out_dir, tool=None, identi
                                             ("V", "P_Y", "P_psi1", "P_psi2")):
         summary["identification"] = {"message": "parameters unknown: no identification"}
         return summary
-    tdir = os.path.join(out_dir, "theory")
-    os.makedirs(tdir, exist_ok=True)
-    pfile = theory.write_vehicle_file(params["vehicle"], os.path.join(tdir, "vehicle.yaml"))
-    gains = (params["P_Y"], params["P_psi1"], params["P_psi2"])
+    pfile, gains = theory.run_inputs(params, out_dir)
     try:
         idf = rig_ident.identify([{"params_file": pfile, "V": params["V"], "gains": gains,
                                    "T_f": params.get("T_f") or 0.0,

@@ -39,6 +39,15 @@ def write_vehicle_file(vehicle, path):
     return path
 
 
+def run_inputs(params, out_dir):
+    """The vehicle file (out_dir/theory/vehicle.yaml, written from params['vehicle']) and the
+    gains (P_Y, P_psi1, P_psi2) of a run, for the commands below."""
+    tdir = os.path.join(out_dir, "theory")
+    os.makedirs(tdir, exist_ok=True)
+    pfile = write_vehicle_file(params["vehicle"], os.path.join(tdir, "vehicle.yaml"))
+    return pfile, (params["P_Y"], params["P_psi1"], params["P_psi2"])
+
+
 def _loop_flags(tau, T_f, T_s, T_a=0.0):
     flags = ["--delay", repr(float(tau or 0.0))]
     if T_f:
