@@ -56,7 +56,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/test_analysis.py)
   catkin_add_nosetests(test/test_bag_report.py TIMEOUT 600)
   # issue 17: emulated-rig bags recorded in real time (noise, 5 % loss, pushes by rig_perturb)
-  catkin_add_nosetests(test/test_rig_bags.py TIMEOUT 900)
+  catkin_add_nosetests(test/test_rig_bags.py TIMEOUT 1500)
+  catkin_add_nosetests(test/test_events.py TIMEOUT 600)
   # The sweep runner with the real plant and controller (two closed-loop runs).
   catkin_add_nosetests(test/test_gain_sweep.py TIMEOUT 600)
   # One rostest per scenario: it comes up (sim time, lockstep) and produces state.

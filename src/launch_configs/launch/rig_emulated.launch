@@ -31,7 +31,7 @@
   <arg name="perturb_count" default="0" doc="number of pushes, 0 = until shut down"/>
   <arg name="arm" default="false" doc="arm the driver at the start (rig_perturb does it)"/>
   <arg name="duration" default="0" doc="> 0: the run ends after this many seconds (rig_perturb)"/>
-  <arg name="_perturb_node" value="$(eval float(perturb) > 0 or arm or float(duration) > 0)"/>
+  <arg name="_perturb_node" value="$(eval float(perturb) > 0 or str(arm).lower() in ('true', '1') or float(duration) > 0)"/>
 
   <include file="$(find rig_driver)/launch/emulator.launch">
     <arg name="port_file" value="$(arg port_file)"/>

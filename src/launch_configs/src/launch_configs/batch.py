@@ -26,7 +26,7 @@ def find_bags(folder):
 
 
 def run_batch(folder, out_dir, overrides=None, tool=None, theory_enabled=True, per_bag=False,
-              grid_n=61, progress=True):
+              grid_n=61, progress=True, identify=True):
     """Analyses every bag under folder; writes out_dir/batch.md, points.csv, chart_<k>.png.
     Returns dict points (list), skipped (list of (bag, message)), groups."""
     bags = find_bags(folder)
@@ -46,7 +46,8 @@ def run_batch(folder, out_dir, overrides=None, tool=None, theory_enabled=True, p
             if per_bag:
                 d = os.path.join(out_dir, "runs", os.path.splitext(os.path.basename(b))[0])
                 os.makedirs(d, exist_ok=True)
-                s = report.make_report(run, d, overrides, tool, theory_enabled, chart=False)
+                s = report.make_report(run, d, overrides, tool, theory_enabled, chart=False,
+                                       identify=identify)
             else:
                 s = report.analyse(run, params)
             if s["parameters"]["P_Y"] is None or s["parameters"]["P_psi1"] is None:
@@ -60,13 +61,15 @@ def run_batch(folder, out_dir, overrides=None, tool=None, theory_enabled=True, p
         groups.setdefault(_group_key(s), []).append(s)
     charts = []
     for gi, (key, pts) in enumerate(sorted(groups.items(), key=lambda kv: str(kv[0]))):
-        charts.append(_group_chart(gi, key, pts, out_dir, tool, theory_enabled, grid_n))
+        charts.append(_group_chart(gi, key, pts, out_dir, tool, theory_enabled, grid_n,
+                                   identify=identify))
     _write_points(points, os.path.join(out_dir, "points.csv"))
     _write_md(folder, points, skipped, charts, os.path.join(out_dir, "batch.md"))
     return {"points": points, "skipped": skipped, "charts": charts}
 
 
-def _group_chart(gi, key, pts, out_dir, tool, theory_enabled, n, ranges=None, png=None):
+def _group_chart(gi, key, pts, out_dir, tool, theory_enabled, n, ranges=None, png=None,
+                 identify=True):
     """Chart of one group: theory (if available) and the measured points by verdict.
     ranges: ((a, b, N), (a, b, N)) of the points' grid; the chart extends it by half a cell."""
     veh, V, P2, tau, T_f, T_s = key
@@ -99,7 +102,7 @@ def _group_chart(gi, key, pts, out_dir, tool, theory_enabled, n, ranges=None, pn
         info["error"] = "vehicle, V or P_psi2 unknown"
     ident, chart_id = None, None
     rig_pts = [s for s in pts if s.get("analysis_mode") == "events" and s.get("events")]
-    if theory_enabled and chart is not None and rig_pts:
+    if identify and theory_enabled and chart is not None and rig_pts:
         # the rig's own delay and lag, identified from all stable events of the group, and the
         # boundary with them (paper 000 Fig. 5: measured points, ideal and "real" boundary)
         from . import rig_ident

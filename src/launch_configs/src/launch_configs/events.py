@@ -396,9 +396,11 @@ def analyse_event(t, run, floors, i0, i1, jackknife_limit=1.2, number=0, onset=N
     return ev
 
 
-def analyse_events(run, jackknife_limit=1.2, t_end=None):
-    """All events of a run (bag_io.read_run's dict). Returns dict floors, onsets, events, summary.
-    t_end: analyse only up to this time (a lane change starts there)."""
+def analyse_events(run, jackknife_limit=1.2, t_end=None, skip_single_start=False):
+    """All events of a run (bag_io.read_run's dict). Returns dict floors, onsets, events, summary,
+    single_start (the run is one perturbation at its start: a simulation).
+    t_end: analyse only up to this time (a lane change starts there). skip_single_start: do not
+    analyse the event of such a run (the whole-run analysis covers it)."""
     t = np.asarray(run["t"], dtype=float)
     n_all = t.size
     if t_end is not None:
@@ -414,7 +416,8 @@ def analyse_events(run, jackknife_limit=1.2, t_end=None):
         sub[s] = signals[s]
     sub["jackknifed"] = np.asarray(run["jackknifed"], dtype=bool)[:n_all]
     events = []
-    for k, o in enumerate(onsets):
+    single = len(onsets) == 1 and onsets[0]["kind"] == "start"
+    for k, o in enumerate([] if single and skip_single_start else onsets):
         i0 = o["index"]
         i1 = onsets[k + 1].get("step_index", onsets[k + 1]["index"]) \
             if k + 1 < len(onsets) else n_all
@@ -422,7 +425,8 @@ def analyse_events(run, jackknife_limit=1.2, t_end=None):
             continue
         events.append(analyse_event(t, sub, floors, i0, i1, jackknife_limit, len(events) + 1, o))
     return {"floors": floors, "quiet_fraction": float(np.mean(quiet)) if quiet.size else 0.0,
-            "onsets": onsets, "events": events, "summary": summarise(events, floors, t)}
+            "onsets": onsets, "events": events, "summary": summarise(events, floors, t),
+            "single_start": single}
 
 
 def summarise(events, floors, t):

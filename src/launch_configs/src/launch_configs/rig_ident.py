@@ -111,11 +111,14 @@ def default_tool(tool=None):
 
 
 def measured_poles(ev):
-    """The poles of an event's free response worth fitting: list of complex (upper half-plane
-    for a pair), from its mode fit (free_response), else from its matrix-pencil fit."""
+    """The pole of an event's free response that is fitted: its dominant (rightmost) pole, as a
+    list of one complex (upper half-plane for a pair), from its mode fit (free_response), else
+    from its matrix-pencil fit. (The other, faster poles are measured much less well: fitting
+    them pulls the decay off.)"""
     mf = ev.get("mode_fit") or {}
     if mf.get("poles") and mf.get("residual") is not None and mf["residual"] < 0.3:
-        return [complex(re, im) for re, im in mf["poles"] if -15.0 < re < 5.0]
+        p = [complex(re, im) for re, im in mf["poles"] if -15.0 < re < 5.0]
+        return [max(p, key=lambda z: z.real)] if p else []
     m = ev.get("modal") or {}
     if not m.get("poles") or m.get("residual") is None or m["residual"] > 0.05:
         return []
@@ -124,7 +127,7 @@ def measured_poles(ev):
         if share < MIN_SHARE or im < 0 or not (-15.0 < re < 5.0) or im > 30.0:
             continue
         out.append(complex(re, im))
-    return out
+    return [max(out, key=lambda z: z.real)] if out else []
 
 
 def _cost(meas, th_roots):
@@ -208,15 +211,9 @@ def identify(points, tool=None, progress=True):
         g = TheoryGrid(p["params_file"], p["V"], p["gains"], p.get("T_f", 0.0),
                        p.get("T_s", 0.0), tool=tool, progress=progress)
         grids.append(g)
-        # weight of this gain point in the joint fit: 1 / (relative scatter of its events'
-        # rates)^2 (at least 1 %): a point measured precisely counts more
-        rates = np.array([e["decay_rate"] for e in evs if e.get("decay_rate") is not None])
-        rel = 0.05
-        if rates.size >= 2 and abs(np.mean(rates)) > 0:
-            rel = max(0.01, float(np.std(rates, ddof=1) / abs(np.mean(rates))))
-        for e in evs:
+        for e in evs:  # every event counts alike (relative decay errors)
             C = g.cost(measured_poles(e))
-            total = C / rel ** 2 if total is None else total + C / rel ** 2
+            total = C if total is None else total + C
             tau, lag, c, edge = _argmin_refined(C, g.taus, g.lags)
             out["per_event"].append({"bag": p.get("bag", ""), "event": e["number"],
                                      "tau": tau, "lag": lag, "cost": c, "at_grid_edge": edge})

@@ -25,14 +25,18 @@ def add_events(summary, run, params, lane):
     t = run["t"]
     summary["time_origin"] = float(t[0])
     summary["t_start_utc"] = utc(float(t[0]))
+    if lane:  # a lane change: the whole-run analysis as before, no events
+        summary.update(analysis_mode="whole run", events=[], event_summary=None,
+                       noise_floor=None, quiet_fraction=None)
+        return summary
     res = ev_mod.analyse_events(run, params.get("jackknife_limit") or 1.2,
-                                t_end=lane["start"] if lane else None)
+                                skip_single_start=True)
     summary["noise_floor"] = {k: {"floor": v["floor"], "sigma": v["sigma"], "base": v["base"]}
                               for k, v in res["floors"].items()}
     summary["quiet_fraction"] = res["quiet_fraction"]
     summary["events"] = res["events"]
     summary["event_summary"] = res["summary"]
-    legacy = bool(lane) or (len(res["events"]) == 1 and res["events"][0]["kind"] == "start")
+    legacy = res["single_start"]
     summary["analysis_mode"] = "whole run" if legacy else "events"
     if legacy:
         return summary
