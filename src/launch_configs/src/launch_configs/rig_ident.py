@@ -9,11 +9,11 @@ Delay and lag (identify): the echoed servo pulse is the setpoint, not the servo'
 the actuator's lag cannot be read off command against delta. Instead, the linear closed loop
 with a feedback delay tau and a first-order actuator lag T_a (trailer_stability roots --delay
 --lag, the same engine as the stability charts) is fitted to the poles of the measured free
-responses (the matrix pencil of each event, events.analyse_event): for every (tau, T_a) of a
-grid the theory's roots are computed once per gain point, each measured pole (share >= 5 % of
-the response) is matched with its nearest theoretical root, and the cost is the sum of the
-squared relative distances. The minimum over the grid is refined by a quadratic through its
-neighbours. Every event also gets its own (tau, T_a), and the uncertainty is the standard
+responses (the mode fit of each event, events.analyse_event): for every (tau, T_a) of a grid
+the theory's roots are computed once per gain point, each event's dominant pole is matched with
+its nearest theoretical root, and the cost is the sum of the squared relative errors of the
+decay (the real part; the frequency only picks the root). The minimum over the grid is refined
+by a parabola through its neighbours. Every event also gets its own (tau, T_a), and the uncertainty is the standard
 error of those across events (the spread of the rig's responses, not of the optimiser).
 """
 import math
