@@ -28,7 +28,6 @@ from . import theory
 TAU_GRID = np.round(np.arange(0.0, 0.0801, 0.008), 6)  # [s]
 LAG_GRID = np.round(np.arange(0.0, 0.1001, 0.01), 6)  # [s]
 MIN_SHARE = 0.05  # measured poles carrying less of the response are not fitted [-]
-IM_WEIGHT = 0.3   # weight of the frequency in matching a measured pole to a root [-]
 
 
 def _stats(x):
@@ -131,19 +130,17 @@ def measured_poles(ev):
 
 
 def _cost(meas, th_roots):
-    """Sum of squared relative distances of measured poles to their nearest theoretical roots."""
+    """Relative error of the measured dominant decay against the theory's dominant root
+    (its spectral abscissa: what the theory calls the decay rate). The frequency is not fitted:
+    the emulated and the real rig oscillate a little slower than any delay and lag explain."""
     if not meas:
         return float("nan")
-    th = np.array([complex(r[0], abs(r[1])) for r in th_roots])
+    th = max(r[0] for r in th_roots)
     c = 0.0
     for s in meas:
-        # nearest root; the decay (real part) is what is fitted, the frequency only picks the
-        # matching root (IM_WEIGHT): the emulated and the real rig oscillate a little slower
-        # than any delay and lag explain, and that must not pull the decay off
-        d = np.abs(th.real - s.real) + IM_WEIGHT * np.abs(th.imag - s.imag)
-        k = int(np.argmin(d))
-        e = (th[k].real - s.real) / max(abs(s.real), 1e-3)
-        c += e * e
+        e = (th - s.real) / max(abs(s.real), 1e-3)
+        # robust (Cauchy) loss at the 5 % scale: one disturbed event does not pull the fit
+        c += math.log1p((e / 0.05) ** 2)
     return c
 
 
@@ -194,6 +191,41 @@ def _argmin_refined(C, taus, lags):
     return tau, lag, float(C[a, b]), at_edge
 
 
+def _simplex(f, x0, step, iters=40):
+    """Nelder-Mead minimum of f over 2 variables from x0 (initial simplex x0 + step)."""
+    pts = [np.array(x0, dtype=float)]
+    for k in range(len(x0)):
+        q = np.array(x0, dtype=float)
+        q[k] += step[k]
+        pts.append(q)
+    vals = [f(p) for p in pts]
+    for _ in range(iters):
+        order = np.argsort(vals)
+        pts = [pts[i] for i in order]
+        vals = [vals[i] for i in order]
+        c = np.mean(pts[:-1], axis=0)
+        xr = c + (c - pts[-1])
+        fr = f(xr)
+        if fr < vals[0]:
+            xe = c + 2 * (c - pts[-1])
+            fe = f(xe)
+            pts[-1], vals[-1] = (xe, fe) if fe < fr else (xr, fr)
+        elif fr < vals[-2]:
+            pts[-1], vals[-1] = xr, fr
+        else:
+            xc = c + 0.5 * (pts[-1] - c)
+            fc = f(xc)
+            if fc < vals[-1]:
+                pts[-1], vals[-1] = xc, fc
+            else:
+                pts = [pts[0] + 0.5 * (p - pts[0]) for p in pts]
+                vals = [vals[0]] + [f(p) for p in pts[1:]]
+        if max(np.max(np.abs(p - pts[0])) for p in pts) < 2e-4:
+            break
+    k = int(np.argmin(vals))
+    return pts[k], vals[k]
+
+
 def identify(points, tool=None, progress=True):
     """points: list of dicts {params_file, V, gains (P_Y, P_psi1, P_psi2), T_f, T_s, events
     (analyse_event dicts)}. Only stable events with a pencil fit enter. Returns dict tau, lag,
@@ -222,6 +254,26 @@ def identify(points, tool=None, progress=True):
                           "identified (record stable gain points with pushes)")
         return out
     tau, lag, c, edge = _argmin_refined(total, grids[0].taus, grids[0].lags)
+    # polish off the grid: delay and lag act almost alike, the minimum is a valley between the
+    # grid nodes; a small simplex search with the engine itself (one call per gain point)
+    meas = [[measured_poles(e) for e in p["events"] if e["verdict"] == "stable" and
+             measured_poles(e)] for p in points]
+    meas = [m for m in meas if m]
+
+    def f(x):
+        if x[0] < 0 or x[1] < 0:
+            return 1e9
+        tot = 0.0
+        for g, ms in zip(grids, meas):
+            pf, V, gains, T_f, T_s = g.args
+            r = theory.roots(pf, V, gains, x[0], T_f, T_s, count=6, tool=g.tool, T_a=x[1])
+            tot += sum(_cost(m, r["roots"]) for m in ms)
+        return tot
+
+    x, fx = _simplex(f, [max(tau, 0.0), max(lag, 0.0)], [0.004, 0.005])
+    if fx < c:
+        tau, lag, c = float(x[0]), float(x[1]), float(fx)
+        edge = tau <= 1e-4 or lag <= 1e-4
     n = len(out["per_event"])
     out.update(tau=tau, lag=lag, cost=c, at_grid_edge=edge, events_used=n, grids=grids)
     if n >= 2:
