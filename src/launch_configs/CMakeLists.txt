@@ -17,7 +17,7 @@ install(TARGETS ${PROJECT_NAME}_core recorder
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-catkin_install_python(PROGRAMS nodes/run_info scripts/bag_report scripts/gain_sweep
+catkin_install_python(PROGRAMS nodes/run_info nodes/rig_perturb scripts/bag_report scripts/gain_sweep
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/main_job.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -55,6 +55,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/test_record.py TIMEOUT 300)
   catkin_add_nosetests(test/test_analysis.py)
   catkin_add_nosetests(test/test_bag_report.py TIMEOUT 600)
+  # issue 17: emulated-rig bags recorded in real time (noise, 5 % loss, pushes by rig_perturb)
+  catkin_add_nosetests(test/test_rig_bags.py TIMEOUT 1500)
+  catkin_add_nosetests(test/test_events.py TIMEOUT 600)
   # The sweep runner with the real plant and controller (two closed-loop runs).
   catkin_add_nosetests(test/test_gain_sweep.py TIMEOUT 600)
   # One rostest per scenario: it comes up (sim time, lockstep) and produces state.

@@ -25,6 +25,8 @@
   <arg name="key_file" default="$(optenv HOME /tmp)/.ros/rig_link.key"
        doc="the rig link's key (rig_keygen --out FILE, mode 0600; the rig's rig_rt has a copy)"/>
   <arg name="record" default="false"/>
+  <arg name="record_topics" default="state steering_cmd odom joint_states run_info /tf /diagnostics rig_raw rig_perturb/push"
+       doc="topics of the bag (rig_raw: the raw readings and the command round trip)"/>
   <arg name="bag" default=""/>
   <arg name="bag_dir" default="$(optenv HOME /tmp)"/>
   <arg name="rviz" default="false"/>
@@ -67,6 +69,7 @@
     <arg name="bag" value="$(arg bag)"/>
     <arg name="bag_dir" value="$(arg bag_dir)"/>
     <arg name="prefix" value="$(arg scenario)"/>
+    <arg name="topics" value="$(arg record_topics)"/>
   </include>
 
   <include file="$(find launch_configs)/launch/rviz.launch" if="$(arg rviz)">

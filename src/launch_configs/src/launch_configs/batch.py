@@ -26,7 +26,7 @@ def find_bags(folder):
 
 
 def run_batch(folder, out_dir, overrides=None, tool=None, theory_enabled=True, per_bag=False,
-              grid_n=61, progress=True):
+              grid_n=61, progress=True, identify=True):
     """Analyses every bag under folder; writes out_dir/batch.md, points.csv, chart_<k>.png.
     Returns dict points (list), skipped (list of (bag, message)), groups."""
     bags = find_bags(folder)
@@ -46,7 +46,8 @@ def run_batch(folder, out_dir, overrides=None, tool=None, theory_enabled=True, p
             if per_bag:
                 d = os.path.join(out_dir, "runs", os.path.splitext(os.path.basename(b))[0])
                 os.makedirs(d, exist_ok=True)
-                s = report.make_report(run, d, overrides, tool, theory_enabled, chart=False)
+                s = report.make_report(run, d, overrides, tool, theory_enabled, chart=False,
+                                       identify=identify)
             else:
                 s = report.analyse(run, params)
             if s["parameters"]["P_Y"] is None or s["parameters"]["P_psi1"] is None:
@@ -60,13 +61,15 @@ def run_batch(folder, out_dir, overrides=None, tool=None, theory_enabled=True, p
         groups.setdefault(_group_key(s), []).append(s)
     charts = []
     for gi, (key, pts) in enumerate(sorted(groups.items(), key=lambda kv: str(kv[0]))):
-        charts.append(_group_chart(gi, key, pts, out_dir, tool, theory_enabled, grid_n))
+        charts.append(_group_chart(gi, key, pts, out_dir, tool, theory_enabled, grid_n,
+                                   identify=identify))
     _write_points(points, os.path.join(out_dir, "points.csv"))
     _write_md(folder, points, skipped, charts, os.path.join(out_dir, "batch.md"))
     return {"points": points, "skipped": skipped, "charts": charts}
 
 
-def _group_chart(gi, key, pts, out_dir, tool, theory_enabled, n, ranges=None, png=None):
+def _group_chart(gi, key, pts, out_dir, tool, theory_enabled, n, ranges=None, png=None,
+                 identify=True):
     """Chart of one group: theory (if available) and the measured points by verdict.
     ranges: ((a, b, N), (a, b, N)) of the points' grid; the chart extends it by half a cell."""
     veh, V, P2, tau, T_f, T_s = key
@@ -97,6 +100,27 @@ def _group_chart(gi, key, pts, out_dir, tool, theory_enabled, n, ranges=None, pn
             info["error"] = str(e)
     elif theory_enabled:
         info["error"] = "vehicle, V or P_psi2 unknown"
+    ident, chart_id = None, None
+    rig_pts = [s for s in pts if s.get("analysis_mode") == "events" and s.get("events")]
+    if identify and theory_enabled and chart is not None and rig_pts:
+        # the rig's own delay and lag, identified from all stable events of the group, and the
+        # boundary with them (paper 000 Fig. 5: measured points, ideal and "real" boundary)
+        from . import rig_ident
+
+        try:
+            ident = rig_ident.identify([{
+                "params_file": pf, "V": V, "T_f": T_f, "T_s": T_s, "bag": s["bag"],
+                "gains": (s["parameters"]["P_Y"], s["parameters"]["P_psi1"], P2),
+                "events": s["events"]} for s in rig_pts], tool=tool)
+            ident.pop("grids", None)
+            if ident.get("tau") is not None:
+                chart_id = theory.chart(pf, V, P2, rng_y, rng_1,
+                                        os.path.join(tdir, "chart_identified.csv"),
+                                        tau + ident["tau"], T_f, T_s, tool=tool,
+                                        T_a=ident["lag"])
+        except theory.TheoryError as e:
+            info["error"] = "identified-delay chart: %s" % e
+    info["identification"] = ident
     if chart is not None:
         # theory verdict at each measured point, by nearest grid cell
         agree = 0
@@ -120,8 +144,27 @@ def _group_chart(gi, key, pts, out_dir, tool, theory_enabled, n, ranges=None, pn
         ax.set_title(title + " (no theory)")
         ax.set_xlabel("P_Y [rad/m]")
         ax.set_ylabel("P_psi1 [-]")
+    if chart is not None and chart.get("boundary"):
+        ax.plot([], [], color="b", lw=1.5, label="boundary, ideal (no delay, no lag)")
+    if chart_id is not None and chart_id.get("boundary"):
+        first = True
+        for kind, xs, ys in chart_id["boundary"]:
+            if kind != "static":
+                ax.plot(xs, ys, color="m", lw=1.5, ls="--",
+                        label="boundary, identified tau %.3g s + T_a %.3g s"
+                        % (ident["tau"], ident["lag"]) if first else None)
+                first = False
+    # one marker per event of the rig runs (spread a little around the gain point)
+    for s in rig_pts:
+        n = len(s["events"])
+        for k, e in enumerate(s["events"]):
+            dx = (k - 0.5 * (n - 1)) * 0.01 * (rng_y[1] - rng_y[0])
+            m, c = {"stable": ("o", "g"), "unstable": ("x", "r"),
+                    "jackknife": ("X", "darkred")}.get(e["verdict"], ("^", "0.4"))
+            ax.plot([s["parameters"]["P_Y"] + dx], [s["parameters"]["P_psi1"]], m, color=c,
+                    ms=4, mew=1, ls="none", alpha=0.8)
     style = {"stable": ("o", "g"), "unstable": ("x", "r"), "marginal": ("s", "orange"),
-             "inconclusive": ("^", "0.4")}
+             "inconclusive": ("^", "0.4"), "quiet": ("d", "0.6")}
     for v, (m, c) in style.items():
         sel = [s for s in pts if s["verdict"] == v]
         if sel:
@@ -158,6 +201,14 @@ def _write_md(folder, points, skipped, charts, path):
         if c["agree"] is not None:
             L.append("measured verdict equals the linear theory at %d of %d points.\n"
                      % (c["agree"], c["n"]))
+        idf = c.get("identification")
+        if idf and idf.get("tau") is not None:
+            L.append("identified from %d stable events: tau = %.4g s +- %s s, T_a = %.4g s +- "
+                     "%s s (dashed boundary).\n" % (
+                         idf["events_used"], idf["tau"],
+                         "n/a" if idf["tau_error"] is None else "%.2g" % idf["tau_error"],
+                         idf["lag"],
+                         "n/a" if idf["lag_error"] is None else "%.2g" % idf["lag_error"]))
         L.append("![chart](%s)\n" % c["png"])
     L.append("| bag | P_Y | P_psi1 | verdict | decay rate [1/s] | peak psi2 [rad] |")
     L.append("|---|---|---|---|---|---|")
