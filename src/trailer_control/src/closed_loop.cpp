@@ -112,7 +112,7 @@ bool ClosedLoop::finished() const {
 }
 
 bool ClosedLoop::advance() {
-  if (k_ % cfg_.plant.publish_every == 0) {
+  if (cfg_.plant.publish_every == 1 || k_ % cfg_.plant.publish_every == 0) {  // (no division)
     const State& x = sim_.state();
     const double Y = x[trailer_dynamics::kY], psi1 = x[trailer_dynamics::kPsi1],
                  psi2 = x[trailer_dynamics::kPsi2];

@@ -88,11 +88,20 @@ DelayBuffer::Status DelayBuffer::query(double t, double tau, double* out) const 
     ++fallbacks_;
     return Status::kFallbackOldest;
   }
-  // Binary search: last logical index lo with time(lo) <= tq (exists, since time(0) <= tq).
+  // Last logical index lo with time(lo) <= tq (exists, since time(0) <= tq; unique, since the
+  // stamps increase).
   std::size_t lo = 0, hi = size_ - 1;  // invariant: time(lo) <= tq, and tq < time(hi) or lo==hi
   if (times_[newest] <= tq) {
     lo = size_ - 1;
   } else {
+    // A loop queries t - tau a little later each time: start from the previous answer when it
+    // is still at or before tq and look at the next samples, else (or then) bisect.
+    const std::size_t h = hint_ >= head_ ? hint_ - head_ : hint_ + capacity_ - head_;
+    if (h < size_ && times_[phys(h)] <= tq) {
+      lo = h;
+      for (int i = 0; i < 2 && hi - lo > 1 && times_[phys(lo + 1)] <= tq; ++i) ++lo;
+      if (hi - lo > 1 && tq < times_[phys(lo + 1)]) hi = lo + 1;
+    }
     while (hi - lo > 1) {
       const std::size_t mid = lo + (hi - lo) / 2;
       if (times_[phys(mid)] <= tq) {
@@ -103,6 +112,7 @@ DelayBuffer::Status DelayBuffer::query(double t, double tau, double* out) const 
     }
   }
   const std::size_t a = phys(lo);
+  hint_ = a;
   if (interpolation_ == Interpolation::kZeroOrderHold || lo == size_ - 1 || times_[a] == tq) {
     copy(a);
     return Status::kOk;

@@ -23,31 +23,50 @@ CarTrailerModel::CarTrailerModel(const CarTrailerParams& p) : p_(p), L_(p.l_2 + 
   validate(p_);
 }
 
-TyreForces CarTrailerModel::tyreForces(const State& x, double delta, double V) const {
+namespace {
+
+// The hot path (RK4 calls derivative() four times a step) is written once here, in this
+// translation unit's own linkage, so that the compiler inlines it: the public members below
+// are exported from a shared library and would otherwise be called through the PLT and never
+// inlined. sin/cos of psi2 are computed once for the tyre forces and the mass matrix.
+inline double sgnFast(double v) { return (v > 0.0) - (v < 0.0); }
+
+inline TyreForces tyreForcesTrig(const CarTrailerParams& p, double L, const State& x, double delta,
+                                 double V, double c2, double sn2) {
   const double s1 = x[kSigma1], s2 = x[kSigma2], s3 = x[kSigma3], psi2 = x[kPsi2];
-  const double sV = sgn(V);
+  const double sV = sgnFast(V);
   TyreForces f;
-  f.alpha_F = (std::atan((s1 + p_.e_f * s2) / V) - delta) * sV;
-  f.alpha_R = std::atan((s1 - p_.e_r * s2) / V) * sV;
+  f.alpha_F = (std::atan((s1 + p.e_f * s2) / V) - delta) * sV;
+  f.alpha_R = std::atan((s1 - p.e_r * s2) / V) * sV;
   // Trailer axle: longitudinal speed of its centre V + (l_2 + l_c) sigma3 sin(psi2), eq. (14).
-  const double vT = V + L_ * s3 * std::sin(psi2);
-  const double sT = sgn(vT);
-  f.alpha_T =
-      sT == 0.0 ? 0.0 : sT * (std::atan((s1 - p_.b * s2 - L_ * s3 * std::cos(psi2)) / vT) - psi2);
-  f.F_F = -p_.C_F * f.alpha_F;
-  f.F_R = -p_.C_R * f.alpha_R;
-  f.F_T = -p_.C_T * f.alpha_T;
+  const double vT = V + L * s3 * sn2;
+  const double sT = sgnFast(vT);
+  f.alpha_T = sT == 0.0 ? 0.0 : sT * (std::atan((s1 - p.b * s2 - L * s3 * c2) / vT) - psi2);
+  f.F_F = -p.C_F * f.alpha_F;
+  f.F_R = -p.C_R * f.alpha_R;
+  f.F_T = -p.C_T * f.alpha_T;
   return f;
 }
 
+}  // namespace
+
+TyreForces CarTrailerModel::tyreForces(const State& x, double delta, double V) const {
+  const double psi2 = x[kPsi2];
+  return tyreForcesTrig(p_, L_, x, delta, V, std::cos(psi2), std::sin(psi2));
+}
+
 State CarTrailerModel::derivative(const State& x, double delta, double V) const {
+  return derivative(x, delta, std::cos(delta), V);
+}
+
+State CarTrailerModel::derivative(const State& x, double delta, double cos_delta, double V) const {
   const double psi1 = x[kPsi1], psi2 = x[kPsi2];
   const double s1 = x[kSigma1], s2 = x[kSigma2], s3 = x[kSigma3];
   const double m1 = p_.m1, m2 = p_.m2, b = p_.b, lc = p_.l_c;
   const double c2 = std::cos(psi2), sn2 = std::sin(psi2);
   const double c1 = std::cos(psi1), sn1 = std::sin(psi1);
-  const TyreForces f = tyreForces(x, delta, V);
-  const double cd = std::cos(delta);
+  const TyreForces f = tyreForcesTrig(p_, L_, x, delta, V, c2, sn2);
+  const double cd = cos_delta;
 
   // Eq. (12), first three rows, as M(psi2) sigma' = r.
   const double r1 = f.F_F * cd + f.F_R + f.F_T * c2 - (m1 + m2) * V * s2 - m2 * lc * s3 * s3 * sn2;

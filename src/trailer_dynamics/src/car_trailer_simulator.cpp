@@ -1,6 +1,7 @@
 #include "trailer_dynamics/car_trailer_simulator.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "trailer_dynamics/rk4.h"
 
@@ -27,8 +28,10 @@ void CarTrailerSimulator::reset(const State& x0, double t0) {
 
 bool CarTrailerSimulator::step(double delta) {
   delta_ = std::clamp(delta, -s_.steering_limit, s_.steering_limit);
-  const double V = s_.V, d = delta_;
-  const auto f = [this, V, d](double, const State& x) { return model_.derivative(x, d, V); };
+  const double V = s_.V, d = delta_, cd = std::cos(delta_);  // delta is held over the step
+  const auto f = [this, V, d, cd](double, const State& x) {
+    return model_.derivative(x, d, cd, V);
+  };
   x_ = rk4Step(f, t_, x_, s_.dt);
   ++steps_;
   t_ = t_base_ + static_cast<double>(steps_ - steps_base_) * s_.dt;

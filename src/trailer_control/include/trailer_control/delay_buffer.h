@@ -51,6 +51,7 @@ class DelayBuffer {
   std::size_t size_ = 0;
   std::size_t rejected_non_finite_ = 0, rejected_non_increasing_ = 0;
   mutable std::size_t fallbacks_ = 0;
+  mutable std::size_t hint_ = 0;  // slot of the last query's sample at or before t - tau
 };
 
 }  // namespace trailer_control

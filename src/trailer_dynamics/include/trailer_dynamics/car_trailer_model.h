@@ -57,6 +57,9 @@ class CarTrailerModel {
   // Right-hand side of eq. (12): dx/dt for steering angle delta [rad] and speed V [m/s].
   // V must be non-zero (not checked here: this is the integrator's hot path).
   State derivative(const State& x, double delta, double V) const;
+  // The same with cos_delta = std::cos(delta) given (an integrator holds delta over a step and
+  // computes it once; the result is bit for bit that of the overload above).
+  State derivative(const State& x, double delta, double cos_delta, double V) const;
 
   // Linearisation about straight motion; P = (P_Y, P_psi1, P_psi2) only fills K.
   // Throws ParamError when V is zero or not finite.
