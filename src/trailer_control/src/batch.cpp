@@ -278,7 +278,14 @@ std::string BatchDefinition::parameterHash() const {
                   "\nsettle_fraction=" + exact(early_stop.settle_fraction) +
                   "\nsettle_dwell=" + exact(early_stop.settle_dwell) +
                   "\ndivergence_factor=" + exact(early_stop.divergence_factor) +
-                  "\nfit_spacing=" + exact(early_stop.fit_spacing) + "\n[definition]\n" +
+                  "\nfit_spacing=" + exact(early_stop.fit_spacing) +
+                  "\nconfirm_fraction=" + exact(early_stop.confirm_fraction) +
+                  "\nconfirm_tolerance=" + exact(early_stop.confirm_tolerance) +
+                  "\nconfirm_window=" + exact(early_stop.confirm_window) +
+                  "\nconfirm_min_window=" + exact(early_stop.confirm_min_window) +
+                  "\nconfirm_interval=" + exact(early_stop.confirm_interval) +
+                  "\nlinear_bound=" + exact(early_stop.linear_bound) +
+                  "\ncommand_bound=" + exact(early_stop.command_bound) + "\n[definition]\n" +
                   definitionJson() + "\n";
   char buf[32];
   std::snprintf(buf, sizeof buf, "%016" PRIx64, fnv1a(s));

@@ -21,6 +21,8 @@ const char* toString(StopReason r) {
       return "diverged";
     case StopReason::kJackknife:
       return "jackknife";
+    case StopReason::kGrowing:
+      return "growing";
   }
   return "unknown";
 }
@@ -123,11 +125,16 @@ RunMetrics runMetrics(ClosedLoop& loop, const EarlyStopOptions& o, double max_re
   double e = deviation(loop.state(), Yt);
   double e_peak = e;
   const double e_scale = std::max({e, lane ? std::fabs(ref.width) : 0.0, 1e-3});
-  // Linearly unstable: the positions (Y - Y_target [1 m], psi1, psi2) grew to 10 e_scale and to
-  // the jackknife limit, so that a run on its way to a jackknife still reaches it first.
-  const double unstable_limit =
-      std::max(o.unstable_growth_factor * e_scale, cfg.plant.sim.jackknife_limit);
   double quiet_since = e <= 0.0 ? loop.time() : -1.0;  // start of the run of small e
+  double confirm_since = quiet_since;                  // the same for confirm_fraction
+  // Fit-confirmed stops (checked every confirm_interval while their cheap conditions hold).
+  const double T = cfg.plant.duration;
+  const double steer_limit = std::min(cs.steering_limit, cfg.plant.sim.steering_limit);
+  const bool may_grow = linear_unstable && T > 0.0 && cs.steering_rate_limit == 0.0;
+  const double tol = o.confirm_tolerance * std::fabs(max_re);
+  double next_check = -1.0;
+  std::size_t win_from = 0;  // first fit sample of the check window
+  long fit_countdown = fit_every;
   double overshoot = 0.0;
   bool reached_lane = false;
   std::vector<FitSample> fit;
@@ -158,15 +165,16 @@ RunMetrics runMetrics(ClosedLoop& loop, const EarlyStopOptions& o, double max_re
     }
     e = deviation(x, Yt);
     const bool finite = std::isfinite(x.sum());  // NaN or inf anywhere makes the sum so
-    const double g = std::max({std::fabs(x[kY] - Yt), std::fabs(x[kPsi1]), std::fabs(x[kPsi2])});
-    if (!finite || !(e <= o.divergence_factor * e_scale) ||
-        (linear_unstable && !(g <= unstable_limit))) {
+    if (!finite || !(e <= o.divergence_factor * e_scale)) {
       if (!finite || o.enabled) {
         m.stop_reason = StopReason::kDiverged;
         break;
       }
     }
-    if (loop.index() % fit_every == 0) record(x, t);
+    if (--fit_countdown == 0) {  // loop.index() % fit_every == 0
+      fit_countdown = fit_every;
+      record(x, t);
+    }
     e_peak = std::max(e_peak, e);
     if (may_settle) {
       if (e <= o.settle_fraction * e_peak) {
@@ -177,6 +185,47 @@ RunMetrics runMetrics(ClosedLoop& loop, const EarlyStopOptions& o, double max_re
         }
       } else {
         quiet_since = -1.0;
+      }
+      if (e <= o.confirm_fraction * e_peak) {
+        if (confirm_since < 0.0) confirm_since = t;
+      } else {
+        confirm_since = -1.0;
+      }
+    }
+    const bool settle_candidate =
+        may_settle && confirm_since >= 0.0 && t >= t_ref_end && t - confirm_since >= dwell;
+    const bool grow_candidate = may_grow && t >= t_ref_end + dwell;
+    if ((settle_candidate || grow_candidate) && t >= next_check) {
+      next_check = t + o.confirm_interval;
+      const double t_a = std::max({t_ref_end, 0.5 * t, t - o.confirm_window});
+      while (win_from < fit.size() && fit[win_from].t < t_a - 1e-9) ++win_from;
+      if (win_from < fit.size() && t - fit[win_from].t >= o.confirm_min_window) {
+        bool fit_now = settle_candidate;
+        if (grow_candidate) {
+          // The linear growth from the window's largest deviation to the duration must stay in
+          // the linear regime: small angles and an unsaturated command.
+          double env = 0.0, cmd = 0.0;
+          for (std::size_t i = win_from; i < fit.size(); ++i) {
+            env = std::max(env, fit[i].e);
+            cmd =
+                std::max(cmd, std::fabs(cs.P_Y * fit[i].c[0]) + std::fabs(cs.P_psi1 * fit[i].c[1]) +
+                                  std::fabs(cs.P_psi2 * fit[i].c[2]));
+          }
+          const double growth = std::exp(max_re * (T - t));
+          fit_now = env * growth <= o.linear_bound * cfg.plant.sim.jackknife_limit &&
+                    cmd * growth <= o.command_bound * steer_limit;
+        }
+        if (fit_now) {
+          const double rate = pronyRate(fit, win_from, fit.size(), h);
+          if (settle_candidate && rate > 0.0 && std::fabs(rate + max_re) <= tol) {
+            m.stop_reason = StopReason::kSettled;
+            break;
+          }
+          if (grow_candidate && rate < 0.0 && std::fabs(rate + max_re) <= tol) {
+            m.stop_reason = StopReason::kGrowing;
+            break;
+          }
+        }
       }
     }
   }
@@ -210,7 +259,7 @@ RunMetrics runMetrics(ClosedLoop& loop, const EarlyStopOptions& o, double max_re
 
   if (std::isfinite(m.jackknife_time)) {
     m.verdict = "jackknife";
-  } else if (m.stop_reason == StopReason::kDiverged) {
+  } else if (m.stop_reason == StopReason::kDiverged || m.stop_reason == StopReason::kGrowing) {
     m.verdict = "unstable";
   } else if (m.stop_reason == StopReason::kSettled) {
     m.verdict = "stable";

@@ -136,10 +136,19 @@ TEST(RunMetrics, SettledStopAgreesWithTheFullRun) {
   EXPECT_EQ(early.verdict, "stable");
   EXPECT_EQ(full.verdict, "stable");
   EXPECT_EQ(early.peak_psi2, full.peak_psi2);  // the peak is at the start
-  // Settled means the deviation fell by settle_fraction below its peak: ln(1 / fraction) / rate
-  // after the peak at least (the peak is at t = 0 here).
-  EXPECT_GT(early.t_end, std::log(1.0 / EarlyStopOptions().settle_fraction) / (-mre) * 0.9);
+  // Settled by the fit (c2) means the deviation fell by confirm_fraction below its peak:
+  // ln(1 / fraction) / rate after the peak at least (the peak is at t = 0 here).
+  EXPECT_GT(early.t_end, std::log(1.0 / EarlyStopOptions().confirm_fraction) / (-mre) * 0.9);
   EXPECT_NEAR(early.decay_rate, -mre, 0.05 * -mre);
+  // Without the fit route (c2) it is settle_fraction (c1), later.
+  EarlyStopOptions c1_only;
+  c1_only.confirm_fraction = 0.0;
+  const RunMetrics slow = runMetrics(loop, c1_only, mre);
+  EXPECT_EQ(slow.stop_reason, StopReason::kSettled);
+  EXPECT_EQ(slow.verdict, "stable");
+  EXPECT_GT(slow.t_end, std::log(1.0 / c1_only.settle_fraction) / (-mre) * 0.9);
+  EXPECT_GT(slow.t_end, early.t_end);
+  EXPECT_NEAR(slow.decay_rate, -mre, 0.05 * -mre);
   // Without the linear theory's word there is no settled stop.
   const RunMetrics blind = runMetrics(loop, EarlyStopOptions(), RunMetrics::kNone);
   EXPECT_EQ(blind.stop_reason, StopReason::kDuration);
@@ -160,6 +169,51 @@ TEST(RunMetrics, SlowlyUnstableRunIsNotSettled) {
   EXPECT_EQ(r.verdict, "unstable");
   EXPECT_LT(r.decay_rate, 0.0);
   EXPECT_NEAR(r.decay_rate, -mre, 0.3 * mre);
+}
+
+TEST(RunMetrics, SlowlyUnstableRunStopsAsGrowing) {
+  // The run of SlowlyUnstableRunIsNotSettled: growth at max_re ~ 0.01 1/s from 0.05 rad cannot
+  // leave the linear regime before 40 s, and the fit confirms the rate: stopped as growing, with
+  // the verdict of the full run.
+  const ClosedLoopConfig c = closedLoopConfig(maps(0.02, 6.182, 10.0, 0.0, 0.0, 0.0, 0.01));
+  const double mre = maxRe(c);
+  ASSERT_GT(mre, 0.0);
+  ClosedLoop loop(c);
+  const RunMetrics early = runMetrics(loop, EarlyStopOptions(), mre);
+  EarlyStopOptions off;
+  off.enabled = false;
+  const RunMetrics full = runMetrics(loop, off, mre);
+  EXPECT_EQ(early.stop_reason, StopReason::kGrowing);
+  EXPECT_LT(early.t_end, 20.0);
+  EXPECT_EQ(early.verdict, "unstable");
+  EXPECT_EQ(full.verdict, "unstable");
+  EXPECT_NEAR(early.decay_rate, -mre, 0.05 * mre);
+  // Without the linear theory's word there is no growing stop.
+  const RunMetrics blind = runMetrics(loop, EarlyStopOptions(), RunMetrics::kNone);
+  EXPECT_EQ(blind.stop_reason, StopReason::kDuration);
+}
+
+TEST(RunMetrics, EarlyStopKeepsTheVerdictOfTheFullRun) {
+  // Points of the README's benchmark map of several kinds: stable (settled, and too slow to
+  // settle), unstable with saturation (duration), jackknife early, and a run whose jackknife
+  // comes late (P_Y = -2, P_psi1 = 0: the growth rule before this stopped it as "unstable" at
+  // ~32 s, the full run jackknifes at ~38 s).
+  struct Case {
+    double PY, P1;
+  } cases[] = {{-0.6566, 6.182}, {0.2916, 2.5},   {-2.0, 5.0},  {-2.0, 0.0},
+               {-2.0, 14.0},     {-1.6875, 12.5}, {-0.125, 5.0}};
+  for (const Case& k : cases) {
+    const ClosedLoopConfig c = closedLoopConfig(maps(k.PY, k.P1, 10.0));
+    const double mre = maxRe(c);
+    ClosedLoop loop(c);
+    const RunMetrics early = runMetrics(loop, EarlyStopOptions(), mre);
+    EarlyStopOptions off;
+    off.enabled = false;
+    const RunMetrics full = runMetrics(loop, off, mre);
+    EXPECT_EQ(early.verdict, full.verdict)
+        << k.PY << " " << k.P1 << " " << toString(early.stop_reason);
+    EXPECT_LE(early.t_end, full.t_end);
+  }
 }
 
 TEST(RunMetrics, JackknifeStopsTheRun) {
