@@ -39,6 +39,13 @@ double maxRe(const ClosedLoopConfig& c) {
   return lin.maxRe({s.P_Y, s.P_psi1, s.P_psi2}, {s.tau, s.T_f, s.T_s});
 }
 
+// The run to the duration (early stop off).
+RunMetrics fullRun(ClosedLoop& loop, double max_re) {
+  EarlyStopOptions off;
+  off.enabled = false;
+  return runMetrics(loop, off, max_re);
+}
+
 TEST(RosStamp, RoundsToNanosecondsLikeRosTime) {
   // ros::Time(t): sec = floor(t), nsec = round((t - sec) 1e9) with carry; toSec = sec + 1e-9 nsec.
   EXPECT_EQ(rosStampSeconds(0.0), 0.0);
@@ -128,9 +135,7 @@ TEST(RunMetrics, SettledStopAgreesWithTheFullRun) {
   const double mre = maxRe(c);
   ClosedLoop loop(c);
   const RunMetrics early = runMetrics(loop, EarlyStopOptions(), mre);
-  EarlyStopOptions off;
-  off.enabled = false;
-  const RunMetrics full = runMetrics(loop, off, mre);
+  const RunMetrics full = fullRun(loop, mre);
   EXPECT_EQ(early.stop_reason, StopReason::kSettled);
   EXPECT_LT(early.t_end, 60.0);
   EXPECT_EQ(early.verdict, "stable");
@@ -172,17 +177,15 @@ TEST(RunMetrics, SlowlyUnstableRunIsNotSettled) {
 }
 
 TEST(RunMetrics, SlowlyUnstableRunStopsAsGrowing) {
-  // The run of SlowlyUnstableRunIsNotSettled: growth at max_re ~ 0.01 1/s from 0.05 rad cannot
-  // leave the linear regime before 40 s, and the fit confirms the rate: stopped as growing, with
-  // the verdict of the full run.
+  // The point of SlowlyUnstableRunIsNotSettled, from psi2 = 0.01 rad: growth at max_re ~ 0.01
+  // 1/s cannot leave the linear regime before 40 s, and the fit confirms the rate: stopped as
+  // growing, with the verdict of the full run.
   const ClosedLoopConfig c = closedLoopConfig(maps(0.02, 6.182, 10.0, 0.0, 0.0, 0.0, 0.01));
   const double mre = maxRe(c);
   ASSERT_GT(mre, 0.0);
   ClosedLoop loop(c);
   const RunMetrics early = runMetrics(loop, EarlyStopOptions(), mre);
-  EarlyStopOptions off;
-  off.enabled = false;
-  const RunMetrics full = runMetrics(loop, off, mre);
+  const RunMetrics full = fullRun(loop, mre);
   EXPECT_EQ(early.stop_reason, StopReason::kGrowing);
   EXPECT_LT(early.t_end, 20.0);
   EXPECT_EQ(early.verdict, "unstable");
@@ -207,9 +210,7 @@ TEST(RunMetrics, EarlyStopKeepsTheVerdictOfTheFullRun) {
     const double mre = maxRe(c);
     ClosedLoop loop(c);
     const RunMetrics early = runMetrics(loop, EarlyStopOptions(), mre);
-    EarlyStopOptions off;
-    off.enabled = false;
-    const RunMetrics full = runMetrics(loop, off, mre);
+    const RunMetrics full = fullRun(loop, mre);
     EXPECT_EQ(early.verdict, full.verdict)
         << k.PY << " " << k.P1 << " " << toString(early.stop_reason);
     EXPECT_LE(early.t_end, full.t_end);
