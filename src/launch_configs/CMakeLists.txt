@@ -77,8 +77,8 @@ if(CATKIN_ENABLE_TESTING)
   # (plant + controller in sim time and lockstep, checked against eq. (15), the linearised loop's
   # rightmost root and the jackknife event), one .test file per case.
   find_package(Eigen3 REQUIRED)
-  foreach(_dep dynamic_reconfigure nav_msgs rosgraph_msgs std_srvs trailer_control trailer_dynamics
-          trailer_msgs)
+  foreach(_dep delay_stability dynamic_reconfigure nav_msgs rosgraph_msgs sim_core sim_ros
+          sim_testing std_srvs trailer_control trailer_dynamics trailer_msgs)
     find_package(${_dep} REQUIRED)
     list(APPEND _closed_loop_includes ${${_dep}_INCLUDE_DIRS})
     list(APPEND _closed_loop_libs ${${_dep}_LIBRARIES})

@@ -40,10 +40,14 @@
   <test_depend>mesa-utils</test_depend>
   <test_depend>python3-pil</test_depend>
   <test_depend>xvfb</test_depend>
+  <test_depend>delay_stability</test_depend>
   <test_depend>dynamic_reconfigure</test_depend>
   <test_depend>eigen</test_depend>
   <test_depend>nav_msgs</test_depend>
   <test_depend>rosgraph_msgs</test_depend>
+  <test_depend>sim_core</test_depend>
+  <test_depend>sim_ros</test_depend>
+  <test_depend>sim_testing</test_depend>
   <test_depend>std_srvs</test_depend>
   <test_depend>trailer_control</test_depend>
   <test_depend>trailer_dynamics</test_depend>

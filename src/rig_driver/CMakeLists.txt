@@ -13,6 +13,8 @@ find_package(catkin REQUIRED COMPONENTS
   rig_rt
   roscpp
   sensor_msgs
+  sim_core
+  sim_ros
   std_msgs
   std_srvs
   tf2_ros
@@ -27,34 +29,15 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure geometry_msgs nav_msgs
-    rig_rt roscpp sensor_msgs std_msgs std_srvs tf2_ros trailer_dynamics trailer_msgs
+    rig_rt roscpp sensor_msgs sim_core sim_ros std_msgs std_srvs tf2_ros trailer_dynamics
+    trailer_msgs
   DEPENDS EIGEN3
 )
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
-# The core links trailer_dynamics' core only (no ROS library), whichever way it was found.
-set(RIG_DRIVER_TD_CORE "")
-set(RIG_DRIVER_TD_PARAMS "")
-foreach(lib ${trailer_dynamics_LIBRARIES})
-  if(lib MATCHES "trailer_dynamics_core")
-    set(RIG_DRIVER_TD_CORE ${lib})
-  elseif(lib MATCHES "trailer_dynamics_params")
-    set(RIG_DRIVER_TD_PARAMS ${lib})
-  endif()
-endforeach()
-
-# rig_rt's portable library (protocol codec, sequence tracking, UDP socket, the simulated rig's
-# control socket) and the simulated rig, without rig_rt's other catkin exports.
-set(RIG_DRIVER_RT_LIBS "")
-foreach(lib ${rig_rt_LIBRARIES})
-  if(lib MATCHES "rig_rt_core|rig_rt_sim")
-    list(APPEND RIG_DRIVER_RT_LIBS ${lib})
-  endif()
-endforeach()
-
 # Core: calibration, limits, watchdogs, estimator, node parameter structs, on rig_rt's protocol
-# codec. Eigen and std only.
+# codec and sim_core's parameters. No ROS includes.
 add_library(${PROJECT_NAME}_core
   src/calibration.cpp
   src/command_limiter.cpp
@@ -63,7 +46,8 @@ add_library(${PROJECT_NAME}_core
   src/safety_supervisor.cpp
   src/state_estimator.cpp
 )
-target_link_libraries(${PROJECT_NAME}_core ${RIG_DRIVER_RT_LIBS} ${RIG_DRIVER_TD_CORE})
+add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
+target_link_libraries(${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
 # Nodes (executables rig_driver and rig_emulator).
 add_executable(${PROJECT_NAME}_node src/rig_driver_node.cpp)
@@ -117,7 +101,6 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   target_compile_definitions(test_rig_rig_gains PRIVATE
     GAINS_FILE="${PROJECT_SOURCE_DIR}/config/rig_gains.yaml")
-  target_link_libraries(test_rig_rig_gains ${RIG_DRIVER_TD_PARAMS})
 
   # libFuzzer target for the decoder, built with clang and run for a bounded time by a gtest.
   include(${PROJECT_SOURCE_DIR}/fuzz/fuzz.cmake)

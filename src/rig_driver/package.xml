@@ -21,6 +21,8 @@
   <depend>rig_rt</depend>
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>
+  <depend>sim_core</depend>
+  <depend>sim_ros</depend>
   <depend>std_srvs</depend>
   <depend>tf2_ros</depend>
   <depend>trailer_dynamics</depend>

@@ -5,13 +5,14 @@ project(rig_rt)
 
 # Two builds of one source tree:
 # - in the catkin workspace (default): a normal package; the simulated rig is built against
-#   trailer_dynamics' model core;
+#   trailer_dynamics' model core (and sim_core's parameters);
 # - standalone, for the rig's computer (cRIO) or any Linux box, with ROS not sourced:
 #     cmake -S src/rig_rt -B build_rt -DRIG_RT_STANDALONE=ON && cmake --build build_rt
 #     (cd build_rt && ctest)
 #   The portable core needs C++17 and POSIX only. The simulated rig is added when
-#   trailer_dynamics' model sources (RIG_RT_TRAILER_DYNAMICS_DIR) and Eigen are found; a cRIO
-#   cross build (cmake/nilrt-*.cmake) normally leaves it out.
+#   trailer_dynamics' model sources (RIG_RT_TRAILER_DYNAMICS_DIR), sim_core's parameter sources
+#   (RIG_RT_SIM_CORE_DIR) and Eigen are found; a cRIO cross build (cmake/nilrt-*.cmake) normally
+#   leaves it out.
 # NiFpgaHal is built when NIFPGA_DIR (holding NiFpga.h and NiFpga.c) and NIFPGA_BITFILE_HEADER
 # (the header the FPGA Interface C API Generator wrote for the VI) are given.
 option(RIG_RT_STANDALONE "build without catkin (rig computer, cross builds)" OFF)
@@ -24,32 +25,28 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 set(RIG_RT_HAVE_SIM OFF)
 if(NOT RIG_RT_STANDALONE)
-  find_package(catkin REQUIRED COMPONENTS trailer_dynamics)
+  find_package(catkin REQUIRED COMPONENTS sim_core trailer_dynamics)
   find_package(Eigen3 REQUIRED)
   catkin_package(
     INCLUDE_DIRS include
     LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_sim
-    CATKIN_DEPENDS trailer_dynamics
+    CATKIN_DEPENDS sim_core trailer_dynamics
     DEPENDS EIGEN3
   )
   include_directories(include)
   include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
-  # The simulated rig links trailer_dynamics' core only (no ROS library).
-  set(RIG_RT_TD_CORE "")
-  foreach(lib ${trailer_dynamics_LIBRARIES})
-    if(lib MATCHES "trailer_dynamics_core")
-      set(RIG_RT_TD_CORE ${lib})
-    endif()
-  endforeach()
+  set(RIG_RT_TD_CORE ${catkin_LIBRARIES})
   set(RIG_RT_HAVE_SIM ON)
 else()
   #catkin_lint: skip
   include_directories(include)
   set(RIG_RT_TRAILER_DYNAMICS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../trailer_dynamics" CACHE PATH
     "trailer_dynamics sources, for the simulated rig")
+  set(RIG_RT_SIM_CORE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../sim_core" CACHE PATH
+    "sim_core sources (parameters, rk4), for the simulated rig")
   find_package(Eigen3 QUIET NO_MODULE)
-  set(RIG_RT_TD_SOURCES)
-  foreach(f car_trailer_model car_trailer_params car_trailer_simulator param_map)
+  set(RIG_RT_TD_SOURCES ${RIG_RT_SIM_CORE_DIR}/src/param_map.cpp)
+  foreach(f car_trailer_model car_trailer_params car_trailer_simulator)
     list(APPEND RIG_RT_TD_SOURCES ${RIG_RT_TRAILER_DYNAMICS_DIR}/src/${f}.cpp)
   endforeach()
   set(RIG_RT_TD_FOUND ON)
@@ -60,12 +57,13 @@ else()
   endforeach()
   if(RIG_RT_TD_FOUND AND Eigen3_FOUND)
     add_library(rig_rt_model STATIC ${RIG_RT_TD_SOURCES})
-    target_include_directories(rig_rt_model PUBLIC ${RIG_RT_TRAILER_DYNAMICS_DIR}/include)
+    target_include_directories(rig_rt_model PUBLIC ${RIG_RT_TRAILER_DYNAMICS_DIR}/include
+      ${RIG_RT_SIM_CORE_DIR}/include)
     target_link_libraries(rig_rt_model PUBLIC Eigen3::Eigen)
     set(RIG_RT_TD_CORE rig_rt_model)
     set(RIG_RT_HAVE_SIM ON)
   else()
-    message(STATUS "rig_rt: trailer_dynamics sources or Eigen not found: no simulated rig "
+    message(STATUS "rig_rt: trailer_dynamics or sim_core sources or Eigen not found: no simulated rig "
                    "(--hal sim) in this build")
   endif()
 endif()

@@ -4,9 +4,10 @@ project(trailer_control)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-# Owned by the controller work (delay buffer, control law, node); the stability engine and the
-# trailer_stability tool are in stability.cmake, included at the end.
+# The control law and its node; the car-trailer stability assembly and the trailer_stability
+# tool are in stability.cmake, the batch runs in batch.cmake, included at the end.
 find_package(catkin REQUIRED COMPONENTS
+  delay_stability
   diagnostic_msgs
   diagnostic_updater
   dynamic_reconfigure
@@ -14,6 +15,8 @@ find_package(catkin REQUIRED COMPONENTS
   nodelet
   pluginlib
   roscpp
+  sim_core
+  sim_ros
   trailer_dynamics
   trailer_msgs
 )
@@ -24,21 +27,19 @@ generate_dynamic_reconfigure_options(cfg/Controller.cfg)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_stability ${PROJECT_NAME}_batch
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure nav_msgs nodelet roscpp
-                 trailer_dynamics trailer_msgs
+  CATKIN_DEPENDS delay_stability diagnostic_msgs diagnostic_updater dynamic_reconfigure nav_msgs
+                 nodelet roscpp sim_core sim_ros trailer_dynamics trailer_msgs
   DEPENDS EIGEN3
 )
 
 include_directories(include ${EIGEN3_INCLUDE_DIRS})
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 
-# Core: delay buffer, the control law of eq. (15), the node's parameter struct. Eigen and the
-# standard library only; it links trailer_dynamics_core (ParamMap, Range), not the ROS libraries.
-set(TRAILER_DYNAMICS_CORE_LIBS ${catkin_LIBRARIES})
-list(FILTER TRAILER_DYNAMICS_CORE_LIBS INCLUDE REGEX "trailer_dynamics_core")
-add_library(${PROJECT_NAME}_core src/control_law.cpp src/controller_params.cpp
-  src/delay_buffer.cpp)
-target_link_libraries(${PROJECT_NAME}_core ${TRAILER_DYNAMICS_CORE_LIBS})
+# Core: the control law of eq. (15) (on sim_core's delay buffer), the node's parameter struct.
+# No ROS includes: Eigen, std, sim_core and trailer_dynamics' model.
+add_library(${PROJECT_NAME}_core src/control_law.cpp src/controller_params.cpp)
+add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
+target_link_libraries(${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
 # ROS side: the controller (node and nodelet share ControllerNode).
 add_library(${PROJECT_NAME}_ros src/controller_node.cpp)
@@ -78,8 +79,6 @@ if(benchmark_FOUND)
 endif()
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_delay_buffer test/test_delay_buffer.cpp)
-  target_link_libraries(test_delay_buffer ${PROJECT_NAME}_core gtest_main)
   catkin_add_gtest(test_control_law test/test_control_law.cpp)
   target_link_libraries(test_control_law ${PROJECT_NAME}_core gtest_main)
   catkin_add_gtest(test_controller_params test/test_controller_params.cpp)
@@ -91,8 +90,10 @@ if(CATKIN_ENABLE_TESTING)
   # The closed loop under ROS (plant + controller through launch_configs' sim.launch) is tested
   # in launch_configs (test/closed_loop_*.test): those tests start launch_configs' launch files.
   find_package(rostest REQUIRED)
+  find_package(sim_testing REQUIRED)
   add_rostest_gtest(test_controller_contract test/controller_contract.test
     test/test_controller_contract.cpp)
+  target_include_directories(test_controller_contract SYSTEM PRIVATE ${sim_testing_INCLUDE_DIRS})
   target_link_libraries(test_controller_contract ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
   add_rostest(test/controller_contract_timer.test DEPENDENCIES test_controller_contract)
 endif()

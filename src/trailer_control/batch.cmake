@@ -17,7 +17,7 @@ add_library(${PROJECT_NAME}_batch src/batch.cpp src/closed_loop.cpp src/run_metr
 target_include_directories(${PROJECT_NAME}_batch PRIVATE ${TRAILER_CONTROL_GEN_DIR})
 add_dependencies(${PROJECT_NAME}_batch ${PROJECT_NAME}_git_revision)
 target_link_libraries(${PROJECT_NAME}_batch ${PROJECT_NAME}_core ${PROJECT_NAME}_stability
-  ${TRAILER_STABILITY_DEP_LIBS} Threads::Threads)
+  ${catkin_LIBRARIES} Threads::Threads)
 
 add_library(${PROJECT_NAME}_batch_cli src/trailer_batch_cli.cpp)
 target_link_libraries(${PROJECT_NAME}_batch_cli ${PROJECT_NAME}_batch)

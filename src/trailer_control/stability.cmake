@@ -1,20 +1,11 @@
-# Stability engine (rank-one delayed roots, car-trailer stability analysis) and the
-# trailer_stability command-line tool. Included from CMakeLists.txt.
-
-# Engine: no ROS. Eigen, the standard library and trailer_dynamics' core (model, ParamMap) and
-# parameter-file libraries only (filtered out of catkin_LIBRARIES, which also holds roscpp).
-set(TRAILER_STABILITY_DEP_LIBS ${catkin_LIBRARIES})
-list(FILTER TRAILER_STABILITY_DEP_LIBS INCLUDE REGEX "trailer_dynamics_(core|params)")
+# The car-trailer stability assembly (paper 000's loop on delay_stability's engine: spectra,
+# charts, optimal gains, D-boundaries and delay margins) and the trailer_stability command-line
+# tool. Included from CMakeLists.txt. No ROS includes.
 add_library(${PROJECT_NAME}_stability
-  src/boundary_io.cpp
-  src/d_boundary.cpp
-  src/dde_roots.cpp
-  src/delay_margin.cpp
-  src/tool_process.cpp
   src/trailer_boundary.cpp
   src/trailer_stability.cpp
 )
-target_link_libraries(${PROJECT_NAME}_stability ${TRAILER_STABILITY_DEP_LIBS})
+target_link_libraries(${PROJECT_NAME}_stability ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_stability ${catkin_EXPORTED_TARGETS})
 find_package(Threads REQUIRED)
 target_link_libraries(${PROJECT_NAME}_stability Threads::Threads)
@@ -31,7 +22,7 @@ install(TARGETS ${PROJECT_NAME}_stability ${PROJECT_NAME}_stability_cli
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
 install(TARGETS trailer_stability RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-catkin_install_python(PROGRAMS scripts/plot_chart.py scripts/plot_margin.py scripts/stability_figures.py
+catkin_install_python(PROGRAMS scripts/plot_chart.py scripts/stability_figures.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Benchmarks (Google Benchmark), printed figures; built when the library is found
@@ -48,8 +39,8 @@ if(benchmark_FOUND)
 endif()
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_dde_roots test/test_dde_roots.cpp)
-  target_link_libraries(test_dde_roots ${PROJECT_NAME}_stability gtest_main)
+  catkin_add_gtest(test_dde_roots_trailer test/test_dde_roots_trailer.cpp)
+  target_link_libraries(test_dde_roots_trailer ${PROJECT_NAME}_stability gtest_main)
   catkin_add_gtest(test_trailer_stability test/test_trailer_stability.cpp)
   target_compile_definitions(test_trailer_stability PRIVATE
     VEHICLE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config")

@@ -8,6 +8,7 @@ find_package(catkin REQUIRED COMPONENTS dynamic_reconfigure)
 if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   find_package(rostest REQUIRED)
+  find_package(sim_core REQUIRED)
   find_package(trailer_dynamics REQUIRED)
   find_package(urdfdom REQUIRED)
 endif()
@@ -47,15 +48,15 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/tf_chain.test ARGS vehicle:=rig_1to10 speed:=-0.3)
 
   # The URDF as the plant reads it (urdfdom, trailer_dynamics::geometryFromUrdf) equals the
-  # YAML path (trailer_dynamics::loadParamFile) for both vehicles.
+  # YAML path (sim_core::loadParamFile) for both vehicles.
   catkin_add_gtest(test_urdf_model test/test_urdf_model.cpp)
   target_compile_definitions(test_urdf_model PRIVATE
     URDF_DIR="${PROJECT_SOURCE_DIR}/urdf"
     DYNAMICS_CONFIG_DIR="${trailer_dynamics_SOURCE_PREFIX}/config")
-  target_include_directories(test_urdf_model SYSTEM PRIVATE ${trailer_dynamics_INCLUDE_DIRS}
-    ${urdfdom_INCLUDE_DIRS})
-  target_link_libraries(test_urdf_model ${trailer_dynamics_LIBRARIES} ${urdfdom_LIBRARIES}
-    gtest_main)
+  target_include_directories(test_urdf_model SYSTEM PRIVATE ${sim_core_INCLUDE_DIRS}
+    ${trailer_dynamics_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
+  target_link_libraries(test_urdf_model ${sim_core_LIBRARIES} ${trailer_dynamics_LIBRARIES}
+    ${urdfdom_LIBRARIES} gtest_main)
 
   # rviz under Xvfb with rviz/<vehicle>.rviz draws the model to scale at the held hitch angle;
   # the PNG stays in the test results (test_results/trailer_description/screenshot_*.png).

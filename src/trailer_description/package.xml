@@ -35,6 +35,7 @@
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>sensor_msgs</test_depend>
+  <test_depend>sim_core</test_depend>
   <test_depend>std_srvs</test_depend>
   <test_depend>tf2_msgs</test_depend>
   <test_depend>trailer_dynamics</test_depend>

@@ -13,13 +13,13 @@ find_package(catkin REQUIRED COMPONENTS
   roscpp
   rosgraph_msgs
   sensor_msgs
+  sim_core
+  sim_ros
   std_srvs
   tf2_ros
   trailer_msgs
 )
 find_package(Eigen3 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
 find_package(urdfdom REQUIRED)
 
 # Python: trailer_dynamics.kinematics (hitch and trailer-axle positions, for the analysis and
@@ -30,37 +30,32 @@ generate_dynamic_reconfigure_options(cfg/PlantReconfigure.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_params ${PROJECT_NAME}_ros ${PROJECT_NAME}_urdf
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_urdf
   CATKIN_DEPENDS dynamic_reconfigure geometry_msgs nav_msgs nodelet roscpp rosgraph_msgs sensor_msgs
-                 std_srvs tf2_ros trailer_msgs
+                 sim_core sim_ros std_srvs tf2_ros trailer_msgs
   DEPENDS EIGEN3 urdfdom
 )
 
 include_directories(include ${EIGEN3_INCLUDE_DIRS})
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 
-# Core: the model, its linearisation, the simulator, parameter validation. Eigen + std only.
+# Core: the model, its linearisation, the simulator, the plant's parameter structs. Eigen, std
+# and sim_core (parameters) only.
 add_library(${PROJECT_NAME}_core
   src/car_trailer_model.cpp
   src/car_trailer_params.cpp
   src/car_trailer_simulator.cpp
-  src/param_map.cpp
   src/plant_config.cpp
 )
-
-# Parameter files (YAML) for the command-line tools.
-add_library(${PROJECT_NAME}_params src/param_file.cpp)
-target_include_directories(${PROJECT_NAME}_params SYSTEM PRIVATE ${YAMLCPP_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_params ${PROJECT_NAME}_core ${YAMLCPP_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_core ${sim_core_LIBRARIES})
 
 # URDF geometry (urdfdom, no ROS).
 add_library(${PROJECT_NAME}_urdf src/urdf_geometry.cpp)
 target_include_directories(${PROJECT_NAME}_urdf SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_urdf ${PROJECT_NAME}_core ${urdfdom_LIBRARIES})
 
-# ROS side: parameter server reading, the simulation loop, the plant node and nodelet.
-add_library(${PROJECT_NAME}_ros src/plant_node.cpp src/ros_params.cpp src/sim_loop.cpp
-  src/state_outputs.cpp)
+# ROS side: the plant node and nodelet (on sim_ros' SimLoop), the car-trailer state outputs.
+add_library(${PROJECT_NAME}_ros src/plant_node.cpp src/state_outputs.cpp)
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${PROJECT_NAME}_urdf
   ${catkin_LIBRARIES})
@@ -74,7 +69,6 @@ target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros ${catkin_LIBRA
 install(TARGETS
   ${PROJECT_NAME}_core
   ${PROJECT_NAME}_nodelet
-  ${PROJECT_NAME}_params
   ${PROJECT_NAME}_ros
   ${PROJECT_NAME}_urdf
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -101,11 +95,12 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/test_kinematics.py)
   find_package(roslaunch REQUIRED)
   find_package(rostest REQUIRED)
+  find_package(sim_testing REQUIRED)
   catkin_add_gtest(test_car_trailer_model test/test_car_trailer_model.cpp)
   target_link_libraries(test_car_trailer_model ${PROJECT_NAME}_core gtest_main)
   catkin_add_gtest(test_param_file test/test_param_file.cpp)
   target_compile_definitions(test_param_file PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  target_link_libraries(test_param_file ${PROJECT_NAME}_params gtest_main)
+  target_link_libraries(test_param_file ${PROJECT_NAME}_core gtest_main)
   catkin_add_gtest(test_plant_config test/test_plant_config.cpp)
   target_link_libraries(test_plant_config ${PROJECT_NAME}_core gtest_main)
   catkin_add_gtest(test_urdf_geometry test/test_urdf_geometry.cpp)
@@ -114,9 +109,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_plant_node test/plant_contract.test test/test_plant_node.cpp)
   target_compile_definitions(test_plant_node PRIVATE PLANT_BINARY="$<TARGET_FILE:trailer_plant>"
     BAD_VEHICLE_FILE="${PROJECT_SOURCE_DIR}/test/bad_vehicle.yaml")
+  target_include_directories(test_plant_node SYSTEM PRIVATE ${sim_testing_INCLUDE_DIRS})
   target_link_libraries(test_plant_node ${catkin_LIBRARIES})
   add_dependencies(test_plant_node trailer_plant)
   add_rostest_gtest(test_plant_lockstep test/plant_lockstep.test test/test_plant_lockstep.cpp)
+  target_include_directories(test_plant_lockstep SYSTEM PRIVATE ${sim_testing_INCLUDE_DIRS})
   target_link_libraries(test_plant_lockstep ${catkin_LIBRARIES})
   add_dependencies(test_plant_lockstep trailer_plant)
 endif()

@@ -9,7 +9,6 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>eigen</build_depend>
-  <build_depend>pkg-config</build_depend>
   <build_export_depend>eigen</build_export_depend>
   <depend>dynamic_reconfigure</depend>
   <depend>geometry_msgs</depend>
@@ -20,15 +19,17 @@
   <depend>rosgraph_msgs</depend>
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>
+  <depend>sim_core</depend>
+  <depend>sim_ros</depend>
   <depend>std_srvs</depend>
   <depend>tf2_ros</depend>
   <depend>trailer_msgs</depend>
-  <depend>yaml-cpp</depend>
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>python3-nose</test_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>sim_testing</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

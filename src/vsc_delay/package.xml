@@ -12,8 +12,9 @@
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>eigen</build_depend>
   <build_export_depend>eigen</build_export_depend>
-  <depend>trailer_dynamics</depend>
-  <depend>trailer_control</depend>
+  <depend>delay_stability</depend>
+  <depend>sim_core</depend>
+  <depend>sim_ros</depend>
   <depend>trailer_msgs</depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
@@ -27,4 +28,5 @@
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>sim_testing</test_depend>
 </package>

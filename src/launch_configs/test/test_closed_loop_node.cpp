@@ -30,11 +30,11 @@
 #include <mutex>
 #include <vector>
 
-#include "trailer_control/dde_roots.h"
+#include "delay_stability/dde_roots.h"
+#include "sim_ros/ros_params.h"
+#include "sim_testing/wall_wait.h"
 #include "trailer_control/decay_fit.h"
 #include "trailer_dynamics/car_trailer_model.h"
-#include "trailer_dynamics/ros_params.h"
-#include "trailer_dynamics/wall_wait.h"
 
 namespace launch_configs {
 namespace {
@@ -114,7 +114,7 @@ class ClosedLoop : public ::testing::Test {
     ASSERT_TRUE(ros::service::waitForService("trailer_plant/pause", ros::Duration(20.0)));
     ASSERT_TRUE(
         ros::service::waitForService("trailer_controller/set_parameters", ros::Duration(20.0)));
-    trailer_dynamics::waitUntil(
+    sim_testing::waitUntil(
         [this] { return state_sub_.getNumPublishers() > 0 && cmd_sub_.getNumPublishers() > 0; },
         20.0, 0.01);
     ASSERT_GT(state_sub_.getNumPublishers(), 0u);
@@ -125,7 +125,7 @@ class ClosedLoop : public ::testing::Test {
   // Runs the loop until plant time `end` (or a jackknife, or wall timeout).
   void runUntil(double end, double wall_timeout = 50.0) {
     ASSERT_TRUE(setPaused(false));
-    trailer_dynamics::waitUntil(
+    sim_testing::waitUntil(
         [this, end] {
           std::lock_guard<std::mutex> l(rec_.m);
           return rec_.newest >= end - 1e-9 || rec_.jackknifed;
@@ -220,8 +220,7 @@ void checkReferencePath(Recorder& rec, bool straight) {
 
 // Rightmost root of the linearised closed loop, from the parameters the nodes run with.
 double expectedRightmost() {
-  const trailer_dynamics::ParamMap plant =
-      trailer_dynamics::loadParamMap(ros::NodeHandle("trailer_plant"));
+  const sim_core::ParamMap plant = sim_ros::loadParamMap(ros::NodeHandle("trailer_plant"));
   const trailer_dynamics::CarTrailerModel model(trailer_dynamics::carTrailerParamsFromMap(plant));
   const double V = param("trailer_plant/V", -1.0);
   const double PY = param("trailer_controller/P_Y", NAN),
@@ -236,12 +235,12 @@ double expectedRightmost() {
     for (int i = 0; i < 6; ++i) re = std::max(re, es.eigenvalues()[i].real());
     return re;
   }
-  trailer_control::RankOneDde dde;
+  delay_stability::RankOneDde dde;
   dde.A = lin.A;
   dde.b = lin.b;
   dde.k = k;
   dde.tau = tau;
-  const trailer_control::RootResult r = trailer_control::rightmostRoots(dde);
+  const delay_stability::RootResult r = delay_stability::rightmostRoots(dde);
   EXPECT_TRUE(r.converged);
   return r.max_re;
 }

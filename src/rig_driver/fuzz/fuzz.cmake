@@ -15,9 +15,9 @@ if(RIG_CLANGXX)
   endif()
 endif()
 
-# trailer_dynamics' param_map.cpp and rig_rt's codec are compiled in from their source trees (same
+# sim_core's param_map.cpp and rig_rt's codec are compiled in from their source trees (same
 # workspace).
-if(RIG_CLANGXX AND EXISTS "${RIG_FUZZ_RT}" AND EXISTS "${trailer_dynamics_SOURCE_PREFIX}/src/param_map.cpp"
+if(RIG_CLANGXX AND EXISTS "${RIG_FUZZ_RT}" AND EXISTS "${sim_core_SOURCE_PREFIX}/src/param_map.cpp"
    AND EXISTS "${rig_rt_SOURCE_PREFIX}/src/protocol.cpp")
   set(RIG_FUZZ_BIN ${CMAKE_CURRENT_BINARY_DIR}/fuzz_decoder)
   set(RIG_FUZZ_SOURCES
@@ -29,9 +29,9 @@ if(RIG_CLANGXX AND EXISTS "${RIG_FUZZ_RT}" AND EXISTS "${trailer_dynamics_SOURCE
     ${PROJECT_SOURCE_DIR}/src/safety_supervisor.cpp
     ${PROJECT_SOURCE_DIR}/src/state_estimator.cpp
     ${PROJECT_SOURCE_DIR}/src/${PROJECT_NAME}_core.cpp
-    ${trailer_dynamics_SOURCE_PREFIX}/src/param_map.cpp)
+    ${sim_core_SOURCE_PREFIX}/src/param_map.cpp)
   set(RIG_FUZZ_INCLUDES)
-  foreach(dir ${PROJECT_SOURCE_DIR}/include ${rig_rt_SOURCE_PREFIX}/include ${trailer_dynamics_INCLUDE_DIRS})
+  foreach(dir ${PROJECT_SOURCE_DIR}/include ${rig_rt_SOURCE_PREFIX}/include ${sim_core_INCLUDE_DIRS})
     list(APPEND RIG_FUZZ_INCLUDES -I${dir})
   endforeach()
   add_custom_command(OUTPUT ${RIG_FUZZ_BIN}
@@ -51,6 +51,6 @@ if(RIG_CLANGXX AND EXISTS "${RIG_FUZZ_RT}" AND EXISTS "${trailer_dynamics_SOURCE
     FUZZ_WORK="${CMAKE_CURRENT_BINARY_DIR}/fuzz_work"
     FUZZ_SECONDS=${${PROJECT_NAME}_FUZZ_SECONDS})
 else()
-  message(WARNING "${PROJECT_NAME}: clang++, libclang_rt.fuzzer or the trailer_dynamics sources not "
+  message(WARNING "${PROJECT_NAME}: clang++, libclang_rt.fuzzer or the sim_core sources not "
                   "found; the decoder fuzz test is not built (install clang and libclang-rt-14-dev)")
 endif()

@@ -6,11 +6,11 @@
 
 namespace rig_driver {
 
-using trailer_dynamics::checkedParam;
-using trailer_dynamics::checkValue;
-using trailer_dynamics::ParamError;
-using trailer_dynamics::ParamMap;
-using trailer_dynamics::Range;
+using sim_core::checkedParam;
+using sim_core::checkValue;
+using sim_core::ParamError;
+using sim_core::ParamMap;
+using sim_core::Range;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;

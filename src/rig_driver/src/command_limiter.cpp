@@ -5,16 +5,16 @@
 
 namespace rig_driver {
 
-using trailer_dynamics::checkedParam;
-using trailer_dynamics::checkValue;
-using trailer_dynamics::Range;
+using sim_core::checkedParam;
+using sim_core::checkValue;
+using sim_core::Range;
 
 void validate(const CommandLimits& l) {
   checkValue("max_steering", l.max_steering, Range::open(0.0, 1.5707963267948966));
   checkValue("max_rate", l.max_rate, Range::positive());
 }
 
-CommandLimits limitsFromMap(const trailer_dynamics::ParamMap& m) {
+CommandLimits limitsFromMap(const sim_core::ParamMap& m) {
   CommandLimits l;
   l.max_steering =
       checkedParam(m, "max_steering", Range::open(0.0, 1.5707963267948966), l.max_steering);

@@ -5,11 +5,11 @@
 
 namespace rig_driver {
 
-using trailer_dynamics::checkedInt;
-using trailer_dynamics::checkedParam;
-using trailer_dynamics::ParamMap;
-using trailer_dynamics::Range;
-using trailer_dynamics::textParam;
+using sim_core::checkedInt;
+using sim_core::checkedParam;
+using sim_core::ParamMap;
+using sim_core::Range;
+using sim_core::textParam;
 
 DriverNodeParams driverNodeParamsFromMap(const ParamMap& m) {
   DriverNodeParams p;
@@ -20,7 +20,7 @@ DriverNodeParams driverNodeParamsFromMap(const ParamMap& m) {
   p.rig_port = checkedInt(m, "rig_port", 0, 65535, p.rig_port);
   p.rig_port_file = textParam(m, "rig_port_file", p.rig_port_file);
   if (p.rig_port == 0 && p.rig_port_file.empty())
-    throw trailer_dynamics::ParamError(
+    throw sim_core::ParamError(
         "rig_port",
         "parameter 'rig_port' = 0: needs 'rig_port_file' (the file rig_rt writes "
         "with --port-file), or a port in [1, 65535]");
@@ -65,7 +65,7 @@ FaultConfig faultsFromMap(const ParamMap& m, const std::string& prefix) {
     c.checkAllUsed();
     return f;
   } catch (const rig_rt::ConfigError& e) {
-    throw trailer_dynamics::ParamError(e.key(), e.what());
+    throw sim_core::ParamError(e.key(), e.what());
   }
 }
 }  // namespace
@@ -74,9 +74,9 @@ EmulatorNodeParams emulatorNodeParamsFromMap(const ParamMap& m) {
   EmulatorNodeParams p;
   p.control_socket = textParam(m, "control_socket", p.control_socket);
   if (p.control_socket.empty())
-    throw trailer_dynamics::ParamError("control_socket",
-                                       "parameter 'control_socket' is required: rig_rt's "
-                                       "control_socket path");
+    throw sim_core::ParamError("control_socket",
+                               "parameter 'control_socket' is required: rig_rt's "
+                               "control_socket path");
   p.connect_timeout =
       checkedParam(m, "connect_timeout", Range::closed(0.1, 600.0), p.connect_timeout);
   p.truth_every = checkedInt(m, "truth_every", 1, 100000, p.truth_every);

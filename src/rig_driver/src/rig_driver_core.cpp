@@ -5,10 +5,10 @@
 
 namespace rig_driver {
 
-using trailer_dynamics::checkedParam;
-using trailer_dynamics::Range;
+using sim_core::checkedParam;
+using sim_core::Range;
 
-DriverConfig driverConfigFromMap(const trailer_dynamics::ParamMap& m) {
+DriverConfig driverConfigFromMap(const sim_core::ParamMap& m) {
   DriverConfig c;
   c.calibration = calibrationFromMap(m);
   c.limits = limitsFromMap(m);

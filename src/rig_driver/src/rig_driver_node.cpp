@@ -22,7 +22,7 @@
 #include "rig_driver/DriverReconfigureConfig.h"
 #include "rig_driver/node_params.h"
 #include "rig_driver/udp_socket.h"
-#include "trailer_dynamics/ros_params.h"
+#include "sim_ros/ros_params.h"
 #include "trailer_dynamics/state_outputs.h"
 #include "trailer_msgs/CarTrailerState.h"
 #include "trailer_msgs/RigRaw.h"
@@ -54,7 +54,7 @@ class DriverNode {
   DriverNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : nh_(nh),
         pnh_(pnh),
-        p_(driverNodeParamsFromMap(trailer_dynamics::loadParamMap(pnh))),
+        p_(driverNodeParamsFromMap(sim_ros::loadParamMap(pnh))),
         core_(p_.core),
         socket_(makeAddress(p_.local_host, p_.local_port, "local"),
                 makeAddress(p_.rig_host, rigPort(p_), "rig")),
@@ -434,7 +434,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<rig_driver::DriverNode> node;
   try {
     node = std::make_unique<rig_driver::DriverNode>(nh, pnh);
-  } catch (const trailer_dynamics::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     ROS_FATAL("rig_driver: bad parameter: %s", e.what());
     return 2;
   } catch (const rig_driver::UdpError& e) {

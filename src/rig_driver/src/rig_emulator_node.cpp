@@ -27,7 +27,7 @@
 #include "rig_driver/EmulatorReconfigureConfig.h"
 #include "rig_driver/node_params.h"
 #include "rig_rt/sim_control.h"
-#include "trailer_dynamics/ros_params.h"
+#include "sim_ros/ros_params.h"
 #include "trailer_msgs/CarTrailerState.h"
 #include "trailer_msgs/SetState.h"
 
@@ -41,7 +41,7 @@ class EmulatorNode {
   EmulatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : nh_(nh),
         pnh_(pnh),
-        p_(emulatorNodeParamsFromMap(trailer_dynamics::loadParamMap(pnh))),
+        p_(emulatorNodeParamsFromMap(sim_ros::loadParamMap(pnh))),
         client_(p_.control_socket),
         meas_faults_(p_.measurement_faults),
         cmd_faults_(p_.command_faults) {
@@ -264,7 +264,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<rig_driver::EmulatorNode> node;
   try {
     node = std::make_unique<rig_driver::EmulatorNode>(nh, pnh);
-  } catch (const trailer_dynamics::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     ROS_FATAL("rig_emulator: bad parameter: %s", e.what());
     return 2;
   } catch (const std::runtime_error& e) {

@@ -7,16 +7,16 @@
 
 namespace rig_driver {
 
-using trailer_dynamics::checkedParam;
-using trailer_dynamics::checkValue;
-using trailer_dynamics::Range;
+using sim_core::checkedParam;
+using sim_core::checkValue;
+using sim_core::Range;
 
 void validate(const SafetyConfig& c) {
   checkValue("command_timeout", c.command_timeout, Range{0.0, 10.0, true, false});
   checkValue("link_timeout", c.link_timeout, Range{0.0, 10.0, true, false});
 }
 
-SafetyConfig safetyFromMap(const trailer_dynamics::ParamMap& m) {
+SafetyConfig safetyFromMap(const sim_core::ParamMap& m) {
   SafetyConfig c;
   c.command_timeout =
       checkedParam(m, "command_timeout", Range{0.0, 10.0, true, false}, c.command_timeout);

@@ -7,8 +7,8 @@
 #include "rig_driver/calibration.h"
 
 using namespace rig_driver;
-using trailer_dynamics::ParamError;
-using trailer_dynamics::ParamMap;
+using sim_core::ParamError;
+using sim_core::ParamMap;
 
 TEST(Calibration, AngleWrapsAroundTheOffset) {
   const double cpr = 16384, k = 2 * M_PI / cpr;

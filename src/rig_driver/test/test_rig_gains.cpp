@@ -5,8 +5,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "sim_core/param_file.h"
 #include "trailer_dynamics/car_trailer_model.h"
-#include "trailer_dynamics/param_file.h"
 
 using namespace trailer_dynamics;
 

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "rig_rt/sim_control.h"
-#include "trailer_dynamics/param_map.h"
+#include "sim_core/param_map.h"
 
 namespace rig_rt {
 
@@ -47,7 +47,7 @@ void validate(const SimulatedRigConfig& c) {
   try {
     td::validate(c.vehicle);
     td::checkSpeed(c.V, "V");
-  } catch (const td::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     throw ConfigError(e.key(), e.what());
   }
   check("period", c.dt, 1e-5, 0.01);
@@ -76,13 +76,13 @@ void validate(const SimulatedRigConfig& c) {
 
 SimulatedRigConfig simulatedRigConfigFrom(Config& m) {
   SimulatedRigConfig c;
-  td::ParamMap vehicle = td::toParamMap(c.vehicle);
+  sim_core::ParamMap vehicle = td::toParamMap(c.vehicle);
   const char* const* keys = td::carTrailerParamKeys();
   for (int i = 0; keys[i] != nullptr; ++i)
     vehicle.numbers[keys[i]] = m.number(keys[i], vehicle.numbers[keys[i]], -kInf, kInf);
   try {
     c.vehicle = td::carTrailerParamsFromMap(vehicle);
-  } catch (const td::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     throw ConfigError(e.key(), e.what());
   }
   c.V = m.number("V", c.V, -10.0, 10.0);

@@ -11,7 +11,7 @@ using namespace trailer_control;
 
 namespace {
 
-const GainWindow kWindow{-3.0, 0.5, -5.0, 30.0};
+const delay_stability::GainWindow kWindow{-3.0, 0.5, -5.0, 30.0};
 
 void boundary(benchmark::State& st, LoopOptions o, bool regions) {
   const TrailerStability m(trailer_dynamics::CarTrailerParams::table1(), -1.0);
@@ -40,7 +40,7 @@ void BM_Boundary_Sampled0_05_Delay0_08(benchmark::State& st) {
 
 void BM_MarginMap400(benchmark::State& st) {
   const TrailerStability m(trailer_dynamics::CarTrailerParams::table1(), -1.0);
-  const MarginMap map(trailerAffineLoop(m, 10.0, {}));
+  const delay_stability::MarginMap map(trailerAffineLoop(m, 10.0, {}));
   std::vector<double> xs, ys;
   for (int i = 0; i < 400; ++i) {
     xs.push_back(-3.0 + 3.5 * i / 399.0);

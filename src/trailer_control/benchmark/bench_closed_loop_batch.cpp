@@ -3,17 +3,17 @@
 // with and without the run metrics around it.
 #include <benchmark/benchmark.h>
 
+#include "delay_stability/tool_process.h"
 #include "trailer_control/closed_loop.h"
 #include "trailer_control/run_metrics.h"
-#include "trailer_control/tool_process.h"
 
 namespace {
 
 using namespace trailer_control;
 
 ClosedLoopConfig config() {
-  LoopParamMaps m =
-      loopParamMaps(findPackageFile("trailer_dynamics", "config/car_trailer_full.yaml"), "");
+  LoopParamMaps m = loopParamMaps(
+      delay_stability::findPackageFile("trailer_dynamics", "config/car_trailer_full.yaml"), "");
   m.plant.numbers["V"] = -1.0;
   m.plant.numbers["initial/psi2"] = 0.05;
   m.plant.numbers["duration"] = 40.0;

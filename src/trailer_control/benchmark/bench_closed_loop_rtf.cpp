@@ -14,7 +14,7 @@
 #include <memory>
 
 #include "bench_common.h"
-#include "trailer_control/tool_process.h"
+#include "delay_stability/tool_process.h"
 
 namespace {
 
@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
   try {
     if (g_vehicle.empty())
       g_vehicle =
-          trailer_control::findPackageFile("trailer_dynamics", "config/car_trailer_full.yaml");
+          delay_stability::findPackageFile("trailer_dynamics", "config/car_trailer_full.yaml");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_closed_loop_rtf: %s; give --vehicle FILE\n", e.what());
     return 2;

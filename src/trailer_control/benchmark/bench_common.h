@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "trailer_dynamics/param_file.h"
+#include "sim_core/param_file.h"
 
 extern char** environ;
 
@@ -76,7 +76,7 @@ class Child {
 
 // Puts every key of a vehicle file under `ns` on the parameter server.
 inline void setVehicleParams(const std::string& file, const std::string& ns) {
-  const trailer_dynamics::ParamMap m = trailer_dynamics::loadParamFile(file);
+  const sim_core::ParamMap m = sim_core::loadParamFile(file);
   for (const auto& kv : m.numbers) ros::param::set(ns + "/" + kv.first, kv.second);
 }
 

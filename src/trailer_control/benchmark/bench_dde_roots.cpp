@@ -6,23 +6,23 @@
 #include <chrono>
 #include <cstdio>
 
-#include "trailer_control/dde_roots.h"
+#include "delay_stability/dde_roots.h"
 #include "trailer_control/trailer_stability.h"
 
 using namespace trailer_control;
 
 namespace {
 
-RankOneDde trailer(double tau, double dPY = 0.0) {
+delay_stability::RankOneDde trailer(double tau, double dPY = 0.0) {
   const TrailerStability m(trailer_dynamics::CarTrailerParams::table1(), -1.0);
   LoopOptions o;
   o.tau = tau;
   return m.closedLoop({-0.6566 + dPY, 6.182, 10.0}, o);
 }
 
-RankOneDde twoState(double tau) {
+delay_stability::RankOneDde twoState(double tau) {
   const double ms = 1475, Iz = 2400, a = 1.206, b = 1.434, Cf = 121778, Cr = 105810, u = 15;
-  RankOneDde s;
+  delay_stability::RankOneDde s;
   s.A = Eigen::MatrixXd(2, 2);
   s.A << -(Cf + Cr) / (ms * u), -(u + (Cf * a - Cr * b) / (ms * u)), -(Cf * a - Cr * b) / (Iz * u),
       -(Cf * a * a + Cr * b * b) / (Iz * u);
@@ -33,17 +33,17 @@ RankOneDde twoState(double tau) {
 }
 
 // Varies the gain a little from call to call so that nothing is cached between calls.
-void run(benchmark::State& st, RankOneDde s, bool full) {
-  RootOptions o;
+void run(benchmark::State& st, delay_stability::RankOneDde s, bool full) {
+  delay_stability::RootOptions o;
   o.count = 1;
   const double k0 = s.k[s.k.size() > 3 ? 3 : 0];
   long i = 0;
   for (auto _ : st) {
     s.k[s.k.size() > 3 ? 3 : 0] = k0 * (1.0 + 1e-4 * (i++ % 100));
-    const RootResult r = full ? rightmostRootsFull(s, o) : rightmostRoots(s, o);
+    const delay_stability::RootResult r = full ? rightmostRootsFull(s, o) : rightmostRoots(s, o);
     benchmark::DoNotOptimize(r.max_re);
   }
-  const RootResult r = rightmostRoots(s, o);
+  const delay_stability::RootResult r = rightmostRoots(s, o);
   st.counters["N"] = r.nodes_used;
 }
 
@@ -70,8 +70,8 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks();
   // Speed-up ratio measured in this run (same N, same Newton refinement, same accuracy).
   for (double tau : {0.1, 0.3}) {
-    RankOneDde s = trailer(tau);
-    RootOptions o;
+    delay_stability::RankOneDde s = trailer(tau);
+    delay_stability::RootOptions o;
     o.count = 1;
     const int reps = 3000;
     double d = 0.0;

@@ -20,8 +20,8 @@
 
 namespace trailer_control {
 
-using trailer_dynamics::ParamError;
-using trailer_dynamics::ParamMap;
+using sim_core::ParamError;
+using sim_core::ParamMap;
 
 // ---- points ----
 
@@ -157,7 +157,7 @@ PointResult evaluatePoint(const LoopParamMaps& maps, const EarlyStopOptions& es)
   lo.tau = s.tau;
   lo.T_f = s.T_f;
   lo.T_s = s.T_s;
-  const Spectrum sp = lin.spectrum({s.P_Y, s.P_psi1, s.P_psi2}, lo, 1);
+  const delay_stability::Spectrum sp = lin.spectrum({s.P_Y, s.P_psi1, s.P_psi2}, lo, 1);
   r.max_re = sp.max_re;
   r.linear_stable = sp.max_re < 0.0 && sp.unstable == 0;
   ClosedLoop loop(cfg);

@@ -3,12 +3,12 @@
 #include <cmath>
 #include <cstdint>
 
-#include "trailer_dynamics/param_file.h"
+#include "sim_core/param_file.h"
 
 namespace trailer_control {
 
-using trailer_dynamics::ParamError;
-using trailer_dynamics::ParamMap;
+using sim_core::ParamError;
+using sim_core::ParamMap;
 using trailer_dynamics::State;
 
 double rosStampSeconds(double t) {
@@ -46,11 +46,11 @@ void takeBlock(const ParamMap& from, const std::string& prefix, ParamMap& out) {
 LoopParamMaps loopParamMaps(const std::string& vehicle_file, const std::string& scenario_file) {
   LoopParamMaps m;
   if (!scenario_file.empty()) {
-    const ParamMap s = trailer_dynamics::loadParamFile(scenario_file);
+    const ParamMap s = sim_core::loadParamFile(scenario_file);
     takeBlock(s, "trailer_plant", m.plant);
     takeBlock(s, "trailer_controller", m.controller);
   }
-  const ParamMap v = trailer_dynamics::loadParamFile(vehicle_file);
+  const ParamMap v = sim_core::loadParamFile(vehicle_file);
   for (const auto& kv : v.numbers) {
     m.plant.numbers[kv.first] = kv.second;
     m.plant.text.erase(kv.first);

@@ -5,13 +5,13 @@
 
 namespace trailer_control {
 
-using trailer_dynamics::checkedChoice;
-using trailer_dynamics::checkedInt;
-using trailer_dynamics::checkedParam;
-using trailer_dynamics::checkValue;
-using trailer_dynamics::ParamError;
-using trailer_dynamics::ParamMap;
-using trailer_dynamics::Range;
+using sim_core::checkedChoice;
+using sim_core::checkedInt;
+using sim_core::checkedParam;
+using sim_core::checkValue;
+using sim_core::ParamError;
+using sim_core::ParamMap;
+using sim_core::Range;
 
 double ReferencePath::at(double t) const {
   if (kind == Kind::kStraight) return Y0;
@@ -64,14 +64,15 @@ ControlSettings controlSettingsFromMap(const ParamMap& map, double tau_max,
   s.enable = checkedParam(map, "enable", Range::closed(0.0, 1.0), d.enable ? 1.0 : 0.0) != 0.0;
   // 'linear' | 'zoh', or the dynamic_reconfigure enum (0 | 1) that its server keeps on the
   // parameter server, so that a restarted node takes the reconfigured value.
-  const bool linear = map.has("interpolation")
-                          ? checkedInt(map, "interpolation", 0, 1, 0) == 0
-                          : checkedChoice(map, "interpolation", {"linear", "zoh"},
-                                          d.interpolation == DelayBuffer::Interpolation::kLinear
-                                              ? "linear"
-                                              : "zoh") == "linear";
-  s.interpolation =
-      linear ? DelayBuffer::Interpolation::kLinear : DelayBuffer::Interpolation::kZeroOrderHold;
+  const bool linear =
+      map.has("interpolation")
+          ? checkedInt(map, "interpolation", 0, 1, 0) == 0
+          : checkedChoice(map, "interpolation", {"linear", "zoh"},
+                          d.interpolation == sim_core::DelayBuffer::Interpolation::kLinear
+                              ? "linear"
+                              : "zoh") == "linear";
+  s.interpolation = linear ? sim_core::DelayBuffer::Interpolation::kLinear
+                           : sim_core::DelayBuffer::Interpolation::kZeroOrderHold;
   validate(s, tau_max);
   return s;
 }
@@ -115,7 +116,7 @@ ControlLaw::ControlLaw(const ControlSettings& s, double tau_max, double dt_min,
     : s_(s),
       ref_(ref),
       tau_max_(tau_max),
-      buffer_(3, DelayBuffer::capacityFor(tau_max, dt_min), s.interpolation) {
+      buffer_(3, sim_core::DelayBuffer::capacityFor(tau_max, dt_min), s.interpolation) {
   validate(s_, tau_max_);
   ref_.validate();
 }
@@ -155,16 +156,17 @@ ControlOutput ControlLaw::compute(double t) {
   }
   if (evaluate) {
     double z[3];
-    const DelayBuffer::Status st = buffer_.query(t, s_.tau, z);
+    const sim_core::DelayBuffer::Status st = buffer_.query(t, s_.tau, z);
     held_status_ = st;
-    if (st == DelayBuffer::Status::kEmpty) {
+    if (st == sim_core::DelayBuffer::Status::kEmpty) {
       held_law_ = 0.0;
       held_ref_ = ref_.at(t - s_.tau);
       held_tau_ = 0.0;
     } else {
-      const double t_used = st == DelayBuffer::Status::kFallbackOldest ? buffer_.oldestTime()
-                            : st == DelayBuffer::Status::kNewest       ? buffer_.newestTime()
-                                                                       : t - s_.tau;
+      const double t_used = st == sim_core::DelayBuffer::Status::kFallbackOldest
+                                ? buffer_.oldestTime()
+                            : st == sim_core::DelayBuffer::Status::kNewest ? buffer_.newestTime()
+                                                                           : t - s_.tau;
       held_ref_ = ref_.at(t - s_.tau);
       held_law_ = -(s_.P_psi1 * z[1] + s_.P_psi2 * z[2] + s_.P_Y * (z[0] - held_ref_));
       held_tau_ = t - t_used;
@@ -217,18 +219,18 @@ void ControlLaw::reset() {
   have_sample_ = false;
   delta_prev_ = 0.0;
   held_law_ = held_ref_ = held_tau_ = 0.0;
-  held_status_ = DelayBuffer::Status::kEmpty;
+  held_status_ = sim_core::DelayBuffer::Status::kEmpty;
 }
 
-const char* toString(DelayBuffer::Status s) {
+const char* toString(sim_core::DelayBuffer::Status s) {
   switch (s) {
-    case DelayBuffer::Status::kOk:
+    case sim_core::DelayBuffer::Status::kOk:
       return "ok";
-    case DelayBuffer::Status::kFallbackOldest:
+    case sim_core::DelayBuffer::Status::kFallbackOldest:
       return "fallback_oldest";
-    case DelayBuffer::Status::kNewest:
+    case sim_core::DelayBuffer::Status::kNewest:
       return "newest";
-    case DelayBuffer::Status::kEmpty:
+    case sim_core::DelayBuffer::Status::kEmpty:
       return "empty";
   }
   return "unknown";

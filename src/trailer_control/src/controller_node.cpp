@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "trailer_dynamics/ros_params.h"
+#include "sim_ros/ros_params.h"
 
 namespace trailer_control {
 
@@ -21,7 +21,7 @@ ControllerConfig toConfig(const ControlSettings& s) {
   c.T_s = s.T_s;
   c.steering_limit = s.steering_limit;
   c.steering_rate_limit = s.steering_rate_limit;
-  c.interpolation = s.interpolation == DelayBuffer::Interpolation::kLinear ? 0 : 1;
+  c.interpolation = s.interpolation == sim_core::DelayBuffer::Interpolation::kLinear ? 0 : 1;
   return c;
 }
 
@@ -36,8 +36,8 @@ ControlSettings fromConfig(const ControllerConfig& c) {
   s.T_s = c.T_s;
   s.steering_limit = c.steering_limit;
   s.steering_rate_limit = c.steering_rate_limit;
-  s.interpolation = c.interpolation == 1 ? DelayBuffer::Interpolation::kZeroOrderHold
-                                         : DelayBuffer::Interpolation::kLinear;
+  s.interpolation = c.interpolation == 1 ? sim_core::DelayBuffer::Interpolation::kZeroOrderHold
+                                         : sim_core::DelayBuffer::Interpolation::kLinear;
   return s;
 }
 
@@ -62,7 +62,7 @@ bool finiteState(const trailer_msgs::CarTrailerState& m) {
 
 ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh), pnh_(pnh), updater_(nh, pnh, pnh.getNamespace()) {
-  params_ = controllerParamsFromMap(trailer_dynamics::loadParamMap(pnh_));
+  params_ = controllerParamsFromMap(sim_ros::loadParamMap(pnh_));
   law_ = std::make_unique<ControlLaw>(params_.settings, params_.tau_max, params_.min_state_period,
                                       params_.reference);
   accepted_ = params_.settings;
@@ -101,7 +101,7 @@ void ControllerNode::onReconfigure(ControllerConfig& c, uint32_t) {
   ControlSettings s = fromConfig(c);
   try {
     validate(s, params_.tau_max);
-  } catch (const trailer_dynamics::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++refused_reconfigures_;
     ROS_ERROR("trailer_controller: reconfigure refused, settings unchanged: %s", e.what());
@@ -123,7 +123,7 @@ void ControllerNode::applyPending() {
         (last_stamp_ - origin_).toSec(), pending_->P_Y, pending_->P_psi1, pending_->P_psi2,
         pending_->tau, pending_->T_f, pending_->T_s,
         pending_->enable ? "enabled" : "DISABLED (zero steering)");
-  } catch (const trailer_dynamics::ParamError& e) {  // validated before; kept as a guard
+  } catch (const sim_core::ParamError& e) {  // validated before; kept as a guard
     ROS_ERROR("trailer_controller: settings refused: %s", e.what());
   }
   pending_.reset();
@@ -234,7 +234,7 @@ void ControllerNode::publish(double delta, const ros::Time& state_stamp, double 
     const double compute = (ros::WallTime::now() - received).toSec();
     w.compute_sum += compute;
     w.compute_max = std::max(w.compute_max, compute);
-    if (last_out_.status == DelayBuffer::Status::kFallbackOldest) ++w.fallbacks;
+    if (last_out_.status == sim_core::DelayBuffer::Status::kFallbackOldest) ++w.fallbacks;
     if (last_out_.angle_limited || last_out_.rate_limited) ++w.limited;
   }
   if (have_command_) {

@@ -4,12 +4,12 @@
 
 namespace trailer_control {
 
-using trailer_dynamics::checkedChoice;
-using trailer_dynamics::checkedParam;
-using trailer_dynamics::ParamError;
-using trailer_dynamics::Range;
+using sim_core::checkedChoice;
+using sim_core::checkedParam;
+using sim_core::ParamError;
+using sim_core::Range;
 
-ControllerParams controllerParamsFromMap(const trailer_dynamics::ParamMap& map) {
+ControllerParams controllerParamsFromMap(const sim_core::ParamMap& map) {
   ControllerParams p;
   p.tau_max = checkedParam(map, "tau_max", Range::closed(0.0, 10.0), p.tau_max);
   p.min_state_period =

@@ -14,14 +14,14 @@
 #include <sstream>
 #include <thread>
 
-#include "trailer_control/tool_process.h"
+#include "delay_stability/tool_process.h"
 #include "trailer_dynamics/car_trailer_params.h"
 
 namespace trailer_control {
 
 namespace {
 
-using trailer_dynamics::ParamError;
+using sim_core::ParamError;
 
 struct UsageError : std::runtime_error {  // exit status 2
   using std::runtime_error::runtime_error;
@@ -183,7 +183,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return v;
 }
 
-void set(trailer_dynamics::ParamMap& m, const std::string& key, double v) {
+void set(sim_core::ParamMap& m, const std::string& key, double v) {
   m.numbers[key] = v;
   m.text.erase(key);
 }
@@ -280,7 +280,7 @@ BatchRunOptions runOptions(const Args& a) {
         throw UsageError("flag --vary " + ax.name + "=" + range +
                          ": empty range (N must be at least 1)");
       try {
-        ax.axis = parseAxis(range, "vary " + ax.name);
+        ax.axis = delay_stability::parseAxis(range, "vary " + ax.name);
       } catch (const ParamError& e) {
         throw UsageError(std::string("flag --") + e.what());
       }
@@ -379,7 +379,7 @@ bool onPath(const std::string& exe) {
 // plot_batch.py beside the tool (install space: lib/trailer_control, devel: the relay), or
 // TRAILER_BATCH_PLOT.
 std::string plotScript() {
-  return findToolScript("trailer_control", "plot_batch.py", "TRAILER_BATCH_PLOT");
+  return delay_stability::findToolScript("trailer_control", "plot_batch.py", "TRAILER_BATCH_PLOT");
 }
 
 class Progress {
@@ -410,7 +410,7 @@ int batchRun(const BatchRunOptions& o, std::ostream& out, std::ostream& err) {
   const RowRange range = shardRange(def.rows(), o.K, o.N);
   const std::string meta = metaJson(def, o.K, o.N, range, gitRevision());
   {  // fail on an unwritable path before the work
-    if (access(dirName(o.out).c_str(), W_OK) != 0 ||
+    if (access(delay_stability::dirName(o.out).c_str(), W_OK) != 0 ||
         (access(o.out.c_str(), F_OK) == 0 && access(o.out.c_str(), W_OK) != 0))
       throw UsageError("flag --out: cannot write '" + o.out + "'");
   }
@@ -443,7 +443,7 @@ int batchRun(const BatchRunOptions& o, std::ostream& out, std::ostream& err) {
     title << def.command << " " << def.header().substr(0, def.header().find(",verdict"));
     const std::vector<std::string> cmd = {
         "/usr/bin/python3", plotScript(), "--csv", o.out, "--png", o.png};
-    if (runProcess(cmd, nullptr) != 0) {
+    if (delay_stability::runProcess(cmd, nullptr) != 0) {
       err << "trailer_batch: plotting failed:";
       for (const auto& c : cmd) err << " " << c;
       err << "\n";
@@ -613,15 +613,16 @@ int batchSubmit(const SubmitOptions& o, std::ostream& out, std::ostream& err) {
   for (const char* f : {"/shard.sh", "/merge.sh", "/submit.sh"}) chmod((dir + f).c_str(), 0755);
 
   std::string a_out, m_out;
-  int rc = runProcess({"sbatch", "--parsable", "--array=1-" + N, dir + "/shard.sh"}, &a_out);
+  int rc = delay_stability::runProcess(
+      {"sbatch", "--parsable", "--array=1-" + N, dir + "/shard.sh"}, &a_out);
   const std::string array_id = jobId(a_out);
   if (rc != 0 || array_id.empty()) {
     err << "trailer_batch submit: sbatch of the array failed (exit " << rc << "): " << a_out
         << "\n";
     return 1;
   }
-  rc = runProcess({"sbatch", "--parsable", "--dependency=afterok:" + array_id, dir + "/merge.sh"},
-                  &m_out);
+  rc = delay_stability::runProcess(
+      {"sbatch", "--parsable", "--dependency=afterok:" + array_id, dir + "/merge.sh"}, &m_out);
   const std::string merge_id = jobId(m_out);
   if (rc != 0 || merge_id.empty()) {
     err << "trailer_batch submit: sbatch of the merge job failed (exit " << rc << "): " << m_out
@@ -638,7 +639,8 @@ int batchSubmit(const SubmitOptions& o, std::ostream& out, std::ostream& err) {
     auto last_note = std::chrono::steady_clock::now();
     for (;;) {
       std::string q;
-      const int qrc = runProcess({"squeue", "-h", "-j", merge_id, "-o", "%T %r"}, &q);
+      const int qrc =
+          delay_stability::runProcess({"squeue", "-h", "-j", merge_id, "-o", "%T %r"}, &q);
       const bool gone = qrc != 0 || q.find_first_not_of(" \n") == std::string::npos;
       if (gone) {
         merged = access(merged_csv.c_str(), R_OK) == 0;
@@ -649,7 +651,7 @@ int batchSubmit(const SubmitOptions& o, std::ostream& out, std::ostream& err) {
       }
       if (q.find("DependencyNeverSatisfied") != std::string::npos) {
         std::string ignored;
-        runProcess({"scancel", merge_id}, &ignored);
+        delay_stability::runProcess({"scancel", merge_id}, &ignored);
         failure = "a shard of array job " + array_id + " failed, the merge job " + merge_id +
                   " can never run and was cancelled (see " + dir + "/logs/shard_*.out)";
         break;
@@ -716,7 +718,7 @@ int runTrailerBatch(int argc, char** argv, std::ostream& out, std::ostream& err)
     s.json = a.switches.count("json") > 0;
     s.dir = a.get("out");
     s.job_args = a.rest;
-    s.self = selfPath();
+    s.self = delay_stability::selfPath();
     if (s.job_args.empty())
       throw UsageError(
           "submit: the job's command is missing (sweep or montecarlo, then its flags)");

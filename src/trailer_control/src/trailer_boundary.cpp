@@ -17,15 +17,16 @@ Eigen::VectorXd pad(const Eigen::VectorXd& k, Eigen::Index n) {
 
 }  // namespace
 
-AffineLoop trailerAffineLoop(const TrailerStability& model, double P_psi2, const LoopOptions& o) {
+delay_stability::AffineLoop trailerAffineLoop(const TrailerStability& model, double P_psi2,
+                                              const LoopOptions& o) {
   validate(o);
   validate(TrailerGains{0.0, 0.0, P_psi2});
   const auto& lin = model.linearisation();
   const Eigen::VectorXd k0 = feedbackRow(0.0, 0.0, P_psi2), k1 = feedbackRow(1.0, 0.0, 0.0),
                         k2 = feedbackRow(0.0, 1.0, 0.0);
-  AffineLoop L;
+  delay_stability::AffineLoop L;
   if (o.T_s <= 0.0) {
-    RankOneDde s;
+    delay_stability::RankOneDde s;
     s.A = lin.A;
     s.b = lin.b;
     s.k = k0;
@@ -42,7 +43,7 @@ AffineLoop trailerAffineLoop(const TrailerStability& model, double P_psi2, const
   // Sampled: continuous part [x; filtered Y, psi1, psi2; lag], the gains on the sampled signal.
   const int n = trailer_dynamics::kLinearSize;
   const int nf = o.T_f > 0.0 ? 3 : 0;
-  RankOneDde c;
+  delay_stability::RankOneDde c;
   c.A = Eigen::MatrixXd::Zero(n + nf, n + nf);
   c.A.topLeftCorner(n, n) = lin.A;
   for (int i = 0; i < nf; ++i) {
@@ -81,9 +82,10 @@ AffineLoop trailerAffineLoop(const TrailerStability& model, double P_psi2, const
 }
 
 TrailerBoundary trailerBoundary(const TrailerStability& model, double P_psi2, const LoopOptions& o,
-                                const GainWindow& w, bool with_regions, const BoundaryOptions& bo) {
+                                const delay_stability::GainWindow& w, bool with_regions,
+                                const delay_stability::BoundaryOptions& bo) {
   TrailerBoundary r;
-  const AffineLoop L = trailerAffineLoop(model, P_psi2, o);
+  const delay_stability::AffineLoop L = trailerAffineLoop(model, P_psi2, o);
   r.curves = traceBoundary(L, w, bo, &r.stats);
   if (with_regions) {
     r.regions = assembleRegions(r.curves, w, [&](double x, double y) {
@@ -93,8 +95,9 @@ TrailerBoundary trailerBoundary(const TrailerStability& model, double P_psi2, co
   return r;
 }
 
-DelayMarginResult trailerDelayMargin(const TrailerStability& model, const TrailerGains& g,
-                                     const LoopOptions& o, const DelayMarginOptions& dm) {
+delay_stability::DelayMarginResult trailerDelayMargin(
+    const TrailerStability& model, const TrailerGains& g, const LoopOptions& o,
+    const delay_stability::DelayMarginOptions& dm) {
   LoopOptions c = o;
   c.tau = 0.0;
   c.T_s = 0.0;

@@ -13,19 +13,19 @@
 #include <string>
 #include <vector>
 
-#include "trailer_control/boundary_io.h"
-#include "trailer_control/delay_margin.h"
-#include "trailer_control/tool_process.h"
+#include "delay_stability/boundary_io.h"
+#include "delay_stability/delay_margin.h"
+#include "delay_stability/tool_process.h"
+#include "sim_core/param_file.h"
 #include "trailer_control/trailer_boundary.h"
 #include "trailer_control/trailer_stability.h"
 #include "trailer_dynamics/car_trailer_params.h"
-#include "trailer_dynamics/param_file.h"
 
 namespace trailer_control {
 
 namespace {
 
-using trailer_dynamics::ParamError;
+using sim_core::ParamError;
 
 // Bad command line: exit status 2.
 struct UsageError : std::runtime_error {
@@ -196,7 +196,7 @@ TrailerStability model(const Args& a) {
   } catch (const ParamError& e) {
     throw UsageError(std::string("flag --speed: ") + e.what());
   }
-  const trailer_dynamics::ParamMap map = trailer_dynamics::loadParamFile(file);
+  const sim_core::ParamMap map = sim_core::loadParamFile(file);
   const trailer_dynamics::CarTrailerParams p = trailer_dynamics::carTrailerParamsFromMap(map);
   return TrailerStability(p, V);
 }
@@ -235,7 +235,7 @@ int cmdRoots(const Args& a, std::ostream& out) {
     count = static_cast<int>(c);
   }
   const TrailerStability m = model(a);
-  const Spectrum s = m.spectrum({g[0], g[1], g[2]}, o, count);
+  const delay_stability::Spectrum s = m.spectrum({g[0], g[1], g[2]}, o, count);
   const bool stable = s.max_re < 0.0 && s.unstable == 0;
   if (a.json) {
     out << "{\"roots\": [";
@@ -263,9 +263,9 @@ void boxAxis(const Args& a, const std::string& flag, double& lo, double& hi, int
   if (!a.has(flag)) return;
   std::string t = a.get(flag);
   if (std::count(t.begin(), t.end(), ':') == 1) t += ":" + std::to_string(n);
-  GridAxis ax;
+  delay_stability::GridAxis ax;
   try {
-    ax = parseAxis(t, flag);
+    ax = delay_stability::parseAxis(t, flag);
   } catch (const ParamError& e) {
     throw UsageError(std::string("flag --") + flag + ": " + e.what());
   }
@@ -278,14 +278,14 @@ void boxAxis(const Args& a, const std::string& flag, double& lo, double& hi, int
 int cmdOptimize(const Args& a, std::ostream& out, std::ostream& err) {
   const LoopOptions o = loopOptions(a);
   const double P2 = number(a, "ppsi2");
-  Box2 box = defaultGainBox();
-  OptimiseOptions opt;
+  delay_stability::Box2 box = defaultGainBox();
+  delay_stability::OptimiseOptions opt;
   boxAxis(a, "py", box.x_lo, box.x_hi, opt.grid);
   boxAxis(a, "ppsi1", box.y_lo, box.y_hi, opt.grid);
   const TrailerStability m = model(a);
   err << "optimize: multi-start Nelder-Mead on a " << opt.grid << "x" << opt.grid
       << " grid, then tie/triple-root refinement\n";
-  const OptimumResult r = optimiseGains(m, P2, o, box, opt);
+  const delay_stability::OptimumResult r = optimiseGains(m, P2, o, box, opt);
   if (a.json) {
     out << "{\"PY\": " << jnum(r.x) << ", \"Ppsi1\": " << jnum(r.y) << ", \"max_re\": " << jnum(r.f)
         << ", \"max_re_engine\": " << jnum(r.f_engine)
@@ -306,10 +306,10 @@ int cmdOptimize(const Args& a, std::ostream& out, std::ostream& err) {
 int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
   const LoopOptions o = loopOptions(a);
   const double P2 = number(a, "ppsi2");
-  GridAxis py, p1;
+  delay_stability::GridAxis py, p1;
   try {
-    py = parseAxis(a.get("py"), "py");
-    p1 = parseAxis(a.get("ppsi1"), "ppsi1");
+    py = delay_stability::parseAxis(a.get("py"), "py");
+    p1 = delay_stability::parseAxis(a.get("ppsi1"), "ppsi1");
   } catch (const ParamError& e) {
     throw UsageError(std::string("flag --") + e.key() + ": " + e.what());
   }
@@ -361,12 +361,12 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
   std::string boundaryJsonFields;
   if (a.has("png")) {
     // The exact boundaries of the chart window (the decay-rate levels stay from the grid).
-    const GainWindow w{py.lo, py.hi, p1.lo, p1.hi};
+    const delay_stability::GainWindow w{py.lo, py.hi, p1.lo, p1.hi};
     if (w.x_hi > w.x_lo && w.y_hi > w.y_lo) {
       try {
         const TrailerBoundary b = trailerBoundary(m, P2, o, w);
-        const std::string bc = sidecarName(outFile, "_boundary.csv");
-        const std::string rc2 = sidecarName(outFile, "_regions.csv");
+        const std::string bc = delay_stability::sidecarName(outFile, "_boundary.csv");
+        const std::string rc2 = delay_stability::sidecarName(outFile, "_regions.csv");
         writeBoundaryCsv(bc, b.curves);
         writeRegionsCsv(rc2, b.regions);
         boundaryFiles = {"--boundary", bc, "--regions", rc2};
@@ -375,15 +375,15 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
         err << "chart: no exact boundary (" << e.what() << "); drawing the grid edges\n";
       }
     }
-    const std::string script =
-        findToolScript("trailer_control", "plot_chart.py", "TRAILER_STABILITY_PLOT");
+    const std::string script = delay_stability::findToolScript("trailer_control", "plot_chart.py",
+                                                               "TRAILER_STABILITY_PLOT");
     std::ostringstream title;
     title << "V = " << m.speed() << " m/s, P_psi2 = " << P2 << ", tau = " << o.tau
           << " s, T_f = " << o.T_f << " s, T_s = " << o.T_s << " s, T_a = " << o.T_a << " s";
     std::vector<std::string> args = {"--csv",      outFile,   "--png",
                                      a.get("png"), "--title", title.str()};
     args.insert(args.end(), boundaryFiles.begin(), boundaryFiles.end());
-    if (runPython(script, args) != 0) {
+    if (delay_stability::runPython(script, args) != 0) {
       err << "trailer_stability: plotting failed: " << script << " --csv " << outFile << "\n";
       rc = 1;
     }
@@ -403,9 +403,9 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
 void windowAxis(const Args& a, const std::string& flag, double& lo, double& hi) {
   std::string t = a.get(flag);
   if (std::count(t.begin(), t.end(), ':') == 1) t += ":2";
-  GridAxis ax;
+  delay_stability::GridAxis ax;
   try {
-    ax = parseAxis(t, flag);
+    ax = delay_stability::parseAxis(t, flag);
   } catch (const ParamError& e) {
     throw UsageError(std::string("flag --") + flag + ": " + e.what());
   }
@@ -416,9 +416,9 @@ void windowAxis(const Args& a, const std::string& flag, double& lo, double& hi) 
   hi = ax.hi;
 }
 
-GridAxis gridAxis(const Args& a, const std::string& flag) {
+delay_stability::GridAxis gridAxis(const Args& a, const std::string& flag) {
   try {
-    return parseAxis(a.get(flag), flag);
+    return delay_stability::parseAxis(a.get(flag), flag);
   } catch (const ParamError& e) {
     throw UsageError(std::string("flag --") + e.key() + ": " + e.what());
   }
@@ -436,7 +436,7 @@ int threadsFlag(const Args& a) {
 int cmdBoundary(const Args& a, std::ostream& out, std::ostream& err) {
   const LoopOptions o = loopOptions(a);
   const double P2 = number(a, "ppsi2");
-  GainWindow w;
+  delay_stability::GainWindow w;
   windowAxis(a, "py", w.x_lo, w.x_hi);
   windowAxis(a, "ppsi1", w.y_lo, w.y_hi);
   const std::string outFile = a.get("out");
@@ -474,7 +474,7 @@ int cmdDelayMargin(const Args& a, std::ostream& out) {
   const LoopOptions o = loopOptions(a);
   const std::vector<double> g = numberList(a, "gains", 3);
   const TrailerStability m = model(a);
-  const DelayMarginResult r = trailerDelayMargin(m, {g[0], g[1], g[2]}, o);
+  const delay_stability::DelayMarginResult r = trailerDelayMargin(m, {g[0], g[1], g[2]}, o);
   if (a.json) {
     out << "{\"tau_margin\": " << jnum(r.tau_margin) << ", \"omega\": " << jnum(r.omega)
         << ", \"method\": " << jstr(r.method) << ", \"crossing_omegas\": [";
@@ -511,7 +511,7 @@ std::vector<double> levelList(const Args& a) {
 int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
   LoopOptions o = loopOptions(a);
   const double P2 = number(a, "ppsi2");
-  const GridAxis py = gridAxis(a, "py"), p1 = gridAxis(a, "ppsi1");
+  const delay_stability::GridAxis py = gridAxis(a, "py"), p1 = gridAxis(a, "ppsi1");
   const std::vector<double> levels = levelList(a);
   const std::string outFile = a.get("out");
   const int threads = threadsFlag(a);
@@ -521,15 +521,16 @@ int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
   for (int j = 0; j < p1.n; ++j) ys.push_back(p1.at(j));
   const auto t0 = std::chrono::steady_clock::now();
   auto last = t0;
-  const MarginMap map(trailerAffineLoop(m, P2, o));
-  const std::vector<MarginPoint> pts = map.grid(xs, ys, threads, [&](long done, long total) {
-    const auto now = std::chrono::steady_clock::now();
-    if (done < total && now - last < std::chrono::milliseconds(1000)) return;
-    last = now;
-    const double el = std::chrono::duration<double>(now - t0).count();
-    err << "margin-chart: " << done << "/" << total << " points, elapsed " << el << " s, ETA "
-        << (done > 0 ? el * (total - done) / done : 0.0) << " s\n";
-  });
+  const delay_stability::MarginMap map(trailerAffineLoop(m, P2, o));
+  const std::vector<delay_stability::MarginPoint> pts =
+      map.grid(xs, ys, threads, [&](long done, long total) {
+        const auto now = std::chrono::steady_clock::now();
+        if (done < total && now - last < std::chrono::milliseconds(1000)) return;
+        last = now;
+        const double el = std::chrono::duration<double>(now - t0).count();
+        err << "margin-chart: " << done << "/" << total << " points, elapsed " << el << " s, ETA "
+            << (done > 0 ? el * (total - done) / done : 0.0) << " s\n";
+      });
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   try {
     writeMarginCsv(outFile, pts);
@@ -539,7 +540,7 @@ int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
   int rc = 0;
   if (a.has("png")) {
     const std::string script =
-        findToolScript("trailer_control", "plot_margin.py", "TRAILER_MARGIN_PLOT");
+        delay_stability::findToolScript("delay_stability", "plot_margin.py", "TRAILER_MARGIN_PLOT");
     std::ostringstream title;
     title << "delay margin: V = " << m.speed() << " m/s, P_psi2 = " << P2 << ", T_f = " << o.T_f
           << " s, T_a = " << o.T_a << " s";
@@ -548,7 +549,7 @@ int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
     std::vector<std::string> args = {"--csv",      outFile,   "--png",
                                      a.get("png"), "--title", title.str()};
     if (!lv.empty()) args.insert(args.end(), {"--levels", lv});
-    if (runPython(script, args) != 0) {
+    if (delay_stability::runPython(script, args) != 0) {
       err << "trailer_stability: plotting failed: " << script << " --csv " << outFile << "\n";
       rc = 1;
     }

@@ -73,7 +73,7 @@ TEST(Sweep, FirstAxisOutermost) {
     EXPECT_EQ(v[1], expect[r][1]);
   }
   LoopParamMaps m;
-  EXPECT_THROW(setVariable(m, "Ppsi3", 1.0), trailer_dynamics::ParamError);
+  EXPECT_THROW(setVariable(m, "Ppsi3", 1.0), sim_core::ParamError);
   setVariable(m, "speed", -2.0);
   EXPECT_EQ(m.plant.numbers.at("V"), -2.0);
   EXPECT_EQ(m.controller.numbers.at("V"), -2.0);

@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <vector>
 
+#include "delay_stability/dde_roots.h"
 #include "trailer_control/control_law.h"
-#include "trailer_control/dde_roots.h"
 #include "trailer_control/decay_fit.h"
 #include "trailer_dynamics/car_trailer_simulator.h"
 
@@ -96,12 +96,12 @@ TEST(ClosedLoop, DecayRateWithDelayMatchesRightmostRoot) {
   const double PY = -0.6566, P1 = 6.182, P2 = 10.0, tau = 0.1;
   trailer_dynamics::CarTrailerModel m(p);
   const auto lin = m.linearise(-1.0, PY, P1, P2);
-  RankOneDde dde;
+  delay_stability::RankOneDde dde;
   dde.A = lin.A;
   dde.b = lin.b;
   dde.k = trailer_dynamics::feedbackRow(PY, P1, P2);
   dde.tau = tau;
-  const RootResult roots = rightmostRoots(dde);
+  const delay_stability::RootResult roots = rightmostRoots(dde);
   ASSERT_TRUE(roots.converged);
   ASSERT_LT(roots.max_re, 0.0);
   // The delay changes the decay rate noticeably (else the test would not see the delay).

@@ -94,13 +94,13 @@ TEST(ClosedLoop, StepOrderOfTheNodes) {
 
 TEST(ClosedLoop, RefusesWhatTheNodesRefuse) {
   LoopParamMaps m = maps(-0.6566, 6.182, 10.0, 1.5);  // tau > tau_max = 1 s
-  EXPECT_THROW(closedLoopConfig(m), trailer_dynamics::ParamError);
+  EXPECT_THROW(closedLoopConfig(m), sim_core::ParamError);
   m = maps(-0.6566, 6.182, 10.0);
   m.controller.text["mode"] = "timer";
-  EXPECT_THROW(closedLoopConfig(m), trailer_dynamics::ParamError);
+  EXPECT_THROW(closedLoopConfig(m), sim_core::ParamError);
   m = maps(-0.6566, 6.182, 10.0);
   m.plant.numbers["V"] = 0.0;
-  EXPECT_THROW(closedLoopConfig(m), trailer_dynamics::ParamError);
+  EXPECT_THROW(closedLoopConfig(m), sim_core::ParamError);
 }
 
 TEST(RunMetrics, DecayRateIsMinusTheRightmostRoot) {

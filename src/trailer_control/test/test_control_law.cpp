@@ -12,8 +12,8 @@
 namespace trailer_control {
 namespace {
 
-using trailer_dynamics::ParamError;
-using trailer_dynamics::ParamMap;
+using sim_core::ParamError;
+using sim_core::ParamMap;
 
 ControlSettings plain(double P_Y, double P_psi1, double P_psi2) {
   ControlSettings s;
@@ -29,7 +29,7 @@ TEST(ControlLaw, Equation15WithoutDelay) {
   ASSERT_TRUE(law.addMeasurement(0.0, {0.02, -0.01, 0.005}));
   const ControlOutput o = law.compute(0.0);
   EXPECT_TRUE(o.evaluated);
-  EXPECT_EQ(o.status, DelayBuffer::Status::kOk);
+  EXPECT_EQ(o.status, sim_core::DelayBuffer::Status::kOk);
   const double expected = -(6.182 * -0.01 + 10.0 * 0.005 + -0.6566 * 0.02);
   EXPECT_NEAR(o.delta, expected, 1e-15);
   EXPECT_NEAR(o.delta_law, expected, 1e-15);
@@ -58,12 +58,12 @@ TEST(ControlLaw, DelayedMeasurements) {
     ASSERT_TRUE(law.addMeasurement(t, {t, -2.0 * t, 0.5 * t}));
     const ControlOutput o = law.compute(t);
     if (t < 0.1 - 1e-9) {
-      EXPECT_EQ(o.status, DelayBuffer::Status::kFallbackOldest) << t;
+      EXPECT_EQ(o.status, sim_core::DelayBuffer::Status::kFallbackOldest) << t;
       EXPECT_NEAR(o.tau_effective, t, 1e-12);  // the oldest sample is the one at t = 0
       EXPECT_NEAR(o.delta, 0.0, 1e-15);
     } else {
       const double td = t - 0.1;
-      EXPECT_EQ(o.status, DelayBuffer::Status::kOk) << t;
+      EXPECT_EQ(o.status, sim_core::DelayBuffer::Status::kOk) << t;
       EXPECT_NEAR(o.delta_law, -(2.0 * -2.0 * td + 3.0 * 0.5 * td + -1.0 * td), 1e-12) << t;
       EXPECT_DOUBLE_EQ(o.delta, std::min(1.2, o.delta_law));
       EXPECT_NEAR(o.tau_effective, 0.1, 1e-12);
@@ -199,7 +199,7 @@ TEST(ControlLaw, RejectsBadMeasurements) {
 TEST(ControlLaw, EmptyGivesZeroAndResetForgets) {
   ControlLaw law(plain(-1.0, 1.0, 1.0), 0.1, 1e-3);
   ControlOutput o = law.compute(0.0);
-  EXPECT_EQ(o.status, DelayBuffer::Status::kEmpty);
+  EXPECT_EQ(o.status, sim_core::DelayBuffer::Status::kEmpty);
   EXPECT_FALSE(o.evaluated);
   EXPECT_DOUBLE_EQ(o.delta, 0.0);
   law.addMeasurement(1.0, {0.1, 0.0, 0.0});
@@ -296,7 +296,7 @@ TEST(Settings, FromMap) {
   EXPECT_DOUBLE_EQ(s.P_psi2, 10.0);  // default kept
   EXPECT_DOUBLE_EQ(s.tau, 0.05);
   EXPECT_FALSE(s.enable);
-  EXPECT_EQ(s.interpolation, DelayBuffer::Interpolation::kZeroOrderHold);
+  EXPECT_EQ(s.interpolation, sim_core::DelayBuffer::Interpolation::kZeroOrderHold);
   m.numbers["tau"] = 0.6;
   EXPECT_THROW(controlSettingsFromMap(m, 0.5), ParamError);
   m.numbers["tau"] = 0.05;
@@ -311,9 +311,10 @@ TEST(Settings, FromMap) {
   // the dynamic_reconfigure enum as its server leaves it on the parameter server: 0 | 1
   m.numbers["interpolation"] = 1.0;
   EXPECT_EQ(controlSettingsFromMap(m, 0.5).interpolation,
-            DelayBuffer::Interpolation::kZeroOrderHold);
+            sim_core::DelayBuffer::Interpolation::kZeroOrderHold);
   m.numbers["interpolation"] = 0.0;
-  EXPECT_EQ(controlSettingsFromMap(m, 0.5).interpolation, DelayBuffer::Interpolation::kLinear);
+  EXPECT_EQ(controlSettingsFromMap(m, 0.5).interpolation,
+            sim_core::DelayBuffer::Interpolation::kLinear);
   m.numbers["interpolation"] = 2.0;
   EXPECT_THROW(controlSettingsFromMap(m, 0.5), ParamError);
   m.numbers.erase("interpolation");

@@ -18,7 +18,7 @@
 #include <mutex>
 #include <vector>
 
-#include "trailer_dynamics/wall_wait.h"
+#include "sim_testing/wall_wait.h"
 
 namespace {
 
@@ -32,7 +32,7 @@ class Contract : public ::testing::Test {
     diag_sub_ = nh_.subscribe("/diagnostics", 100, &Contract::onDiag, this);
     ASSERT_TRUE(
         ros::service::waitForService("trailer_controller/set_parameters", ros::Duration(20.0)));
-    trailer_dynamics::waitUntil(
+    sim_testing::waitUntil(
         [this] { return state_pub_.getNumSubscribers() > 0 && cmd_sub_.getNumPublishers() > 0; },
         20.0, 0.01);
     ASSERT_GT(state_pub_.getNumSubscribers(), 0u);
@@ -126,7 +126,7 @@ class Contract : public ::testing::Test {
       setClock(t_from + 0.05 * i);
       ros::WallDuration(0.02).sleep();
     }
-    trailer_dynamics::waitUntil(
+    sim_testing::waitUntil(
         [this] {
           std::lock_guard<std::mutex> l(m_);
           return !diags_.empty();
@@ -177,8 +177,8 @@ TEST_F(Contract, NodeContract) {
     trailer_msgs::CarTrailerState s;
     s.header.stamp = ros::Time(t_last);
     state_pub_.publish(s);
-    trailer_dynamics::waitUntil([&] { return answersFor(ros::Time(t_last), 0.0).size() >= 2; }, 2.0,
-                                0.01);
+    sim_testing::waitUntil([&] { return answersFor(ros::Time(t_last), 0.0).size() >= 2; }, 2.0,
+                           0.01);
     const auto a = answersFor(ros::Time(t_last), 0.0);
     ASSERT_EQ(a.size(), 2u);
     EXPECT_DOUBLE_EQ(a[1].steering_angle, a[0].steering_angle);

@@ -6,8 +6,8 @@
 namespace trailer_control {
 namespace {
 
-using trailer_dynamics::ParamError;
-using trailer_dynamics::ParamMap;
+using sim_core::ParamError;
+using sim_core::ParamMap;
 
 std::string keyOf(const ParamMap& m) {
   try {

@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "trailer_control/delay_margin.h"
+#include "delay_stability/delay_margin.h"
+#include "sim_core/param_file.h"
 #include "trailer_control/trailer_boundary.h"
 #include "trailer_control/trailer_stability_cli.h"
 #include "trailer_dynamics/car_trailer_params.h"
-#include "trailer_dynamics/param_file.h"
 
 using namespace trailer_control;
 using cd = std::complex<double>;
@@ -26,17 +26,17 @@ namespace {
 
 const std::string kFull = std::string(VEHICLE_CONFIG_DIR) + "/car_trailer_full.yaml";
 const std::string kRig = std::string(VEHICLE_CONFIG_DIR) + "/rig_1to10.yaml";
-const GainWindow kFullWindow{-3.0, 0.5, -5.0, 30.0};
-const GainWindow kRigWindow{-15.0, 1.0, -3.0, 25.0};
+const delay_stability::GainWindow kFullWindow{-3.0, 0.5, -5.0, 30.0};
+const delay_stability::GainWindow kRigWindow{-15.0, 1.0, -3.0, 25.0};
 
 TrailerStability vehicle(const std::string& file, double V) {
-  return TrailerStability(
-      trailer_dynamics::carTrailerParamsFromMap(trailer_dynamics::loadParamFile(file)), V);
+  return TrailerStability(trailer_dynamics::carTrailerParamsFromMap(sim_core::loadParamFile(file)),
+                          V);
 }
 
 // Scaled residual of det(z I - F) (the engine's map, no feedback term).
 double mapResidual(const Eigen::MatrixXd& F, cd z) {
-  RankOneDde s;
+  delay_stability::RankOneDde s;
   s.A = F;
   s.b = Eigen::VectorXd::Zero(F.rows());
   s.k = Eigen::VectorXd::Zero(F.rows());
@@ -72,7 +72,7 @@ bool segmentMeetsBox(double px, double py, double qx, double qy, double x0, doub
 
 double stableArea(const TrailerBoundary& b) {
   double a = 0.0;
-  for (const Region& r : b.regions)
+  for (const delay_stability::Region& r : b.regions)
     if (r.unstable_roots == 0) a += r.area;
   return a;
 }
@@ -96,11 +96,11 @@ CliRun cli(std::vector<std::string> args) {
 
 // Smallest tau with a root in Re >= 0: scan in steps, then bisection (independent of the
 // crossing-frequency method).
-double bisectionMargin(const RankOneDde& sys0, double tau_max, double step) {
+double bisectionMargin(const delay_stability::RankOneDde& sys0, double tau_max, double step) {
   auto unstable = [&](double t) {
-    RankOneDde s = sys0;
+    delay_stability::RankOneDde s = sys0;
     s.tau = t;
-    RootOptions ro;
+    delay_stability::RootOptions ro;
     ro.count = 2;
     return rightmostRoots(s, ro).max_re >= 0.0;
   };
@@ -142,11 +142,11 @@ TEST(DBoundary, PointsAreRootsOfTheEngineCharacteristicFunction) {
   for (const LoopOptions& o : cases) {
     const TrailerBoundary b = trailerBoundary(m, P2, o, kFullWindow, false);
     int checked[3] = {0, 0, 0};
-    for (const BoundaryCurve& c : b.curves) {
+    for (const delay_stability::BoundaryCurve& c : b.curves) {
       // Interior points are exact samples (the first and last may be clipped at the frame).
       for (std::size_t i = 1; i + 1 < c.points.size(); i += 7) {
-        const CurvePoint& p = c.points[i];
-        const RankOneDde sys = m.closedLoop({p.x, p.y, P2}, o);
+        const delay_stability::CurvePoint& p = c.points[i];
+        const delay_stability::RankOneDde sys = m.closedLoop({p.x, p.y, P2}, o);
         double res;
         if (o.T_s > 0.0) {
           const cd z = std::polar(1.0, p.omega * o.T_s);
@@ -158,9 +158,9 @@ TEST(DBoundary, PointsAreRootsOfTheEngineCharacteristicFunction) {
                               << ", " << p.y << " tau " << o.tau << " T_s " << o.T_s;
         ++checked[static_cast<int>(c.kind)];
       }
-      if (c.kind == CrossingKind::kStatic) {
-        for (const CurvePoint& p : c.points) {
-          const RankOneDde sys = m.closedLoop({p.x, p.y, P2}, o);
+      if (c.kind == delay_stability::CrossingKind::kStatic) {
+        for (const delay_stability::CurvePoint& p : c.points) {
+          const delay_stability::RankOneDde sys = m.closedLoop({p.x, p.y, P2}, o);
           const double res = o.T_s > 0.0 ? mapResidual(sampledMap(sys, o.T_s), cd(1.0))
                                          : scaledResidual(sys, cd(0.0));
           EXPECT_LT(res, 1e-12);
@@ -178,7 +178,7 @@ TEST(DBoundary, AgreesWithTheGridChart) {
   struct Case {
     std::string file;
     double V;
-    GainWindow w;
+    delay_stability::GainWindow w;
     LoopOptions o;
   };
   std::vector<Case> cases = {{kFull, -1.0, kFullWindow, {}},
@@ -189,7 +189,7 @@ TEST(DBoundary, AgreesWithTheGridChart) {
     const TrailerStability m = vehicle(cs.file, cs.V);
     const TrailerBoundary b = trailerBoundary(m, 10.0, cs.o, cs.w, false);
     const int n = 36;
-    GridAxis gx{cs.w.x_lo, cs.w.x_hi, n}, gy{cs.w.y_lo, cs.w.y_hi, n};
+    delay_stability::GridAxis gx{cs.w.x_lo, cs.w.x_hi, n}, gy{cs.w.y_lo, cs.w.y_hi, n};
     const std::vector<ChartPoint> pts = stabilityChart(m, 10.0, gx, gy, cs.o);
     auto st = [&](int i, int j) {
       const ChartPoint& p = pts[i * n + j];
@@ -203,7 +203,7 @@ TEST(DBoundary, AgreesWithTheGridChart) {
         ++mixed;
         const double x0 = gx.at(i), x1 = gx.at(i + 1), y0 = gy.at(j), y1 = gy.at(j + 1);
         bool hit = false;
-        for (const BoundaryCurve& c : b.curves)
+        for (const delay_stability::BoundaryCurve& c : b.curves)
           for (std::size_t k = 1; k < c.points.size() && !hit; ++k)
             hit = segmentMeetsBox(c.points[k - 1].x, c.points[k - 1].y, c.points[k].x,
                                   c.points[k].y, x0, x1, y0, y1);
@@ -224,7 +224,7 @@ TEST(DBoundary, RegionsCarryTheEngineCount) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> ux(kFullWindow.x_lo, kFullWindow.x_hi),
         uy(kFullWindow.y_lo, kFullWindow.y_hi);
-    for (const Region& r : b.regions) {
+    for (const delay_stability::Region& r : b.regions) {
       total += r.area;
       EXPECT_TRUE(insideRegion(r, r.sample));
       int tested = 0;
@@ -249,11 +249,11 @@ TEST(DBoundary, CrossingDirectionMatchesTheEngineCount) {
   for (const LoopOptions& o :
        {LoopOptions{}, LoopOptions{0.1, 0.0, 0.0, 0.0}, LoopOptions{0.0, 0.0, 0.05, 0.0}}) {
     const TrailerBoundary b = trailerBoundary(m, 10.0, o, kFullWindow, false);
-    for (const BoundaryCurve& c : b.curves) {
+    for (const delay_stability::BoundaryCurve& c : b.curves) {
       if (c.unstable_side == 0) continue;
       for (std::size_t i = 1; i + 2 < c.points.size();
            i += std::max<std::size_t>(1, c.points.size() / 5)) {
-        const CurvePoint &p = c.points[i], &q = c.points[i + 1];
+        const delay_stability::CurvePoint &p = c.points[i], &q = c.points[i + 1];
         // Normal in window-scaled coordinates, left of the direction of travel.
         const double W = 3.5, H = 35.0;
         const Eigen::Vector2d d((q.x - p.x) / W, (q.y - p.y) / H);
@@ -261,7 +261,7 @@ TEST(DBoundary, CrossingDirectionMatchesTheEngineCount) {
         const Eigen::Vector2d nl = Eigen::Vector2d(-d[1], d[0]).normalized() * 2e-4;
         const double mx = 0.5 * (p.x + q.x), my = 0.5 * (p.y + q.y);
         // Not next to the static line P_Y = 0 (the step would cross it as well).
-        if (c.kind != CrossingKind::kStatic && std::abs(mx) < 1e-3 * W) continue;
+        if (c.kind != delay_stability::CrossingKind::kStatic && std::abs(mx) < 1e-3 * W) continue;
         const double s = c.unstable_side;
         const int nu = m.spectrum({mx + s * nl[0] * W, my + s * nl[1] * H, 10.0}, o, 1).unstable;
         const int ns = m.spectrum({mx - s * nl[0] * W, my - s * nl[1] * H, 10.0}, o, 1).unstable;
@@ -280,14 +280,14 @@ TEST(DBoundary, StaticLineBoundsTheStableRegion) {
   for (double tau : {0.0, 0.1}) {
     const TrailerBoundary b = trailerBoundary(m, 10.0, {tau, 0.0, 0.0, 0.0}, kFullWindow);
     int statics = 0;
-    for (const BoundaryCurve& c : b.curves)
-      if (c.kind == CrossingKind::kStatic) {
+    for (const delay_stability::BoundaryCurve& c : b.curves)
+      if (c.kind == delay_stability::CrossingKind::kStatic) {
         ++statics;
-        for (const CurvePoint& p : c.points) EXPECT_NEAR(p.x, 0.0, 1e-12);
+        for (const delay_stability::CurvePoint& p : c.points) EXPECT_NEAR(p.x, 0.0, 1e-12);
       }
     EXPECT_EQ(statics, 1);
     int stable = 0;
-    for (const Region& r : b.regions) {
+    for (const delay_stability::Region& r : b.regions) {
       if (r.unstable_roots != 0) continue;
       ++stable;
       double ylo = 1e9, yhi = -1e9;
@@ -326,7 +326,7 @@ TEST(DBoundary, DocumentedOptimaLieInside) {
        {Opt{0.0, -0.599639, 6.076744}, Opt{0.1, -0.666591, 6.393773}, Opt{0.0, -0.6566, 6.182}}) {
     const TrailerBoundary b = trailerBoundary(m, 10.0, {o.tau, 0.0, 0.0, 0.0}, kFullWindow);
     int in = 0;
-    for (const Region& r : b.regions)
+    for (const delay_stability::Region& r : b.regions)
       if (insideRegion(r, Eigen::Vector2d(o.x, o.y))) {
         ++in;
         EXPECT_EQ(r.unstable_roots, 0);
@@ -339,7 +339,7 @@ TEST(DBoundary, EmptyWindowAndSingularConfigurationAreErrors) {
   const TrailerStability m = vehicle(kFull, -1.0);
   EXPECT_THROW(trailerBoundary(m, 10.0, {}, {0.0, 0.0, -5.0, 30.0}), std::invalid_argument);
   EXPECT_THROW(trailerBoundary(m, 10.0, {}, {0.0, 1.0, 3.0, std::nan("")}), std::invalid_argument);
-  AffineLoop L = trailerAffineLoop(m, 10.0, {});
+  delay_stability::AffineLoop L = trailerAffineLoop(m, 10.0, {});
   L.k2 = 2.0 * L.k1;  // the two gains in a fixed combination
   try {
     traceBoundary(L, kFullWindow);
@@ -361,7 +361,7 @@ TEST(ActuatorLag, RootsSolveTheLaggedCharacteristicEquation) {
   o.tau = 0.1;
   o.T_a = 0.08;
   const TrailerGains g{-0.6, 6.0, 10.0};
-  const Spectrum s = m.spectrum(g, o, 6);
+  const delay_stability::Spectrum s = m.spectrum(g, o, 6);
   ASSERT_EQ(s.roots.size(), 6u);
   const Eigen::VectorXd k = trailer_dynamics::feedbackRow(g.P_Y, g.P_psi1, g.P_psi2);
   const auto& lin = m.linearisation();
@@ -398,8 +398,8 @@ TEST(DelayMargin, EqualsBisectionOnTheSpectralAbscissa) {
   int finite = 0;
   for (const Case& c : cases) {
     const TrailerStability m = vehicle(kFull, c.V);
-    const DelayMarginResult r = trailerDelayMargin(m, c.g, c.o);
-    RankOneDde sys = m.closedLoop(c.g, c.o);
+    const delay_stability::DelayMarginResult r = trailerDelayMargin(m, c.g, c.o);
+    delay_stability::RankOneDde sys = m.closedLoop(c.g, c.o);
     const double ref = bisectionMargin(sys, 4.0, 0.004);
     if (std::isinf(ref)) {
       EXPECT_TRUE(std::isinf(r.tau_margin) || r.tau_margin > 4.0) << r.tau_margin;
@@ -420,7 +420,7 @@ TEST(DelayMargin, EqualsBisectionOnTheSpectralAbscissa) {
 
 TEST(DelayMargin, UnstableWithoutDelayIsZero) {
   const TrailerStability m = vehicle(kFull, -1.0);
-  const DelayMarginResult r = trailerDelayMargin(m, {0.1, 3.0, 10.0}, {});
+  const delay_stability::DelayMarginResult r = trailerDelayMargin(m, {0.1, 3.0, 10.0}, {});
   EXPECT_EQ(r.tau_margin, 0.0);
   EXPECT_TRUE(std::isnan(r.omega));
   EXPECT_GT(r.max_re_0, 0.0);
@@ -429,31 +429,31 @@ TEST(DelayMargin, UnstableWithoutDelayIsZero) {
 // A loop whose gain stays below 1 at every frequency is stable for every delay: x' = -x + 0.5
 // u(t - tau), u = x (|G| = 0.5 / |1 + i w| < 1).
 TEST(DelayMargin, SmallLoopGainIsStableForEveryDelay) {
-  RankOneDde s;
+  delay_stability::RankOneDde s;
   s.A = Eigen::MatrixXd::Constant(1, 1, -1.0);
   s.b = Eigen::VectorXd::Constant(1, 0.5);
   s.k = Eigen::VectorXd::Constant(1, 1.0);
-  const DelayMarginResult r = delayMargin(s);
+  const delay_stability::DelayMarginResult r = delayMargin(s);
   EXPECT_TRUE(std::isinf(r.tau_margin));
   EXPECT_TRUE(r.crossing_omegas.empty());
   // x' = -x - 2 u(t - tau): |G| = 2 / |1 + i w| = 1 at w = sqrt(3), arg G = pi - atan(w):
   // tau = (pi - atan(sqrt 3)) / sqrt 3 = (2 pi / 3) / sqrt 3 (closed form).
   s.b[0] = -2.0;
-  const DelayMarginResult q = delayMargin(s);
+  const delay_stability::DelayMarginResult q = delayMargin(s);
   EXPECT_NEAR(q.omega, std::sqrt(3.0), 1e-12);
   EXPECT_NEAR(q.tau_margin, 2.0 * M_PI / 3.0 / std::sqrt(3.0), 1e-12);
 }
 
 // Margin map against the single-point margin and the delayed charts.
-TEST(MarginMap, ConsistentWithChartsAndThePointMargin) {
+TEST(delay_stability::MarginMap, ConsistentWithChartsAndThePointMargin) {
   const TrailerStability m = vehicle(kFull, -1.0);
   const int n = 24;
-  GridAxis gx{-2.5, 0.2, n}, gy{-2.0, 12.0, n};
+  delay_stability::GridAxis gx{-2.5, 0.2, n}, gy{-2.0, 12.0, n};
   std::vector<double> xs, ys;
   for (int i = 0; i < n; ++i) xs.push_back(gx.at(i));
   for (int j = 0; j < n; ++j) ys.push_back(gy.at(j));
-  const MarginMap map(trailerAffineLoop(m, 10.0, {}));
-  const std::vector<MarginPoint> mp = map.grid(xs, ys, 2);
+  const delay_stability::MarginMap map(trailerAffineLoop(m, 10.0, {}));
+  const std::vector<delay_stability::MarginPoint> mp = map.grid(xs, ys, 2);
   const double taus[] = {0.0, 0.1, 0.2, 0.3};
   std::vector<std::vector<ChartPoint>> charts;
   for (double t : taus) charts.push_back(stabilityChart(m, 10.0, gx, gy, {t, 0.0, 0.0, 0.0}));
@@ -474,7 +474,8 @@ TEST(MarginMap, ConsistentWithChartsAndThePointMargin) {
       }
     }
     if (k % 37 == 0) {
-      const DelayMarginResult r = trailerDelayMargin(m, {mp[k].x, mp[k].y, 10.0}, {});
+      const delay_stability::DelayMarginResult r =
+          trailerDelayMargin(m, {mp[k].x, mp[k].y, 10.0}, {});
       if (std::isfinite(r.tau_margin))
         EXPECT_NEAR(tm, r.tau_margin, 1e-7 * (1.0 + r.tau_margin));
       else
@@ -487,13 +488,13 @@ TEST(MarginMap, ConsistentWithChartsAndThePointMargin) {
 
 // "Delay helps": a small delay makes the decay faster where the map says so (engine), and the
 // optimum over the gains improves with tau = 0.05 s (doc/stability.md: -0.4637 -> -0.4876).
-TEST(MarginMap, DelayHelpsWhereMarked) {
+TEST(delay_stability::MarginMap, DelayHelpsWhereMarked) {
   const TrailerStability m = vehicle(kFull, -1.0);
-  const MarginMap map(trailerAffineLoop(m, 10.0, {}));
+  const delay_stability::MarginMap map(trailerAffineLoop(m, 10.0, {}));
   int helps = 0, checked = 0;
   for (double x = -2.0; x < 0.0; x += 0.17)
     for (double y = 0.5; y < 10.0; y += 0.71) {
-      const MarginPoint p = map.at(x, y);
+      const delay_stability::MarginPoint p = map.at(x, y);
       if (!(p.tau_margin > 0.01)) continue;
       const double m0 = m.maxRe({x, y, 10.0}, {});
       const double m1 = m.maxRe({x, y, 10.0}, {1e-3, 0.0, 0.0, 0.0});
@@ -505,8 +506,9 @@ TEST(MarginMap, DelayHelpsWhereMarked) {
     }
   EXPECT_GT(checked, 50);
   EXPECT_GT(helps, 5);
-  const OptimumResult o0 = optimiseGains(m, 10.0, {}, defaultGainBox());
-  const OptimumResult o1 = optimiseGains(m, 10.0, {0.05, 0.0, 0.0, 0.0}, defaultGainBox());
+  const delay_stability::OptimumResult o0 = optimiseGains(m, 10.0, {}, defaultGainBox());
+  const delay_stability::OptimumResult o1 =
+      optimiseGains(m, 10.0, {0.05, 0.0, 0.0, 0.0}, defaultGainBox());
   EXPECT_LT(o1.f, o0.f - 0.02);
 }
 

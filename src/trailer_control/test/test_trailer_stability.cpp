@@ -64,7 +64,7 @@ TEST(TrailerStability, SampledMapMatchesSimulation) {
     const double Ts = 0.05;
     LoopOptions o;
     o.tau = tau;
-    const RankOneDde s = m.closedLoop({-0.6, 6.0, 10.0}, o);
+    const delay_stability::RankOneDde s = m.closedLoop({-0.6, 6.0, 10.0}, o);
     const Eigen::MatrixXd F = sampledMap(s, Ts);
     const int n = 6, d = static_cast<int>(std::floor(tau / Ts + 1e-12));
     ASSERT_EQ(F.rows(), n + d + 1);
@@ -127,7 +127,7 @@ TEST(TrailerStability, FilteredRootsSatisfyFilteredCharacteristic) {
   o.tau = 0.08;
   o.T_f = 0.05;
   const TrailerGains g{-0.7, 6.5, 10};
-  const Spectrum s = m.spectrum(g, o, 6);
+  const delay_stability::Spectrum s = m.spectrum(g, o, 6);
   ASSERT_TRUE(s.converged);
   const Eigen::VectorXd k = trailer_dynamics::feedbackRow(g.P_Y, g.P_psi1, g.P_psi2);
   for (const cd& z : s.roots) {
@@ -144,7 +144,7 @@ TEST(TrailerStability, ChartMatchesPointsAndReferenceAndThreads) {
   const TrailerStability m(CarTrailerParams::table1(), -1.0);
   LoopOptions o;
   o.tau = 0.1;
-  const GridAxis py{-2.0, 0.5, 9}, p1{-2.0, 20.0, 9};
+  const delay_stability::GridAxis py{-2.0, 0.5, 9}, p1{-2.0, 20.0, 9};
   ChartOptions one, two;
   one.threads = 1;
   two.threads = 2;
@@ -160,10 +160,10 @@ TEST(TrailerStability, ChartMatchesPointsAndReferenceAndThreads) {
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].max_re, b[i].max_re);
     EXPECT_EQ(a[i].unstable, b[i].unstable);
-    RootOptions ref;
+    delay_stability::RootOptions ref;
     ref.nodes = 100;
     ref.count = 1;
-    const RankOneDde s = m.closedLoop({a[i].P_Y, a[i].P_psi1, 10.0}, o);
+    const delay_stability::RankOneDde s = m.closedLoop({a[i].P_Y, a[i].P_psi1, 10.0}, o);
     EXPECT_NEAR(a[i].max_re, rightmostRoots(s, ref).max_re, 1e-9) << a[i].P_Y << " " << a[i].P_psi1;
     // static boundary: P_Y = 0 has the zero root
     if (a[i].P_Y == 0.0) {
@@ -178,7 +178,7 @@ TEST(TrailerStability, ChartMatchesPointsAndReferenceAndThreads) {
 // The rig of Fig. 5: the delay (and the filter) shrink the stable domain.
 TEST(TrailerStability, DelayShrinksRigStableDomain) {
   const TrailerStability m(CarTrailerParams::table2(), -0.3);
-  const GridAxis py{-12.0, 0.0, 13}, p1{-2.0, 10.0, 13};
+  const delay_stability::GridAxis py{-12.0, 0.0, 13}, p1{-2.0, 10.0, 13};
   auto stableCount = [&](const LoopOptions& o) {
     int c = 0;
     for (const auto& p : stabilityChart(m, 10.0, py, p1, o)) c += p.unstable == 0 && p.max_re < 0;
@@ -203,24 +203,24 @@ TEST(Optimiser, ReachesEq41ForTwoStateLoop) {
   const double b0 = A.trace(), c0 = A.determinant(), tau = 0.2;
   const double zeta = (-tau * b0 + 4 - std::sqrt(tau * tau * (b0 * b0 - 4 * c0) + 8)) / (2 * tau);
   auto sys = [&](double kv, double kr) {
-    RankOneDde s;
+    delay_stability::RankOneDde s;
     s.A = A;
     s.b = Eigen::Vector2d(0, 1);
     s.k = Eigen::Vector2d(kv, -kr);
     s.tau = tau;
     return s;
   };
-  MaxReProblem p;
+  delay_stability::MaxReProblem p;
   p.f = [&](double kv, double kr) { return rightmostRoots(sys(kv, kr)).max_re; };
   p.roots = [&](double kv, double kr) { return rightmostRoots(sys(kv, kr)).roots; };
   p.characteristic = [&](double kv, double kr, cd l) { return characteristic(sys(kv, kr), l); };
-  const OptimumResult r = minimiseMaxRe(p, {-200.0, 200.0, -50.0, 50.0});
+  const delay_stability::OptimumResult r = minimiseMaxRe(p, {-200.0, 200.0, -50.0, 50.0});
   EXPECT_NEAR(r.f, -zeta, 1e-9 * (1 + zeta)) << r.refinement;
   EXPECT_NEAR(r.f_engine, -zeta, 1e-5 * (1 + zeta));
   // The Nelder-Mead stage alone is close but not exact (the optimum is non-Lipschitz).
-  MaxReProblem nm;
+  delay_stability::MaxReProblem nm;
   nm.f = p.f;
-  const OptimumResult q = minimiseMaxRe(nm, {-200.0, 200.0, -50.0, 50.0});
+  const delay_stability::OptimumResult q = minimiseMaxRe(nm, {-200.0, 200.0, -50.0, 50.0});
   EXPECT_NEAR(q.f, -zeta, 1e-3 * (1 + zeta));
   EXPECT_GE(q.f, r.f - 1e-6);
 }
@@ -230,8 +230,8 @@ TEST(Optimiser, ReachesEq41ForTwoStateLoop) {
 TEST(Optimiser, TrailerOptimumBeatsGridAndPaperPoint) {
   const TrailerStability m(CarTrailerParams::table1(), -1.0);
   const LoopOptions o;
-  const Box2 box = defaultGainBox();
-  const OptimumResult r = optimiseGains(m, 10.0, o, box);
+  const delay_stability::Box2 box = defaultGainBox();
+  const delay_stability::OptimumResult r = optimiseGains(m, 10.0, o, box);
   const double paper = m.maxRe({-0.6566, 6.182, 10}, o);
   EXPECT_LT(r.f, paper);
   double gridBest = 1e300;
@@ -241,7 +241,7 @@ TEST(Optimiser, TrailerOptimumBeatsGridAndPaperPoint) {
                                              box.y_lo + (box.y_hi - box.y_lo) * j / 60.0, 10},
                                             o));
   EXPECT_LT(r.f, gridBest);
-  const Spectrum s = m.spectrum({r.x, r.y, 10}, o, 6);
+  const delay_stability::Spectrum s = m.spectrum({r.x, r.y, 10}, o, 6);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(s.roots[i].real(), r.f, 1e-4);
   EXPECT_LT(s.roots[3].real(), r.f - 1.0);
   std::printf(

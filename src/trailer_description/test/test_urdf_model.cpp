@@ -1,5 +1,5 @@
 // The generated URDF as the plant reads it back (urdfdom, trailer_dynamics::geometryFromUrdf)
-// against the vehicle YAML (trailer_dynamics::loadParamFile) and against the structure of
+// against the vehicle YAML (sim_core::loadParamFile) and against the structure of
 // doc/architecture.md, section "URDF structure".
 #include <gtest/gtest.h>
 #include <urdf_parser/urdf_parser.h>
@@ -10,9 +10,9 @@
 #include <sstream>
 #include <string>
 
+#include "sim_core/param_file.h"
+#include "sim_core/param_map.h"
 #include "trailer_dynamics/car_trailer_params.h"
-#include "trailer_dynamics/param_file.h"
-#include "trailer_dynamics/param_map.h"
 #include "trailer_dynamics/urdf_geometry.h"
 
 namespace {
@@ -41,7 +41,7 @@ class UrdfModel : public ::testing::TestWithParam<Vehicle> {
     model_ = urdf::parseURDF(xml_);
     ASSERT_TRUE(model_) << GetParam().urdf << " does not parse";
     yaml_ = trailer_dynamics::carTrailerParamsFromMap(
-        trailer_dynamics::loadParamFile(std::string(DYNAMICS_CONFIG_DIR) + "/" + GetParam().yaml));
+        sim_core::loadParamFile(std::string(DYNAMICS_CONFIG_DIR) + "/" + GetParam().yaml));
   }
 
   urdf::JointConstSharedPtr joint(const std::string& name) const {
@@ -174,7 +174,7 @@ TEST_P(UrdfModel, MissingJointOrLinkIsNamed) {
     try {
       trailer_dynamics::geometryFromUrdf(broken, yaml_);
       ADD_FAILURE() << "no error for a URDF without " << name;
-    } catch (const trailer_dynamics::ParamError& e) {
+    } catch (const sim_core::ParamError& e) {
       EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
     }
   }
@@ -189,7 +189,7 @@ TEST_P(UrdfModel, MissingJointOrLinkIsNamed) {
   try {
     trailer_dynamics::geometryFromUrdf(broken, yaml_);
     ADD_FAILURE() << "no error for trailer_link without <inertial>";
-  } catch (const trailer_dynamics::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     EXPECT_NE(std::string(e.what()).find("trailer_link"), std::string::npos) << e.what();
   }
 }

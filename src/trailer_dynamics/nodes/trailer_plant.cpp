@@ -9,7 +9,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<trailer_dynamics::PlantNode> plant;
   try {
     plant = std::make_unique<trailer_dynamics::PlantNode>(nh, pnh);
-  } catch (const trailer_dynamics::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     ROS_FATAL("trailer_plant: bad parameter: %s", e.what());
     return 2;
   }

@@ -35,20 +35,21 @@ CarTrailerParams CarTrailerParams::table2() {
 
 const char* const* carTrailerParamKeys() { return kKeys; }
 
-CarTrailerParams carTrailerParamsFromMap(const ParamMap& map) {
+CarTrailerParams carTrailerParamsFromMap(const sim_core::ParamMap& map) {
   CarTrailerParams p;
   for (int i = 0; kKeys[i] != nullptr; ++i) {
-    p.*kMembers[i] = checkedParam(map, kKeys[i], Range::positive());
+    p.*kMembers[i] = sim_core::checkedParam(map, kKeys[i], sim_core::Range::positive());
   }
   return p;
 }
 
 void validate(const CarTrailerParams& p) {
-  for (int i = 0; kKeys[i] != nullptr; ++i) checkValue(kKeys[i], p.*kMembers[i], Range::positive());
+  for (int i = 0; kKeys[i] != nullptr; ++i)
+    sim_core::checkValue(kKeys[i], p.*kMembers[i], sim_core::Range::positive());
 }
 
-ParamMap toParamMap(const CarTrailerParams& p) {
-  ParamMap m;
+sim_core::ParamMap toParamMap(const CarTrailerParams& p) {
+  sim_core::ParamMap m;
   for (int i = 0; kKeys[i] != nullptr; ++i) m.numbers[kKeys[i]] = p.*kMembers[i];
   return m;
 }
@@ -59,7 +60,7 @@ double checkSpeed(double V, const std::string& key) {
     s << "parameter '" << key << "' = " << V
       << " is not allowed: the speed must be finite and non-zero (the single-track model is "
          "singular at V = 0); allowed: (-inf, 0) or (0, inf), V < 0 is reversing";
-    throw ParamError(key, s.str());
+    throw sim_core::ParamError(key, s.str());
   }
   return V;
 }

@@ -2,15 +2,17 @@
 
 #include <algorithm>
 
-#include "trailer_dynamics/rk4.h"
+#include "sim_core/rk4.h"
 
 namespace trailer_dynamics {
 
 void SimulatorSettings::validate() const {
   checkSpeed(V, "V");
-  checkValue("dt", dt, Range{0.0, 1.0, true, false});
-  checkValue("jackknife_limit", jackknife_limit, Range{0.0, 3.14159265358979, true, false});
-  checkValue("steering_limit", steering_limit, Range{0.0, 1.5707963267949, true, true});
+  sim_core::checkValue("dt", dt, sim_core::Range{0.0, 1.0, true, false});
+  sim_core::checkValue("jackknife_limit", jackknife_limit,
+                       sim_core::Range{0.0, 3.14159265358979, true, false});
+  sim_core::checkValue("steering_limit", steering_limit,
+                       sim_core::Range{0.0, 1.5707963267949, true, true});
 }
 
 CarTrailerSimulator::CarTrailerSimulator(const CarTrailerParams& p, const SimulatorSettings& s)
@@ -29,7 +31,7 @@ bool CarTrailerSimulator::step(double delta) {
   delta_ = std::clamp(delta, -s_.steering_limit, s_.steering_limit);
   const double V = s_.V, d = delta_;
   const auto f = [this, V, d](double, const State& x) { return model_.derivative(x, d, V); };
-  x_ = rk4Step(f, t_, x_, s_.dt);
+  x_ = sim_core::rk4Step(f, t_, x_, s_.dt);
   ++steps_;
   t_ = t_base_ + static_cast<double>(steps_ - steps_base_) * s_.dt;
   if (!jackknifed_ && isJackknifed(x_, s_.jackknife_limit)) {

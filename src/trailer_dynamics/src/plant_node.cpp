@@ -4,19 +4,20 @@
 
 #include <cmath>
 
-#include "trailer_dynamics/ros_params.h"
+#include "sim_ros/ros_params.h"
 #include "trailer_dynamics/urdf_geometry.h"
 
 namespace trailer_dynamics {
 
 PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
-  cfg_ = plantConfigFromMap(loadParamMap(pnh_));
+  cfg_ = plantConfigFromMap(sim_ros::loadParamMap(pnh_));
   if (cfg_.use_robot_description) {
     std::string urdf;
     if (!nh_.getParam("robot_description", urdf)) {
-      throw ParamError("robot_description",
-                       "use_robot_description is true but parameter 'robot_description' is not "
-                       "set (load the URDF of trailer_description)");
+      throw sim_core::ParamError(
+          "robot_description",
+          "use_robot_description is true but parameter 'robot_description' is not "
+          "set (load the URDF of trailer_description)");
     }
     cfg_.vehicle = geometryFromUrdf(urdf, cfg_.vehicle);
   }
@@ -27,7 +28,7 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
   reset_srv_ = pnh_.advertiseService("reset", &PlantNode::onReset, this);
   pause_srv_ = pnh_.advertiseService("pause", &PlantNode::onPause, this);
 
-  SimLoop::Options o;
+  sim_ros::SimLoop::Options o;
   o.dt = cfg_.sim.dt;
   o.publish_every = cfg_.publish_every;
   o.real_time_factor = cfg_.real_time_factor;
@@ -35,7 +36,7 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
   o.lockstep_timeout = cfg_.lockstep_timeout;
   o.duration = cfg_.duration;
   o.paused = cfg_.start_paused;
-  SimLoop::Hooks h;
+  sim_ros::SimLoop::Hooks h;
   h.at_boundary = [this] { applyPending(); };
   h.publish = [this](const ros::Time& t) { publish(t); };
   h.step = [this](const ros::Time& t) { step(t); };
@@ -44,7 +45,7 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
              sim_->steps());
     finished_ = true;
   };
-  loop_ = std::make_unique<SimLoop>(nh_, o, h);
+  loop_ = std::make_unique<sim_ros::SimLoop>(nh_, o, h);
   cmd_sub_ = loop_->subscribeCommand(nh_, "steering_cmd", &PlantNode::onCommand, this);
 
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<PlantReconfigureConfig>>(
@@ -157,7 +158,7 @@ void PlantNode::applyPending() {
       cfg_.vehicle = p;
       cfg_.real_time_factor = rc->real_time_factor;
       loop_->setRealTimeFactor(rc->real_time_factor);
-    } catch (const ParamError& e) {
+    } catch (const sim_core::ParamError& e) {
       ROS_WARN("trailer_plant: reconfigure refused: %s", e.what());
     }
   }

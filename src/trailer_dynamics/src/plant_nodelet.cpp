@@ -15,7 +15,7 @@ class PlantNodelet : public nodelet::Nodelet {
     try {
       plant_ = std::make_unique<PlantNode>(getMTNodeHandle(), getMTPrivateNodeHandle());
       plant_->start();
-    } catch (const ParamError& e) {
+    } catch (const sim_core::ParamError& e) {
       NODELET_FATAL("trailer_plant: bad parameter: %s", e.what());
     }
   }

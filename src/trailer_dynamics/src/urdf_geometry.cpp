@@ -8,17 +8,19 @@ namespace {
 urdf::JointConstSharedPtr joint(const urdf::ModelInterfaceSharedPtr& m, const std::string& name) {
   urdf::JointConstSharedPtr j = m->getJoint(name);
   if (!j) {
-    throw ParamError("urdf:" + name, "robot_description has no joint '" + name +
-                                         "' (see doc/architecture.md for the structure)");
+    throw sim_core::ParamError("urdf:" + name, "robot_description has no joint '" + name +
+                                                   "' (see doc/architecture.md for the structure)");
   }
   return j;
 }
 
 urdf::LinkConstSharedPtr link(const urdf::ModelInterfaceSharedPtr& m, const std::string& name) {
   urdf::LinkConstSharedPtr l = m->getLink(name);
-  if (!l) throw ParamError("urdf:" + name, "robot_description has no link '" + name + "'");
+  if (!l)
+    throw sim_core::ParamError("urdf:" + name, "robot_description has no link '" + name + "'");
   if (!l->inertial) {
-    throw ParamError("urdf:" + name, "link '" + name + "' of robot_description has no <inertial>");
+    throw sim_core::ParamError("urdf:" + name,
+                               "link '" + name + "' of robot_description has no <inertial>");
   }
   return l;
 }
@@ -26,7 +28,7 @@ urdf::LinkConstSharedPtr link(const urdf::ModelInterfaceSharedPtr& m, const std:
 
 CarTrailerParams geometryFromUrdf(const std::string& urdf_xml, const CarTrailerParams& tyres) {
   const urdf::ModelInterfaceSharedPtr m = urdf::parseURDF(urdf_xml);
-  if (!m) throw ParamError("urdf", "robot_description is not a valid URDF document");
+  if (!m) throw sim_core::ParamError("urdf", "robot_description is not a valid URDF document");
   CarTrailerParams p = tyres;
   const urdf::LinkConstSharedPtr car = link(m, "base_link");
   const urdf::LinkConstSharedPtr trailer = link(m, "trailer_link");
@@ -42,13 +44,14 @@ CarTrailerParams geometryFromUrdf(const std::string& urdf_xml, const CarTrailerP
   const double right =
       joint(m, "front_right_steer_joint")->parent_to_joint_origin_transform.position.x;
   if (right != p.e_f) {
-    throw ParamError("urdf:front_right_steer_joint",
-                     "front_left_steer_joint and front_right_steer_joint must sit at the same x");
+    throw sim_core::ParamError(
+        "urdf:front_right_steer_joint",
+        "front_left_steer_joint and front_right_steer_joint must sit at the same x");
   }
   try {
     validate(p);
-  } catch (const ParamError& e) {
-    throw ParamError("urdf:" + e.key(), std::string("robot_description: ") + e.what());
+  } catch (const sim_core::ParamError& e) {
+    throw sim_core::ParamError("urdf:" + e.key(), std::string("robot_description: ") + e.what());
   }
   return p;
 }

@@ -210,20 +210,20 @@ TEST(CarTrailerParams, InvalidParametersNameTheKey) {
   try {
     CarTrailerModel m(p);
     FAIL() << "negative mass accepted";
-  } catch (const ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     EXPECT_EQ(e.key(), "m1");
     EXPECT_NE(std::string(e.what()).find("-1"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("(0, inf)"), std::string::npos);
   }
   p = CarTrailerParams::table1();
   p.C_T = std::nan("");
-  EXPECT_THROW(validate(p), ParamError);
-  ParamMap map = toParamMap(CarTrailerParams::table1());
+  EXPECT_THROW(validate(p), sim_core::ParamError);
+  sim_core::ParamMap map = toParamMap(CarTrailerParams::table1());
   map.numbers.erase("l_2");
   try {
     carTrailerParamsFromMap(map);
     FAIL() << "missing key accepted";
-  } catch (const ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     EXPECT_EQ(e.key(), "l_2");
     EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos);
   }
@@ -234,16 +234,16 @@ TEST(CarTrailerParams, ZeroSpeedIsAClearError) {
   try {
     m.linearise(0.0);
     FAIL() << "V = 0 accepted";
-  } catch (const ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     EXPECT_EQ(e.key(), "V");
     EXPECT_NE(std::string(e.what()).find("singular"), std::string::npos);
   }
   SimulatorSettings s;
   s.V = 0.0;
-  EXPECT_THROW(CarTrailerSimulator(CarTrailerParams::table1(), s), ParamError);
+  EXPECT_THROW(CarTrailerSimulator(CarTrailerParams::table1(), s), sim_core::ParamError);
   s.V = -1.0;
   s.dt = -1e-3;
-  EXPECT_THROW(CarTrailerSimulator(CarTrailerParams::table1(), s), ParamError);
+  EXPECT_THROW(CarTrailerSimulator(CarTrailerParams::table1(), s), sim_core::ParamError);
 }
 
 TEST(CarTrailerSimulator, JackknifeEventIsRaisedOnce) {

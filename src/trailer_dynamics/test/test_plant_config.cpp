@@ -5,7 +5,7 @@
 using namespace trailer_dynamics;
 
 TEST(PlantConfig, DefaultsAndVehicle) {
-  ParamMap m = toParamMap(CarTrailerParams::table2());
+  sim_core::ParamMap m = toParamMap(CarTrailerParams::table2());
   m.numbers["initial/psi2"] = 0.1;
   const PlantConfig c = plantConfigFromMap(m);
   EXPECT_DOUBLE_EQ(c.vehicle.l_2, 0.02);
@@ -16,7 +16,7 @@ TEST(PlantConfig, DefaultsAndVehicle) {
 }
 
 TEST(PlantConfig, BadValuesNameTheKey) {
-  const ParamMap good = toParamMap(CarTrailerParams::table1());
+  const sim_core::ParamMap good = toParamMap(CarTrailerParams::table1());
   struct Bad {
     const char* key;
     double value;
@@ -30,26 +30,26 @@ TEST(PlantConfig, BadValuesNameTheKey) {
              {"lockstep", 3.0},
              {"m2", 0.0}};
   for (const Bad& b : bad) {
-    ParamMap m = good;
+    sim_core::ParamMap m = good;
     m.numbers[b.key] = b.value;
     try {
       plantConfigFromMap(m);
       ADD_FAILURE() << b.key << " = " << b.value << " accepted";
-    } catch (const ParamError& e) {
+    } catch (const sim_core::ParamError& e) {
       EXPECT_EQ(e.key(), b.key);
     }
   }
-  ParamMap m = good;
+  sim_core::ParamMap m = good;
   m.text["V"] = "fast";
   m.numbers.erase("V");
-  EXPECT_THROW(plantConfigFromMap(m), ParamError);
+  EXPECT_THROW(plantConfigFromMap(m), sim_core::ParamError);
 }
 
 TEST(PlantConfig, RobotDescriptionNeedsOnlyTyres) {
-  ParamMap m;
+  sim_core::ParamMap m;
   m.numbers["use_robot_description"] = 1;
   m.numbers["C_F"] = m.numbers["C_R"] = m.numbers["C_T"] = 50;
   EXPECT_TRUE(plantConfigFromMap(m).use_robot_description);
   m.numbers.erase("C_T");
-  EXPECT_THROW(plantConfigFromMap(m), ParamError);
+  EXPECT_THROW(plantConfigFromMap(m), sim_core::ParamError);
 }

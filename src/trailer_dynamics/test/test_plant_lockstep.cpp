@@ -11,7 +11,7 @@
 #include <mutex>
 #include <vector>
 
-#include "trailer_dynamics/wall_wait.h"
+#include "sim_testing/wall_wait.h"
 
 namespace {
 
@@ -43,7 +43,7 @@ Received at(std::size_t i) {
 
 // Waits (wall time) until more than n states have arrived.
 bool waitForMoreThan(std::size_t n, double wall_seconds) {
-  return trailer_dynamics::waitUntil([n] { return count() > n; }, wall_seconds, 0.0005);
+  return sim_testing::waitUntil([n] { return count() > n; }, wall_seconds, 0.0005);
 }
 
 class PlantLockstep : public ::testing::Test {

@@ -14,7 +14,7 @@
 #include <mutex>
 #include <vector>
 
-#include "trailer_dynamics/wall_wait.h"
+#include "sim_testing/wall_wait.h"
 
 namespace {
 
@@ -64,7 +64,7 @@ void sendSteering(ros::Publisher& pub, double delta) {
 
 // Waits (wall time) until the newest state's applied steering equals `delta`.
 bool appliedSteeringBecomes(double delta, double wall_timeout) {
-  return trailer_dynamics::waitUntil(
+  return sim_testing::waitUntil(
       [delta] {
         std::lock_guard<std::mutex> l(g_mutex);
         return !g_states.empty() && g_states.back().delta == delta;

@@ -72,9 +72,9 @@ TEST(UrdfGeometry, MissingJointIsNamed) {
   try {
     geometryFromUrdf(urdfFor(CarTrailerParams::table1(), false), CarTrailerParams::table1());
     FAIL() << "missing hitch accepted";
-  } catch (const ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     EXPECT_EQ(e.key(), "urdf:hitch_joint");
     EXPECT_NE(std::string(e.what()).find("hitch_joint"), std::string::npos);
   }
-  EXPECT_THROW(geometryFromUrdf("<robot", CarTrailerParams::table1()), ParamError);
+  EXPECT_THROW(geometryFromUrdf("<robot", CarTrailerParams::table1()), sim_core::ParamError);
 }

@@ -2,8 +2,8 @@
 // point) for the 2-state delayed model, 2 threads. Target: <= 2 s.
 #include <benchmark/benchmark.h>
 
-#include "trailer_control/tool_process.h"
-#include "trailer_dynamics/param_file.h"
+#include "delay_stability/tool_process.h"
+#include "sim_core/param_file.h"
 #include "vsc_delay/bicycle_model.h"
 #include "vsc_delay/gain_chart.h"
 #include "vsc_delay/linear_analysis.h"
@@ -13,8 +13,8 @@ using namespace vsc_delay;
 
 namespace {
 PlantMatrix plant(const char* file, bool linear) {
-  const VscParams p = VscParams::fromParams(trailer_dynamics::loadParamFile(
-      trailer_control::findPackageFile("vsc_delay", "config/" + std::string(file))));
+  const VscParams p = VscParams::fromParams(sim_core::loadParamFile(
+      delay_stability::findPackageFile("vsc_delay", "config/" + std::string(file))));
   if (linear) return linearMatrix(p, 35.0);
   const BicycleModel m(p, TyreKind::kPac2002);
   PlantMatrix M;
@@ -51,7 +51,7 @@ BENCHMARK(BM_Chart400_UndersteerPac2002_tau02)
     ->Iterations(3);
 // 400 x 400 delay-margin map of the 2-state loop (linear oversteer, 35 m/s), 2 threads.
 static void BM_MarginMap400_OversteerLinear(benchmark::State& st) {
-  const trailer_control::MarginMap map(vscAffineLoop(plant("vsc_oversteer.yaml", true)));
+  const delay_stability::MarginMap map(vscAffineLoop(plant("vsc_oversteer.yaml", true)));
   std::vector<double> kv, kr;
   for (int i = 0; i < 400; ++i) {
     kv.push_back(-1.0 + 4.0 * i / 399.0);

@@ -2,16 +2,16 @@
 // tau = 0.2 s, RK4 with dt = 5 ms), 2 threads. Target: <= 5 s.
 #include <benchmark/benchmark.h>
 
-#include "trailer_control/tool_process.h"
-#include "trailer_dynamics/param_file.h"
+#include "delay_stability/tool_process.h"
+#include "sim_core/param_file.h"
 #include "vsc_delay/bicycle_model.h"
 #include "vsc_delay/delayed_simulation.h"
 
 using namespace vsc_delay;
 
 static void BM_PhasePlane400x10s(benchmark::State& st) {
-  const VscParams p = VscParams::fromParams(trailer_dynamics::loadParamFile(
-      trailer_control::findPackageFile("vsc_delay", "config/vsc_understeer.yaml")));
+  const VscParams p = VscParams::fromParams(sim_core::loadParamFile(
+      delay_stability::findPackageFile("vsc_delay", "config/vsc_understeer.yaml")));
   const BicycleModel m(p, TyreKind::kPac2002);
   const Equilibrium e = principalEquilibrium(EquilibriumFinder(m, 0.2, 15.0).find());
   LoopSetup s;

@@ -1,5 +1,5 @@
 // Delayed yaw-moment controller node of paper 003: eq. (7) with the gains scaled by I_z (eq. 19),
-// the delay through the shared trailer_control::DelayBuffer. Answers every vsc/state
+// the delay through the shared sim_core::DelayBuffer. Answers every vsc/state
 // (trailer_msgs/VehicleState) once with vsc/yaw_moment (trailer_msgs/YawMoment, state_stamp =
 // the state's stamp: lockstep key). Non-finite states are answered with the safe M_z = 0; a state
 // after a gap longer than ~state_timeout, or with an older stamp (plant reset), restarts the
@@ -16,20 +16,20 @@
 #include <mutex>
 #include <optional>
 
-#include "trailer_dynamics/param_map.h"
-#include "trailer_dynamics/ros_params.h"
+#include "sim_core/param_map.h"
+#include "sim_ros/ros_params.h"
 #include "vsc_delay/vsc_plant.h"
 #include "vsc_delay/yaw_moment_controller.h"
 
 namespace vsc_delay {
 
-using trailer_dynamics::checkedParam;
-using trailer_dynamics::Range;
+using sim_core::checkedParam;
+using sim_core::Range;
 
 class ControllerNode {
  public:
   ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
-    const trailer_dynamics::ParamMap map = trailer_dynamics::loadParamMap(pnh_);
+    const sim_core::ParamMap map = sim_ros::loadParamMap(pnh_);
     params_ = VscParams::fromParams(map);
     model_ = std::make_unique<BicycleModel>(params_, tyreKindFromParams(map));
     tau_max_ = checkedParam(map, "tau_max", Range{0.0, 10.0, true, false}, 2.0);
@@ -75,7 +75,7 @@ class ControllerNode {
       s.validate(tau_max_);
       pending_ = s;
       accepted_ = s;
-    } catch (const trailer_dynamics::ParamError& e) {
+    } catch (const sim_core::ParamError& e) {
       ROS_WARN("vsc_controller: reconfigure refused: %s", e.what());
       c.k_v = accepted_.kv;
       c.k_r = accepted_.kr;
@@ -165,7 +165,7 @@ int main(int argc, char** argv) {
   try {
     vsc_delay::ControllerNode node(ros::NodeHandle(), ros::NodeHandle("~"));
     ros::spin();
-  } catch (const trailer_dynamics::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     ROS_FATAL("vsc_controller: %s", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -1,5 +1,5 @@
 // Plant node of paper 003: the bicycle model with PAC2002 (or linear) tyres and the yaw moment of
-// the stability controller, driven by trailer_dynamics::SimLoop (owns /clock with use_sim_time,
+// the stability controller, driven by sim_ros::SimLoop (owns /clock with use_sim_time,
 // pacing, lockstep). Publishes vsc/state (trailer_msgs/VehicleState), vsc/odom and the tf
 // odom -> vsc_base_link; subscribes vsc/yaw_moment (trailer_msgs/YawMoment), vsc/steer and
 // vsc/speed (std_msgs/Float64, the driver); dynamic_reconfigure for u, delta, pacing; services
@@ -23,9 +23,9 @@
 #include <mutex>
 #include <optional>
 
-#include "trailer_dynamics/param_map.h"
-#include "trailer_dynamics/ros_params.h"
-#include "trailer_dynamics/sim_loop.h"
+#include "sim_core/param_map.h"
+#include "sim_ros/ros_params.h"
+#include "sim_ros/sim_loop.h"
 #include "vsc_delay/vsc_plant.h"
 
 namespace vsc_delay {
@@ -33,7 +33,7 @@ namespace vsc_delay {
 class PlantNode {
  public:
   PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
-    const trailer_dynamics::ParamMap map = trailer_dynamics::loadParamMap(pnh_);
+    const sim_core::ParamMap map = sim_ros::loadParamMap(pnh_);
     params_ = VscParams::fromParams(map);
     cfg_ = PlantSettings::fromParams(map);
     plant_ = std::make_unique<VscPlant>(params_, cfg_.tyre);
@@ -47,7 +47,7 @@ class PlantNode {
     steer_sub_ = nh_.subscribe("vsc/steer", 10, &PlantNode::onSteer, this);
     speed_sub_ = nh_.subscribe("vsc/speed", 10, &PlantNode::onSpeed, this);
 
-    trailer_dynamics::SimLoop::Options o;
+    sim_ros::SimLoop::Options o;
     o.dt = cfg_.dt;
     o.publish_every = cfg_.publish_every;
     o.real_time_factor = cfg_.real_time_factor;
@@ -55,7 +55,7 @@ class PlantNode {
     o.lockstep_timeout = cfg_.lockstep_timeout;
     o.duration = cfg_.duration;
     o.paused = cfg_.start_paused;
-    trailer_dynamics::SimLoop::Hooks h;
+    sim_ros::SimLoop::Hooks h;
     h.at_boundary = [this] { applyPending(); };
     h.publish = [this](const ros::Time& t) { publish(t); };
     h.step = [this](const ros::Time& t) { step(t); };
@@ -63,7 +63,7 @@ class PlantNode {
       ROS_INFO("vsc_plant: duration %.3f s reached; stopping", cfg_.duration);
       ros::shutdown();
     };
-    loop_ = std::make_unique<trailer_dynamics::SimLoop>(nh_, o, h);
+    loop_ = std::make_unique<sim_ros::SimLoop>(nh_, o, h);
     mz_sub_ = loop_->subscribeCommand(nh_, "vsc/yaw_moment", &PlantNode::onYawMoment, this);
     pause_srv_ = pnh_.advertiseService("pause", &PlantNode::onPause, this);
     reset_srv_ = pnh_.advertiseService("reset", &PlantNode::onReset, this);
@@ -248,7 +248,7 @@ class PlantNode {
   PlantSettings cfg_;
   std::unique_ptr<VscPlant> plant_;
   ros::Publisher state_pub_, odom_pub_;
-  std::unique_ptr<trailer_dynamics::SimLoop> loop_;  // before mz_sub_: its queue outlives it
+  std::unique_ptr<sim_ros::SimLoop> loop_;  // before mz_sub_: its queue outlives it
   ros::Subscriber mz_sub_, steer_sub_, speed_sub_;
   ros::ServiceServer pause_srv_, reset_srv_;
   tf2_ros::TransformBroadcaster tf_;
@@ -270,7 +270,7 @@ int main(int argc, char** argv) {
   try {
     vsc_delay::PlantNode node(ros::NodeHandle(), ros::NodeHandle("~"));
     ros::spin();
-  } catch (const trailer_dynamics::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     ROS_FATAL("vsc_plant: %s", e.what());
     return 2;
   } catch (const std::exception& e) {

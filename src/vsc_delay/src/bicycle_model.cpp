@@ -29,7 +29,7 @@ BicycleModel::BicycleModel(const VscParams& p, TyreKind kind)
       pac_f_(tyreOrDefault(p), p.frontLoad(), p.mu_f),
       pac_r_(tyreOrDefault(p), p.rearLoad(), p.mu_r) {
   if (kind == TyreKind::kPac2002 && !p.has_tyre) {
-    throw trailer_dynamics::ParamError(
+    throw sim_core::ParamError(
         "tyre", "the PAC2002 model needs the 'tyre' map (p_Cy1 ... gamma) in the parameter file");
   }
 }

@@ -13,9 +13,9 @@ namespace vsc_delay {
 using cd = std::complex<double>;
 
 double rightmostRe(const PlantMatrix& M, double kv, double kr, double tau) {
-  trailer_control::RootOptions opt;
+  delay_stability::RootOptions opt;
   opt.count = 2;
-  return trailer_control::rightmostRoots(rankOne(M, kv, kr, tau), opt).max_re;
+  return delay_stability::rightmostRoots(rankOne(M, kv, kr, tau), opt).max_re;
 }
 
 namespace {

@@ -34,10 +34,10 @@ struct RowSolver {
   std::vector<cd> seeds;
   long engine_calls = 0;
 
-  void fromEngine(const trailer_control::RankOneDde& sys) {
-    trailer_control::RootOptions opt;
+  void fromEngine(const delay_stability::RankOneDde& sys) {
+    delay_stability::RootOptions opt;
     opt.count = 6;
-    const auto res = trailer_control::rightmostRoots(sys, opt);
+    const auto res = delay_stability::rightmostRoots(sys, opt);
     ++engine_calls;
     seeds.clear();
     for (const cd& z : res.roots) {
@@ -54,7 +54,7 @@ struct RowSolver {
     } else {
       std::vector<cd> found;
       for (cd z : seeds) {
-        if (!trailer_control::newtonRoot(sys, z, 1e-12, 30)) continue;
+        if (!delay_stability::newtonRoot(sys, z, 1e-12, 30)) continue;
         if (z.imag() < 0.0) z = std::conj(z);
         bool dup = false;
         for (const cd& w : found) dup = dup || std::abs(w - z) < 1e-7 * (1.0 + std::abs(z));
@@ -98,7 +98,7 @@ std::vector<ChartPoint> computeChart(const PlantMatrix& M, double tau, const Gri
       // the verified max_re < 0 already proves that no root is unstable
       p.unstable = p.max_re < -1e-9 ? 0 : stepanCount(M, p.kv, p.kr, tau, 0.0);
       if (p.unstable < 0)
-        p.unstable = trailer_control::unstableRootCount(rankOne(M, p.kv, p.kr, tau));
+        p.unstable = delay_stability::unstableRootCount(rankOne(M, p.kv, p.kr, tau));
     }
     engine += rs.engine_calls;
     const long d = done += kv.n;

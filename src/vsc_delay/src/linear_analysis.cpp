@@ -59,8 +59,8 @@ Eigen::Vector2d tripleRootGains(const PlantMatrix& M, double tau, double zeta) {
   return {kv, kr};
 }
 
-trailer_control::RankOneDde rankOne(const PlantMatrix& M, double kv, double kr, double tau) {
-  trailer_control::RankOneDde s;
+delay_stability::RankOneDde rankOne(const PlantMatrix& M, double kv, double kr, double tau) {
+  delay_stability::RankOneDde s;
   s.A = M.A;
   s.b = Eigen::Vector2d(0.0, 1.0);
   s.k = Eigen::Vector2d(kv, -kr);

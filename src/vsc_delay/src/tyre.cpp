@@ -6,9 +6,9 @@
 
 namespace vsc_delay {
 
-using trailer_dynamics::checkedParam;
-using trailer_dynamics::ParamMap;
-using trailer_dynamics::Range;
+using sim_core::checkedParam;
+using sim_core::ParamMap;
+using sim_core::Range;
 
 Pac2002Coefficients Pac2002Coefficients::fromParams(const ParamMap& map,
                                                     const std::string& prefix) {

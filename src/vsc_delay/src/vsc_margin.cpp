@@ -3,9 +3,9 @@
 
 namespace vsc_delay {
 
-trailer_control::AffineLoop vscAffineLoop(const PlantMatrix& M) {
-  const trailer_control::RankOneDde s = rankOne(M, 0.0, 0.0, 0.0);
-  trailer_control::AffineLoop L;
+delay_stability::AffineLoop vscAffineLoop(const PlantMatrix& M) {
+  const delay_stability::RankOneDde s = rankOne(M, 0.0, 0.0, 0.0);
+  delay_stability::AffineLoop L;
   L.A = s.A;
   L.b = s.b;
   L.k0 = s.k;
@@ -14,9 +14,9 @@ trailer_control::AffineLoop vscAffineLoop(const PlantMatrix& M) {
   return L;
 }
 
-trailer_control::DelayMarginResult vscDelayMargin(const PlantMatrix& M, double kv, double kr,
-                                                  const trailer_control::DelayMarginOptions& opt) {
-  return trailer_control::delayMargin(rankOne(M, kv, kr, 0.0), opt);
+delay_stability::DelayMarginResult vscDelayMargin(const PlantMatrix& M, double kv, double kr,
+                                                  const delay_stability::DelayMarginOptions& opt) {
+  return delay_stability::delayMargin(rankOne(M, kv, kr, 0.0), opt);
 }
 
 }  // namespace vsc_delay

@@ -5,14 +5,13 @@
 
 namespace vsc_delay {
 
-using trailer_dynamics::checkedParam;
-using trailer_dynamics::ParamError;
-using trailer_dynamics::ParamMap;
-using trailer_dynamics::Range;
+using sim_core::checkedParam;
+using sim_core::ParamError;
+using sim_core::ParamMap;
+using sim_core::Range;
 
 TyreKind tyreKindFromParams(const ParamMap& map) {
-  return trailer_dynamics::checkedChoice(map, "tyre_model", {"pac2002", "linear"}, "pac2002") ==
-                 "linear"
+  return sim_core::checkedChoice(map, "tyre_model", {"pac2002", "linear"}, "pac2002") == "linear"
              ? TyreKind::kLinear
              : TyreKind::kPac2002;
 }

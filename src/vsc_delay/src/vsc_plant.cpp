@@ -2,20 +2,20 @@
 
 #include <cmath>
 
-#include "trailer_dynamics/rk4.h"
+#include "sim_core/rk4.h"
 
 namespace vsc_delay {
 
-using trailer_dynamics::checkedParam;
-using trailer_dynamics::Range;
+using sim_core::checkedParam;
+using sim_core::Range;
 
-PlantSettings PlantSettings::fromParams(const trailer_dynamics::ParamMap& m) {
+PlantSettings PlantSettings::fromParams(const sim_core::ParamMap& m) {
   PlantSettings s;
   s.tyre = tyreKindFromParams(m);
   s.u = checkedParam(m, "u", Range{0.0, 100.0, true, false}, s.u);
   s.delta = checkedParam(m, "delta", Range::open(-1.0, 1.0), s.delta);
   s.dt = checkedParam(m, "dt", Range::closed(1e-5, 0.05), s.dt);
-  s.publish_every = trailer_dynamics::checkedInt(m, "publish_every", 1, 10000, 1);
+  s.publish_every = sim_core::checkedInt(m, "publish_every", 1, 10000, 1);
   s.real_time_factor = checkedParam(m, "real_time_factor", Range::closed(0.0, 1000.0), 0.0);
   s.lockstep = checkedParam(m, "lockstep", Range::closed(0, 1), 0.0) != 0.0;
   s.lockstep_timeout = checkedParam(m, "lockstep_timeout", Range::positive(), 1.0);
@@ -52,7 +52,7 @@ void VscPlant::step(double dt, double delta, double u, double Mz) {
     o << d[0], d[1], u * c - y[0] * sn, u * sn + y[0] * c, y[1];
     return o;
   };
-  s = trailer_dynamics::rk4Step(f, t_, s, dt);
+  s = sim_core::rk4Step(f, t_, s, dt);
   x_ = s.head<2>();
   X_ = s[2];
   Y_ = s[3];

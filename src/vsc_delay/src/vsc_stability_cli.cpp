@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "trailer_control/boundary_io.h"
-#include "trailer_control/dde_roots.h"
-#include "trailer_control/tool_process.h"
-#include "trailer_dynamics/param_file.h"
+#include "delay_stability/boundary_io.h"
+#include "delay_stability/dde_roots.h"
+#include "delay_stability/tool_process.h"
+#include "sim_core/param_file.h"
 #include "vsc_delay/bicycle_model.h"
 #include "vsc_delay/d_subdivision.h"
 #include "vsc_delay/decay_optimum.h"
@@ -238,7 +238,7 @@ struct Setup {
 
 Setup setup(const Args& a, bool need_model = true) {
   Setup s;
-  s.p = VscParams::fromParams(trailer_dynamics::loadParamFile(a.v.at("params")));
+  s.p = VscParams::fromParams(sim_core::loadParamFile(a.v.at("params")));
   s.u = checkSpeed(number(a, "speed"));
   s.delta = a.has("steer") ? checkSteering(number(a, "steer")) : 0.0;
   s.linear = a.flag("linear") || a.command == "linear";
@@ -311,12 +311,12 @@ int plot(const std::string& kind, const std::string& csvfile, const std::string&
          std::ostream& err) {
   std::string script;
   try {
-    script = trailer_control::findToolScript("vsc_delay", "plot_vsc.py", "VSC_STABILITY_PLOT");
+    script = delay_stability::findToolScript("vsc_delay", "plot_vsc.py", "VSC_STABILITY_PLOT");
   } catch (const std::runtime_error& e) {
     err << "vsc_stability: " << e.what() << "\n";
     return 1;
   }
-  if (trailer_control::runPython(script, {kind, csvfile, png}) != 0) {
+  if (delay_stability::runPython(script, {kind, csvfile, png}) != 0) {
     err << "vsc_stability: the plot script failed (" << script << " " << kind << " " << csvfile
         << " " << png << ")\n";
     return 1;
@@ -348,7 +348,7 @@ std::string eqJson(const Equilibrium& e) {
 
 int cmdDelayMargin(const Args& a, const Setup& s, std::ostream& out) {
   const auto g = list(a, "gains", 2);
-  const trailer_control::DelayMarginResult r = vscDelayMargin(s.M, g[0], g[1]);
+  const delay_stability::DelayMarginResult r = vscDelayMargin(s.M, g[0], g[1]);
   if (a.flag("json")) {
     out << "{\"tau_margin\": " << num(r.tau_margin) << ", \"omega\": " << num(r.omega)
         << ", \"method\": \"" << r.method << "\", \"crossing_omegas\": [";
@@ -385,16 +385,16 @@ int cmdMarginChart(const Args& a, const Setup& s, std::ostream& out, std::ostrea
   for (int j = 0; j < kr.n; ++j) ys.push_back(kr.at(j));
   ProgressBar pb(err, "margin-chart");
   const auto t0 = std::chrono::steady_clock::now();
-  const trailer_control::MarginMap map(vscAffineLoop(s.M));
+  const delay_stability::MarginMap map(vscAffineLoop(s.M));
   const auto pts = map.grid(xs, ys, threads, std::ref(pb));
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   try {
-    trailer_control::writeMarginCsv(a.v.at("out"), pts, "kv", "kr");
+    delay_stability::writeMarginCsv(a.v.at("out"), pts, "kv", "kr");
   } catch (const std::runtime_error& e) {
     throw UsageError(std::string("--out: ") + e.what());
   }
   if (a.flag("json"))
-    out << "{" << trailer_control::marginJson(pts, levels) << ", \"seconds\": " << num(secs)
+    out << "{" << delay_stability::marginJson(pts, levels) << ", \"seconds\": " << num(secs)
         << ", \"threads\": " << threads << ", \"out\": \"" << a.v.at("out") << "\"}\n";
   if (!a.has("png")) return 0;
   std::string lv;
@@ -406,8 +406,8 @@ int cmdMarginChart(const Args& a, const Setup& s, std::ostream& out, std::ostrea
   if (!lv.empty()) args.insert(args.end(), {"--levels", lv});
   try {
     const std::string script =
-        trailer_control::findToolScript("trailer_control", "plot_margin.py", "TRAILER_MARGIN_PLOT");
-    if (trailer_control::runPython(script, args) != 0) {
+        delay_stability::findToolScript("delay_stability", "plot_margin.py", "TRAILER_MARGIN_PLOT");
+    if (delay_stability::runPython(script, args) != 0) {
       err << "vsc_stability: the plot script failed (" << script << ")\n";
       return 1;
     }
@@ -467,12 +467,12 @@ int run(const Args& a, std::ostream& out, std::ostream& err) {
   const double tau = delayArg(a);
   if (c == "roots") {
     const auto g = list(a, "gains", 2);
-    trailer_control::RootOptions o;
+    delay_stability::RootOptions o;
     o.count = a.has("count") ? integer(a, "count", a.v.at("count"), 1, 100) : 6;
     const auto sys = rankOne(s.M, g[0], g[1], tau);
-    const auto res = trailer_control::rightmostRoots(sys, o);
+    const auto res = delay_stability::rightmostRoots(sys, o);
     const int stepan = stepanCount(s.M, g[0], g[1], tau);
-    const int spectral = trailer_control::unstableRootCount(sys);
+    const int spectral = delay_stability::unstableRootCount(sys);
     if (json) {
       out << "{\"roots\": [";
       for (std::size_t i = 0; i < res.roots.size(); ++i)
@@ -619,7 +619,7 @@ int run(const Args& a, std::ostream& out, std::ostream& err) {
       Mq.A = q.J;
       Mq.A(1, 0) -= ls.kv;
       Mq.A(1, 1) += ls.kr;
-      const double mre = trailer_control::rightmostRoots(rankOne(Mq, ls.kv, ls.kr, tau)).max_re;
+      const double mre = delay_stability::rightmostRoots(rankOne(Mq, ls.kv, ls.kr, tau)).max_re;
       const bool desired = std::abs(q.v - s.eq.v) < 1e-6 && std::abs(q.r - s.eq.r) < 1e-6;
       e << csv(q.beta) << "," << csv(q.r) << "," << csv(q.v) << "," << q.type << "," << csv(mre)
         << "," << desired << "\n";
@@ -681,7 +681,7 @@ int run(const Args& a, std::ostream& out, std::ostream& err) {
         << csv(std::atan(tr.x[k][0] / s.u)) << "\n";
     f.close();
     PlantMatrix M = s.M;
-    const double mre = trailer_control::rightmostRoots(rankOne(M, ls.kv, ls.kr, tau)).max_re;
+    const double mre = delay_stability::rightmostRoots(rankOne(M, ls.kv, ls.kr, tau)).max_re;
     const double rate =
         fittedExponent(tr, Eigen::Vector2d(s.eq.v, s.eq.r), 0.3 * so.duration, so.duration);
     if (json)
@@ -707,7 +707,7 @@ int runVscStability(int argc, char** argv, std::ostream& out, std::ostream& err)
   } catch (const UsageError& e) {
     err << "vsc_stability: " << e.what() << "\n";
     return 2;
-  } catch (const trailer_dynamics::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     err << "vsc_stability: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

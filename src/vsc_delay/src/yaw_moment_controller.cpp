@@ -6,12 +6,11 @@
 
 namespace vsc_delay {
 
-using trailer_dynamics::checkedParam;
-using trailer_dynamics::checkValue;
-using trailer_dynamics::Range;
+using sim_core::checkedParam;
+using sim_core::checkValue;
+using sim_core::Range;
 
-ControllerSettings ControllerSettings::fromParams(const trailer_dynamics::ParamMap& m,
-                                                  double tau_max) {
+ControllerSettings ControllerSettings::fromParams(const sim_core::ParamMap& m, double tau_max) {
   ControllerSettings s;
   s.enable = checkedParam(m, "enable", Range::closed(0, 1), 1.0) != 0.0;
   s.kv = checkedParam(m, "k_v", Range::closed(-1e4, 1e4), 0.0);
@@ -34,9 +33,7 @@ void ControllerSettings::validate(double tau_max) const {
 }
 
 YawMomentController::YawMomentController(double I_z, double tau_max, double dt_min)
-    : I_z_(I_z),
-      tau_max_(tau_max),
-      buf_(2, trailer_control::DelayBuffer::capacityFor(tau_max, dt_min)) {
+    : I_z_(I_z), tau_max_(tau_max), buf_(2, sim_core::DelayBuffer::capacityFor(tau_max, dt_min)) {
   if (!(I_z > 0.0) || !std::isfinite(I_z)) throw std::invalid_argument("I_z must be > 0");
 }
 
@@ -55,7 +52,7 @@ YawMomentController::Output YawMomentController::compute(double t) const {
   if (buf_.size() == 0) return o;
   double x[2];
   o.status = buf_.query(t, s_.tau, x);
-  if (!s_.enable || o.status == trailer_control::DelayBuffer::Status::kEmpty) return o;
+  if (!s_.enable || o.status == sim_core::DelayBuffer::Status::kEmpty) return o;
   const double m = I_z_ * (s_.kv * (x[0] - v0()) - s_.kr * (x[1] - r0()));  // (7), (19)
   o.Mz = std::clamp(m, -s_.yaw_moment_limit, s_.yaw_moment_limit);
   o.limited = o.Mz != m;

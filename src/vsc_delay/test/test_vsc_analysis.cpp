@@ -6,8 +6,8 @@
 #include <cmath>
 #include <random>
 
-#include "trailer_control/dde_roots.h"
-#include "trailer_dynamics/param_file.h"
+#include "delay_stability/dde_roots.h"
+#include "sim_core/param_file.h"
 #include "vsc_delay/bicycle_model.h"
 #include "vsc_delay/d_subdivision.h"
 #include "vsc_delay/decay_optimum.h"
@@ -20,8 +20,7 @@ using cd = std::complex<double>;
 
 namespace {
 VscParams load(const std::string& name) {
-  return VscParams::fromParams(
-      trailer_dynamics::loadParamFile(std::string(CONFIG_DIR) + "/" + name));
+  return VscParams::fromParams(sim_core::loadParamFile(std::string(CONFIG_DIR) + "/" + name));
 }
 PlantMatrix nonlinearJacobian(const std::string& file, double delta, double u) {
   const BicycleModel model(load(file), TyreKind::kPac2002);
@@ -96,7 +95,7 @@ TEST(Stepan, CountEqualsTheSpectralCountOnRandomGains) {
       const double kv = dkv(rng), kr = dkr(rng), tau = dtau(rng);
       const int N = stepanCount(M, kv, kr, tau);
       if (N < 0) continue;  // on a boundary (measure zero)
-      const int spectral = trailer_control::unstableRootCount(rankOne(M, kv, kr, tau));
+      const int spectral = delay_stability::unstableRootCount(rankOne(M, kv, kr, tau));
       EXPECT_EQ(N, spectral) << kv << " " << kr << " " << tau;
       unstable_seen += N > 0;
       ++cases;
@@ -114,9 +113,9 @@ TEST(Chart, WarmStartedChartEqualsPerPointEngineSolves) {
   const auto chart = computeChart(M, tau, kv, kr, 2, nullptr, &st);
   ASSERT_EQ(chart.size(), 25u * 21u);
   for (const auto& p : chart) {
-    const auto res = trailer_control::rightmostRoots(rankOne(M, p.kv, p.kr, tau));
+    const auto res = delay_stability::rightmostRoots(rankOne(M, p.kv, p.kr, tau));
     EXPECT_NEAR(p.max_re, res.max_re, 1e-7 * (1.0 + std::abs(res.max_re))) << p.kv << " " << p.kr;
-    EXPECT_EQ(p.unstable, trailer_control::unstableRootCount(rankOne(M, p.kv, p.kr, tau)));
+    EXPECT_EQ(p.unstable, delay_stability::unstableRootCount(rankOne(M, p.kv, p.kr, tau)));
   }
   EXPECT_LT(st.engine_calls, st.points / 2);  // the warm start does most of the work
 }
@@ -130,7 +129,7 @@ TEST(Simulation, SmallPerturbationDecaysAtTheRightmostRoot) {
   PlantMatrix M;
   M.A = e.J;
   for (const Eigen::Vector2d& k : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.2, 3.0)}) {
-    const auto roots = trailer_control::rightmostRoots(rankOne(M, k[0], k[1], tau));
+    const auto roots = delay_stability::rightmostRoots(rankOne(M, k[0], k[1], tau));
     LoopSetup s;
     s.delta = delta;
     s.u = u;

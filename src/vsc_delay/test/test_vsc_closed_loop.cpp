@@ -9,8 +9,8 @@
 #include <mutex>
 #include <vector>
 
-#include "trailer_control/dde_roots.h"
-#include "trailer_dynamics/param_file.h"
+#include "delay_stability/dde_roots.h"
+#include "sim_core/param_file.h"
 #include "vsc_delay/delayed_simulation.h"
 #include "vsc_delay/linear_analysis.h"
 #include "vsc_delay/vsc_plant.h"
@@ -28,12 +28,12 @@ TEST(ClosedLoop, PerturbationDecaysAtTheRightmostRoot) {
   ASSERT_TRUE(pnh.getParam("k_r", kr));
   ASSERT_TRUE(pnh.getParam("tau", tau));
   ASSERT_TRUE(pnh.getParam("perturb_time", t_p));
-  const BicycleModel model(VscParams::fromParams(trailer_dynamics::loadParamFile(file)),
+  const BicycleModel model(VscParams::fromParams(sim_core::loadParamFile(file)),
                            TyreKind::kPac2002);
   const Equilibrium e = desiredEquilibrium(model, delta, u);
   PlantMatrix M;
   M.A = e.J;
-  const auto roots = trailer_control::rightmostRoots(rankOne(M, kv, kr, tau));
+  const auto roots = delay_stability::rightmostRoots(rankOne(M, kv, kr, tau));
   ASSERT_TRUE(roots.converged);
   ASSERT_LT(roots.max_re, 0.0);
 

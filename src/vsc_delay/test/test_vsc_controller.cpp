@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "trailer_dynamics/param_file.h"
+#include "sim_core/param_file.h"
 #include "vsc_delay/vsc_plant.h"
 #include "vsc_delay/yaw_moment_controller.h"
 
@@ -26,7 +26,7 @@ TEST(Controller, Equation7WithDelayAndScaling) {
     ASSERT_TRUE(c.push(t, t, 2 * t));
   }
   const auto o = c.compute(1.0);
-  EXPECT_EQ(o.status, trailer_control::DelayBuffer::Status::kOk);
+  EXPECT_EQ(o.status, sim_core::DelayBuffer::Status::kOk);
   const double vd = 0.9, rd = 1.8;  // at t - tau
   EXPECT_NEAR(o.Mz, Iz * (0.3 * (vd + 0.5) - 2.0 * (rd - 0.4)), 1e-6);
   // disabled -> zero
@@ -45,12 +45,12 @@ TEST(Controller, HostileInput) {
   try {
     c.setSettings(s);
     FAIL();
-  } catch (const trailer_dynamics::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     EXPECT_EQ(e.key(), "tau");
   }
   s.tau = 0.1;
   s.kv = NAN;
-  EXPECT_THROW(c.setSettings(s), trailer_dynamics::ParamError);
+  EXPECT_THROW(c.setSettings(s), sim_core::ParamError);
   // saturation
   s.kv = 0.0;
   s.kr = 1e3;
@@ -65,24 +65,24 @@ TEST(Controller, HostileInput) {
   YawMomentController d(2400.0, 0.5, 1e-3);
   d.setSettings(s);
   ASSERT_TRUE(d.push(0.0, 0.0, 1e-3));
-  EXPECT_EQ(d.compute(0.01).status, trailer_control::DelayBuffer::Status::kFallbackOldest);
+  EXPECT_EQ(d.compute(0.01).status, sim_core::DelayBuffer::Status::kFallbackOldest);
 }
 
 TEST(Controller, ParamsNameTheKey) {
-  trailer_dynamics::ParamMap m;
+  sim_core::ParamMap m;
   m.numbers["k_v"] = 0.1;
   m.numbers["tau"] = 3.0;
   try {
     ControllerSettings::fromParams(m, 2.0);
     FAIL();
-  } catch (const trailer_dynamics::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     EXPECT_EQ(e.key(), "tau");
   }
 }
 
 TEST(Plant, StaysAtTheEquilibriumAndTurnsAtR0) {
   const VscParams p = VscParams::fromParams(
-      trailer_dynamics::loadParamFile(std::string(CONFIG_DIR) + "/vsc_understeer.yaml"));
+      sim_core::loadParamFile(std::string(CONFIG_DIR) + "/vsc_understeer.yaml"));
   VscPlant plant(p, TyreKind::kPac2002);
   const Equilibrium e = desiredEquilibrium(plant.model(), 0.2, 15.0);
   plant.reset({e.v, e.r}, 0.0);
@@ -107,20 +107,20 @@ TEST(Plant, StaysAtTheEquilibriumAndTurnsAtR0) {
 }
 
 TEST(Plant, SettingsNameTheKey) {
-  trailer_dynamics::ParamMap m;
+  sim_core::ParamMap m;
   m.text["tyre_model"] = "magic";
   try {
     PlantSettings::fromParams(m);
     FAIL();
-  } catch (const trailer_dynamics::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     EXPECT_EQ(e.key(), "tyre_model");
   }
-  trailer_dynamics::ParamMap m2;
+  sim_core::ParamMap m2;
   m2.numbers["u"] = -3;
   try {
     PlantSettings::fromParams(m2);
     FAIL();
-  } catch (const trailer_dynamics::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     EXPECT_EQ(e.key(), "u");
   }
 }

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "trailer_dynamics/param_file.h"
-#include "trailer_dynamics/wall_wait.h"
+#include "sim_core/param_file.h"
+#include "sim_testing/wall_wait.h"
 
 namespace {
 
@@ -57,8 +57,8 @@ class VscControllerContract : public ::testing::Test {
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10, true);
     state_pub_ = nh_.advertise<trailer_msgs::VehicleState>("vsc/state", 100);
     ASSERT_TRUE(ros::service::waitForService("vsc_controller/set_parameters", ros::Duration(20.0)));
-    ASSERT_TRUE(trailer_dynamics::waitUntil([this] { return state_pub_.getNumSubscribers() > 0; },
-                                            20.0, 0.01));
+    ASSERT_TRUE(
+        sim_testing::waitUntil([this] { return state_pub_.getNumSubscribers() > 0; }, 20.0, 0.01));
     ros::WallDuration(0.3).sleep();
   }
 
@@ -77,7 +77,7 @@ class VscControllerContract : public ::testing::Test {
     s.u = 15.0;
     state_pub_.publish(s);
     if (t_out) *t_out = t;
-    trailer_dynamics::waitUntil([t] { return !answersFor(ros::Time(t)).empty(); }, 5.0, 0.001);
+    sim_testing::waitUntil([t] { return !answersFor(ros::Time(t)).empty(); }, 5.0, 0.001);
     ros::WallDuration(0.02).sleep();  // a second answer would arrive now
     return answersFor(ros::Time(t));
   }
@@ -197,7 +197,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "test_vsc_controller_node: ~vehicle (the vehicle file) is not set\n");
     return 2;
   }
-  g_Iz = trailer_dynamics::loadParamFile(file).numbers.at("I_z");
+  g_Iz = sim_core::loadParamFile(file).numbers.at("I_z");
   ros::NodeHandle nh;
   ros::Subscriber sub = nh.subscribe("vsc/yaw_moment", 1000, &onAnswer);
   ros::AsyncSpinner spinner(1);

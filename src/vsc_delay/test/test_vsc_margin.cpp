@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "trailer_dynamics/param_file.h"
+#include "sim_core/param_file.h"
 #include "vsc_delay/bicycle_model.h"
 #include "vsc_delay/gain_chart.h"
 #include "vsc_delay/linear_analysis.h"
@@ -26,9 +26,7 @@ namespace {
 const std::string kUs = std::string(CONFIG_DIR) + "/vsc_understeer.yaml";
 const std::string kOs = std::string(CONFIG_DIR) + "/vsc_oversteer.yaml";
 
-VscParams params(const std::string& f) {
-  return VscParams::fromParams(trailer_dynamics::loadParamFile(f));
-}
+VscParams params(const std::string& f) { return VscParams::fromParams(sim_core::loadParamFile(f)); }
 
 // The Jacobian (35) at the principal equilibrium for steering delta.
 PlantMatrix jacobianAt(const std::string& f, double u, double delta) {
@@ -67,9 +65,9 @@ double closedFormMargin(const PlantMatrix& M, double kv, double kr, double& omeg
 
 double bisection(const PlantMatrix& M, double kv, double kr, double tau_max, double step) {
   auto unstable = [&](double t) {
-    trailer_control::RootOptions ro;
+    delay_stability::RootOptions ro;
     ro.count = 2;
-    return trailer_control::rightmostRoots(rankOne(M, kv, kr, t), ro).max_re >= 0.0;
+    return delay_stability::rightmostRoots(rankOne(M, kv, kr, t), ro).max_re >= 0.0;
   };
   if (unstable(0.0)) return 0.0;
   double lo = 0.0;
@@ -114,7 +112,7 @@ TEST(VscMargin, EqualsClosedFormAndBisection) {
   };
   int finite = 0;
   for (const Case& c : cases) {
-    const trailer_control::DelayMarginResult r = vscDelayMargin(c.M, c.kv, c.kr);
+    const delay_stability::DelayMarginResult r = vscDelayMargin(c.M, c.kv, c.kr);
     double w = 0.0;
     const double cf = closedFormMargin(c.M, c.kv, c.kr, w);
     const double bi = bisection(c.M, c.kv, c.kr, 3.0, 0.002);
@@ -138,7 +136,7 @@ TEST(VscMargin, EqualsClosedFormAndBisection) {
 // Stable for every delay where |G(i w)| < 1 at every frequency (no crossing in the closed form).
 TEST(VscMargin, StableForEveryDelayWithoutCrossing) {
   const PlantMatrix M = jacobianAt(kUs, 20.0, 0.02);
-  const trailer_control::DelayMarginResult r = vscDelayMargin(M, 1.0, 2.0);
+  const delay_stability::DelayMarginResult r = vscDelayMargin(M, 1.0, 2.0);
   double w = 0.0;
   EXPECT_TRUE(std::isinf(closedFormMargin(M, 1.0, 2.0, w)));
   EXPECT_TRUE(std::isinf(r.tau_margin));
@@ -152,7 +150,7 @@ TEST(VscMargin, MapConsistentWithCharts) {
   std::vector<double> xs, ys;
   for (int i = 0; i < kv.n; ++i) xs.push_back(kv.at(i));
   for (int j = 0; j < kr.n; ++j) ys.push_back(kr.at(j));
-  const trailer_control::MarginMap map(vscAffineLoop(M));
+  const delay_stability::MarginMap map(vscAffineLoop(M));
   const auto mp = map.grid(xs, ys, 2);
   int compared = 0;
   for (double tau : {0.05, 0.1, 0.2}) {
@@ -160,7 +158,7 @@ TEST(VscMargin, MapConsistentWithCharts) {
     for (const ChartPoint& p : ch) {
       const int i = static_cast<int>(std::lround((p.kv - kv.lo) / (kv.hi - kv.lo) * (kv.n - 1)));
       const int j = static_cast<int>(std::lround((p.kr - kr.lo) / (kr.hi - kr.lo) * (kr.n - 1)));
-      const trailer_control::MarginPoint& m = mp[i * kr.n + j];
+      const delay_stability::MarginPoint& m = mp[i * kr.n + j];
       ASSERT_NEAR(m.x, p.kv, 1e-12);
       ASSERT_NEAR(m.y, p.kr, 1e-12);
       if (std::abs(m.tau_margin - tau) < 1e-6) continue;
@@ -170,7 +168,7 @@ TEST(VscMargin, MapConsistentWithCharts) {
       }
       if (m.tau_margin > 0.0 && m.tau_margin < tau && stable) {
         // stable again after the first crossing: allowed, but then not stable at the margin
-        EXPECT_GE(trailer_control::rightmostRoots(rankOne(M, p.kv, p.kr, m.tau_margin)).max_re,
+        EXPECT_GE(delay_stability::rightmostRoots(rankOne(M, p.kv, p.kr, m.tau_margin)).max_re,
                   -1e-6);
       }
       ++compared;

@@ -7,7 +7,7 @@
 #include <complex>
 #include <random>
 
-#include "trailer_dynamics/param_file.h"
+#include "sim_core/param_file.h"
 #include "vsc_delay/bicycle_model.h"
 #include "vsc_delay/d_subdivision.h"
 #include "vsc_delay/linear_analysis.h"
@@ -19,8 +19,7 @@ using cd = std::complex<double>;
 
 namespace {
 VscParams load(const std::string& name) {
-  return VscParams::fromParams(
-      trailer_dynamics::loadParamFile(std::string(CONFIG_DIR) + "/" + name));
+  return VscParams::fromParams(sim_core::loadParamFile(std::string(CONFIG_DIR) + "/" + name));
 }
 
 // det(lambda I - A - B e^{-lambda tau}) with B = [0 0; kv -kr], evaluated as a 2x2 determinant.
@@ -67,7 +66,7 @@ TEST(Params, PaperUndersteerAndOversteerMoments) {
 }
 
 TEST(Params, ErrorsNameTheKey) {
-  auto text = [](const std::string& s) { return trailer_dynamics::parseParamYaml(s); };
+  auto text = [](const std::string& s) { return sim_core::parseParamYaml(s); };
   const std::string good =
       "m: 1475\nI_z: 2400\na: 1.206\nb: 1.434\nC_f: 1e5\nC_r: 1e5\n"
       "mu_f: 1\nmu_r: 1\n";
@@ -76,33 +75,33 @@ TEST(Params, ErrorsNameTheKey) {
     VscParams::fromParams(
         text("I_z: 2400\na: 1.206\nb: 1.434\nC_f: 1e5\nC_r: 1e5\nmu_f: 1\nmu_r: 1\n"));
     FAIL();
-  } catch (const trailer_dynamics::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     EXPECT_EQ(e.key(), "m");
   }
   try {
     VscParams::fromParams(text(good + "g: -9.81\n"));
     FAIL();
-  } catch (const trailer_dynamics::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     EXPECT_EQ(e.key(), "g");
   }
   try {
     VscParams::fromParams(text(good + "tyre:\n  p_Cy1: 1.3\n"));
     FAIL();
-  } catch (const trailer_dynamics::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     EXPECT_EQ(e.key(), "tyre/p_Dy1");
   }
   try {  // SAE-signed stiffness is rejected: the file must use ISO signs
-    trailer_dynamics::ParamMap m =
-        trailer_dynamics::loadParamFile(std::string(CONFIG_DIR) + "/vsc_understeer.yaml");
+    sim_core::ParamMap m =
+        sim_core::loadParamFile(std::string(CONFIG_DIR) + "/vsc_understeer.yaml");
     m.numbers["tyre/p_Ky1"] = 25.7;
     VscParams::fromParams(m);
     FAIL();
-  } catch (const trailer_dynamics::ParamError& e) {
+  } catch (const sim_core::ParamError& e) {
     EXPECT_EQ(e.key(), "tyre/p_Ky1");
   }
-  EXPECT_THROW(checkSpeed(0.0), trailer_dynamics::ParamError);
-  EXPECT_THROW(checkSpeed(NAN), trailer_dynamics::ParamError);
-  EXPECT_THROW(checkSteering(INFINITY), trailer_dynamics::ParamError);
+  EXPECT_THROW(checkSpeed(0.0), sim_core::ParamError);
+  EXPECT_THROW(checkSpeed(NAN), sim_core::ParamError);
+  EXPECT_THROW(checkSteering(INFINITY), sim_core::ParamError);
 }
 
 TEST(Tyre, Pac2002StiffnessAndSignConvention) {

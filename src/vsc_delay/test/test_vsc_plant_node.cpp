@@ -17,7 +17,7 @@
 #include <mutex>
 #include <vector>
 
-#include "trailer_dynamics/wall_wait.h"
+#include "sim_testing/wall_wait.h"
 
 namespace {
 
@@ -40,7 +40,7 @@ std::vector<trailer_msgs::VehicleState> states() {
 // Waits (wall time) until the newest state satisfies `ok`.
 bool newestBecomes(const std::function<bool(const trailer_msgs::VehicleState&)>& ok,
                    double wall_seconds) {
-  return trailer_dynamics::waitUntil(
+  return sim_testing::waitUntil(
       [&] {
         std::lock_guard<std::mutex> l(g_mutex);
         return !g_states.empty() && ok(g_states.back());
@@ -55,7 +55,7 @@ class VscPlantContract : public ::testing::Test {
     steer_pub_ = nh_.advertise<std_msgs::Float64>("vsc/steer", 10);
     speed_pub_ = nh_.advertise<std_msgs::Float64>("vsc/speed", 10);
     ASSERT_TRUE(ros::service::waitForService("vsc_plant/reset", ros::Duration(20.0)));
-    trailer_dynamics::waitUntil(
+    sim_testing::waitUntil(
         [this] {
           return mz_pub_.getNumSubscribers() > 0 && steer_pub_.getNumSubscribers() > 0 &&
                  speed_pub_.getNumSubscribers() > 0;

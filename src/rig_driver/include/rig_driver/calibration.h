@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "trailer_dynamics/param_map.h"
+#include "sim_core/param_map.h"
 
 namespace rig_driver {
 
@@ -31,8 +31,8 @@ struct RigCalibration {
 // Keys (flat, in the node's private namespace): counts_per_metre, y_offset, y_sign,
 // angle_counts_per_rev, psi1_offset, psi1_sign, psi2_offset, psi2_sign, belt_speed_sign,
 // servo_center, servo_us_per_rad, servo_sign, servo_min_pulse, servo_max_pulse. Missing keys
-// keep the defaults above. Throws trailer_dynamics::ParamError naming the key.
-RigCalibration calibrationFromMap(const trailer_dynamics::ParamMap& map);
+// keep the defaults above. Throws sim_core::ParamError naming the key.
+RigCalibration calibrationFromMap(const sim_core::ParamMap& map);
 void validate(const RigCalibration& c);
 
 // Throws ParamError unless v is +1 or -1.
@@ -44,8 +44,8 @@ void checkSign(const std::string& key, double v);
 // the key.
 template <class Mounting>
 void validateMounting(const Mounting& c) {
-  using trailer_dynamics::checkValue;
-  using trailer_dynamics::Range;
+  using sim_core::checkValue;
+  using sim_core::Range;
   checkValue("counts_per_metre", c.counts_per_metre, Range::positive());
   checkValue("y_offset", c.y_offset, Range::closed(-2147483648.0, 2147483647.0));
   checkSign("y_sign", c.y_sign);

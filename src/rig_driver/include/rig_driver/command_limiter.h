@@ -3,7 +3,7 @@
 // and ramps at the rate limit.
 #pragma once
 
-#include "trailer_dynamics/param_map.h"
+#include "sim_core/param_map.h"
 
 namespace rig_driver {
 
@@ -13,7 +13,7 @@ struct CommandLimits {
 };
 
 // Keys max_steering (0, pi/2), max_rate (0, inf). Throws ParamError.
-CommandLimits limitsFromMap(const trailer_dynamics::ParamMap& map);
+CommandLimits limitsFromMap(const sim_core::ParamMap& map);
 void validate(const CommandLimits& l);
 
 class CommandLimiter {

@@ -6,7 +6,7 @@
 
 #include "rig_driver/rig_driver_core.h"
 #include "rig_rt/fault_injector.h"
-#include "trailer_dynamics/param_map.h"
+#include "sim_core/param_map.h"
 
 namespace rig_driver {
 
@@ -28,7 +28,7 @@ struct DriverNodeParams {
   double loss_warn = 0.02;              // diagnostics WARN above this loss ratio
   double latency_warn = 0.01;           // diagnostics WARN above this median round trip [s]
 };
-DriverNodeParams driverNodeParamsFromMap(const trailer_dynamics::ParamMap& m);
+DriverNodeParams driverNodeParamsFromMap(const sim_core::ParamMap& m);
 
 // The port in a port file (one integer in [1, 65535], as rig_rt --port-file writes it); 0 when
 // the file is missing or holds anything else.
@@ -43,6 +43,6 @@ struct EmulatorNodeParams {
   FaultConfig measurement_faults;  // fault/*: rig -> PC, applied when rig_rt answers
   FaultConfig command_faults;      // command_fault/*: PC -> rig
 };
-EmulatorNodeParams emulatorNodeParamsFromMap(const trailer_dynamics::ParamMap& m);
+EmulatorNodeParams emulatorNodeParamsFromMap(const sim_core::ParamMap& m);
 
 }  // namespace rig_driver

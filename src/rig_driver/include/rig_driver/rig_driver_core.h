@@ -15,7 +15,7 @@
 #include "rig_driver/safety_supervisor.h"
 #include "rig_driver/sequence_tracker.h"
 #include "rig_driver/state_estimator.h"
-#include "trailer_dynamics/param_map.h"
+#include "sim_core/param_map.h"
 
 namespace rig_driver {
 
@@ -28,7 +28,7 @@ struct DriverConfig {
 };
 
 // Every key of the parts above plus estimator_tau [0, 1], jackknife_limit (0, pi].
-DriverConfig driverConfigFromMap(const trailer_dynamics::ParamMap& map);
+DriverConfig driverConfigFromMap(const sim_core::ParamMap& map);
 
 // One measurement in SI units.
 struct RigSample {

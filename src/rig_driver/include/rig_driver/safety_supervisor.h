@@ -13,7 +13,7 @@
 #include <limits>
 #include <string>
 
-#include "trailer_dynamics/param_map.h"
+#include "sim_core/param_map.h"
 
 namespace rig_driver {
 
@@ -23,7 +23,7 @@ struct SafetyConfig {
 };
 
 // Keys command_timeout, link_timeout in (0, 10]. Throws ParamError.
-SafetyConfig safetyFromMap(const trailer_dynamics::ParamMap& map);
+SafetyConfig safetyFromMap(const sim_core::ParamMap& map);
 void validate(const SafetyConfig& c);
 
 class SafetySupervisor {

@@ -27,7 +27,7 @@ void setVariable(LoopParamMaps& maps, const std::string& name, double value);
 
 struct SweepAxis {
   std::string name;  // one of sweepVariableNames()
-  GridAxis axis;
+  delay_stability::GridAxis axis;
 };
 
 // Rows in order: the first axis outermost. Row r -> one value per axis.

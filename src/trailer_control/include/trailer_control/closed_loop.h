@@ -20,10 +20,10 @@
 #include <functional>
 #include <string>
 
+#include "sim_core/param_map.h"
 #include "trailer_control/control_law.h"
 #include "trailer_control/controller_params.h"
 #include "trailer_dynamics/car_trailer_simulator.h"
-#include "trailer_dynamics/param_map.h"
 #include "trailer_dynamics/plant_config.h"
 
 namespace trailer_control {
@@ -42,7 +42,7 @@ struct ClosedLoopConfig {
 // (scenario block trailer_plant, then the vehicle file over it, then the launch's parameters)
 // and the controller's (scenario block trailer_controller, then mode = event and overrides).
 struct LoopParamMaps {
-  trailer_dynamics::ParamMap plant, controller;
+  sim_core::ParamMap plant, controller;
 };
 
 // Reads a vehicle file and an optional scenario file (empty path: none) into the two maps the

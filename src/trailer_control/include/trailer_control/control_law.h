@@ -17,8 +17,8 @@
 #include <cstddef>
 #include <string>
 
-#include "trailer_control/delay_buffer.h"
-#include "trailer_dynamics/param_map.h"
+#include "sim_core/delay_buffer.h"
+#include "sim_core/param_map.h"
 
 namespace trailer_control {
 
@@ -50,36 +50,35 @@ struct ControlSettings {
   double steering_limit = 0.6;     // |delta| limit [rad]
   double steering_rate_limit = 0;  // |d delta / dt| limit [rad/s]; 0 = no rate limit
   bool enable = true;              // false: command zero steering (rate-limited)
-  DelayBuffer::Interpolation interpolation = DelayBuffer::Interpolation::kLinear;
+  sim_core::DelayBuffer::Interpolation interpolation =
+      sim_core::DelayBuffer::Interpolation::kLinear;
 };
 
 // Allowed ranges (the error names key, value and range).
 struct ControlLimits {
-  static trailer_dynamics::Range gain() { return trailer_dynamics::Range::closed(-1e3, 1e3); }
-  static trailer_dynamics::Range tau(double tau_max) {
-    return trailer_dynamics::Range::closed(0.0, tau_max);
-  }
-  static trailer_dynamics::Range filter() { return trailer_dynamics::Range::closed(0.0, 10.0); }
-  static trailer_dynamics::Range period() { return trailer_dynamics::Range::closed(0.0, 1.0); }
-  static trailer_dynamics::Range steeringLimit() {
+  static sim_core::Range gain() { return sim_core::Range::closed(-1e3, 1e3); }
+  static sim_core::Range tau(double tau_max) { return sim_core::Range::closed(0.0, tau_max); }
+  static sim_core::Range filter() { return sim_core::Range::closed(0.0, 10.0); }
+  static sim_core::Range period() { return sim_core::Range::closed(0.0, 1.0); }
+  static sim_core::Range steeringLimit() {
     return {0.0, 1.2, true, false};  // (0, 1.2] [rad]
   }
-  static trailer_dynamics::Range rateLimit() { return trailer_dynamics::Range::closed(0.0, 100.0); }
+  static sim_core::Range rateLimit() { return sim_core::Range::closed(0.0, 100.0); }
 };
 
-// Throws trailer_dynamics::ParamError naming the key (P_Y, P_psi1, P_psi2, tau, T_f, T_s,
+// Throws sim_core::ParamError naming the key (P_Y, P_psi1, P_psi2, tau, T_f, T_s,
 // steering_limit, steering_rate_limit).
 void validate(const ControlSettings& s, double tau_max);
 
 // Fills settings from a ParamMap (keys as above, optional: missing keys keep `defaults`;
 // `interpolation` is read from map.text: "linear" or "zoh"; `enable` as 0/1). Validates.
-ControlSettings controlSettingsFromMap(const trailer_dynamics::ParamMap& map, double tau_max,
+ControlSettings controlSettingsFromMap(const sim_core::ParamMap& map, double tau_max,
                                        const ControlSettings& defaults = ControlSettings());
 
 // Reference from a ParamMap: reference/type ("straight" | "lane_change", in map.text; default
 // straight), reference/Y0, reference/width, reference/start, and either reference/duration [s]
 // or reference/length [m] (converted with |speed| [m/s], which must then be non-zero).
-ReferencePath referenceFromMap(const trailer_dynamics::ParamMap& map, double speed);
+ReferencePath referenceFromMap(const sim_core::ParamMap& map, double speed);
 
 // Measured signals fed back by eq. (15).
 struct Measurement {
@@ -93,7 +92,7 @@ struct ControlOutput {
   double delta_law = 0.0;      // eq. (15) before the limits [rad]
   double y_ref = 0.0;          // Y_ref used [m]
   double tau_effective = 0.0;  // t minus the time of the (delayed) measurement used [s]
-  DelayBuffer::Status status = DelayBuffer::Status::kEmpty;
+  sim_core::DelayBuffer::Status status = sim_core::DelayBuffer::Status::kEmpty;
   bool evaluated = false;  // false: held (sample-and-hold) or no measurement yet
   bool angle_limited = false;
   bool rate_limited = false;
@@ -122,7 +121,7 @@ class ControlLaw {
 
   const ControlSettings& settings() const { return s_; }
   const ReferencePath& reference() const { return ref_; }
-  const DelayBuffer& buffer() const { return buffer_; }
+  const sim_core::DelayBuffer& buffer() const { return buffer_; }
   double tauMax() const { return tau_max_; }
   double lastCommand() const { return delta_prev_; }  // [rad]
 
@@ -130,18 +129,18 @@ class ControlLaw {
   ControlSettings s_;
   ReferencePath ref_;
   double tau_max_;
-  DelayBuffer buffer_;
+  sim_core::DelayBuffer buffer_;
   double filt_[3] = {0.0, 0.0, 0.0};
   double t_filt_ = 0.0;
   bool have_filter_ = false;
   double delta_prev_ = 0.0, t_prev_ = 0.0;
   bool have_prev_ = false;
   double held_law_ = 0.0, held_ref_ = 0.0, held_tau_ = 0.0;
-  DelayBuffer::Status held_status_ = DelayBuffer::Status::kEmpty;
+  sim_core::DelayBuffer::Status held_status_ = sim_core::DelayBuffer::Status::kEmpty;
   double next_sample_ = 0.0;
   bool have_sample_ = false;
 };
 
-const char* toString(DelayBuffer::Status s);
+const char* toString(sim_core::DelayBuffer::Status s);
 
 }  // namespace trailer_control

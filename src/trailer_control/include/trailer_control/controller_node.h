@@ -28,7 +28,7 @@ namespace trailer_control {
 
 class ControllerNode {
  public:
-  // Throws trailer_dynamics::ParamError on bad parameters (the caller reports it and exits 2).
+  // Throws sim_core::ParamError on bad parameters (the caller reports it and exits 2).
   ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
 
  private:
@@ -63,7 +63,7 @@ class ControllerNode {
   bool stale_ = false;
   long stale_events_ = 0, dropped_non_finite_ = 0, time_jumps_ = 0, duplicates_ = 0;
   long commands_ = 0, refused_reconfigures_ = 0;
-  DelayBuffer::Status last_status_ = DelayBuffer::Status::kEmpty;
+  sim_core::DelayBuffer::Status last_status_ = sim_core::DelayBuffer::Status::kEmpty;
   ControlOutput last_out_;
   // Statistics since the last diagnostics update.
   struct Window {

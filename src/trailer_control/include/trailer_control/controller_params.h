@@ -15,8 +15,8 @@
 
 #include <string>
 
+#include "sim_core/param_map.h"
 #include "trailer_control/control_law.h"
-#include "trailer_dynamics/param_map.h"
 
 namespace trailer_control {
 
@@ -31,7 +31,7 @@ struct ControllerParams {
   double state_timeout = 0.5;   // [s]
 };
 
-// Throws trailer_dynamics::ParamError naming the key, the value and what is allowed.
-ControllerParams controllerParamsFromMap(const trailer_dynamics::ParamMap& map);
+// Throws sim_core::ParamError naming the key, the value and what is allowed.
+ControllerParams controllerParamsFromMap(const sim_core::ParamMap& map);
 
 }  // namespace trailer_control

@@ -13,29 +13,31 @@
 
 #include <vector>
 
-#include "trailer_control/d_boundary.h"
-#include "trailer_control/delay_margin.h"
+#include "delay_stability/d_boundary.h"
+#include "delay_stability/delay_margin.h"
 #include "trailer_control/trailer_stability.h"
 
 namespace trailer_control {
 
 // x = P_Y, y = P_psi1. Throws ParamError on bad options.
-AffineLoop trailerAffineLoop(const TrailerStability& model, double P_psi2, const LoopOptions& o);
+delay_stability::AffineLoop trailerAffineLoop(const TrailerStability& model, double P_psi2,
+                                              const LoopOptions& o);
 
 struct TrailerBoundary {
-  std::vector<BoundaryCurve> curves;
-  std::vector<Region> regions;  // unstable_roots from TrailerStability::spectrum
-  BoundaryStats stats;
+  std::vector<delay_stability::BoundaryCurve> curves;
+  std::vector<delay_stability::Region> regions;  // unstable_roots from TrailerStability::spectrum
+  delay_stability::BoundaryStats stats;
 };
 
 // Curves clipped to the window; regions when `with_regions`. Throws std::invalid_argument on an
 // empty window or a singular configuration.
 TrailerBoundary trailerBoundary(const TrailerStability& model, double P_psi2, const LoopOptions& o,
-                                const GainWindow& w, bool with_regions = true,
-                                const BoundaryOptions& bo = {});
+                                const delay_stability::GainWindow& w, bool with_regions = true,
+                                const delay_stability::BoundaryOptions& bo = {});
 
 // Delay margin of the loop at gains g with filter and lag of `o` (o.tau and o.T_s ignored).
-DelayMarginResult trailerDelayMargin(const TrailerStability& model, const TrailerGains& g,
-                                     const LoopOptions& o, const DelayMarginOptions& dm = {});
+delay_stability::DelayMarginResult trailerDelayMargin(
+    const TrailerStability& model, const TrailerGains& g, const LoopOptions& o,
+    const delay_stability::DelayMarginOptions& dm = {});
 
 }  // namespace trailer_control

@@ -20,7 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "trailer_control/dde_roots.h"
+#include "delay_stability/dde_roots.h"
+#include "delay_stability/grid_axis.h"
+#include "delay_stability/max_re_minimiser.h"
+#include "delay_stability/sampled_spectrum.h"
 #include "trailer_dynamics/car_trailer_model.h"
 
 namespace trailer_control {
@@ -38,28 +41,12 @@ struct LoopOptions {
   double T_a = 0.0;  // first-order steering-actuator lag [s], 0 = none: T_a delta' = cmd - delta
 };
 
-// Throws trailer_dynamics::ParamError naming "delay", "filter", "sample" or "lag" when a value is
+// Throws sim_core::ParamError naming "delay", "filter", "sample" or "lag" when a value is
 // not finite or negative (or absurdly large: > 100 s).
 void validate(const LoopOptions& o);
 void validate(const TrailerGains& g);  // finite; ParamError "P_Y", "P_psi1", "P_psi2"
 
-struct Spectrum {
-  std::vector<std::complex<double>> roots;  // rightmost first
-  double max_re = 0.0;                      // [1/s]
-  int unstable = 0;                         // roots (multipliers) with Re > 1e-9 (|mu| > 1)
-  bool converged = true;                    // root engine self-check
-  int nodes_used = 0;                       // Chebyshev nodes (0: no delay or sampled)
-};
-
-// The loop with a first-order lag T > 0 [s] between the delayed scalar and the input b (one more
-// state, last): T d' = u(t - tau) - d, x' = A x + b d.
-RankOneDde withInputLag(const RankOneDde& sys, double T);
-
-// Spectrum of the exact sample-and-hold map of a continuous rank-one loop (delay sys.tau).
-Spectrum sampledSpectrum(const RankOneDde& sys, double T_s, int count = 6);
-
-// The discrete-time map itself (state [z; held samples]) for tests.
-Eigen::MatrixXd sampledMap(const RankOneDde& sys, double T_s);
+// ---- The car-trailer loop ----
 
 class TrailerStability {
  public:
@@ -71,10 +58,11 @@ class TrailerStability {
 
   // The continuous rank-one loop (with the filter state when T_f > 0, the actuator state when
   // T_a > 0; the delay o.tau).
-  RankOneDde closedLoop(const TrailerGains& g, const LoopOptions& o) const;
+  delay_stability::RankOneDde closedLoop(const TrailerGains& g, const LoopOptions& o) const;
 
   // Rightmost `count` roots, max_re and the unstable count (continuous or sampled).
-  Spectrum spectrum(const TrailerGains& g, const LoopOptions& o, int count = 6) const;
+  delay_stability::Spectrum spectrum(const TrailerGains& g, const LoopOptions& o,
+                                     int count = 6) const;
 
   // Real part of the rightmost root only (the chart and optimiser cost function).
   double maxRe(const TrailerGains& g, const LoopOptions& o) const;
@@ -83,15 +71,6 @@ class TrailerStability {
   double V_;
   trailer_dynamics::Linearisation lin_;
 };
-
-// An axis "A:B:N": N >= 1 equally spaced values from A to B (N = 1 gives A).
-struct GridAxis {
-  double lo = 0.0, hi = 0.0;
-  int n = 1;
-  double at(int i) const { return n <= 1 ? lo : lo + (hi - lo) * i / (n - 1); }
-};
-// Parses "A:B:N"; throws ParamError(key) with the reason.
-GridAxis parseAxis(const std::string& text, const std::string& key);
 
 struct ChartPoint {
   double P_Y = 0.0, P_psi1 = 0.0;
@@ -108,62 +87,19 @@ struct ChartOptions {
 
 // Chart over P_Y (py axis) x P_psi1 (ppsi1 axis) at fixed P_psi2; row-major: P_Y outer.
 std::vector<ChartPoint> stabilityChart(const TrailerStability& model, double P_psi2,
-                                       const GridAxis& py, const GridAxis& ppsi1,
-                                       const LoopOptions& o, const ChartOptions& co = {});
+                                       const delay_stability::GridAxis& py,
+                                       const delay_stability::GridAxis& ppsi1, const LoopOptions& o,
+                                       const ChartOptions& co = {});
 
-// ---- Optimisation of the rightmost real part (non-smooth min-max) ----
-
-struct Box2 {
-  double x_lo, x_hi, y_lo, y_hi;
-};
-
-struct OptimumResult {
-  double x = 0.0, y = 0.0;  // minimiser
-  double f = 0.0;           // minimum value (the triple root s when refinement found one)
-  double f_engine = std::numeric_limits<double>::quiet_NaN();  // f(x, y) as computed
-  int evaluations = 0;
-  std::string refinement;  // what the final refinement did ("nelder-mead", "tie-2", ...)
-  std::vector<std::complex<double>> active;  // roots within 1e-6 of max_re at the optimum
-  double triple_root = std::numeric_limits<double>::quiet_NaN();  // s of D = D' = D'' = 0
-};
-
-struct OptimiseOptions {
-  int grid = 17;         // coarse multi-start grid per axis
-  int starts = 5;        // best grid points started from
-  double tol = 1e-10;    // Nelder-Mead size tolerance relative to the box
-  int max_evals = 6000;  // per start
-};
-
-// The cost and, optionally, what the refinement uses.
-struct MaxReProblem {
-  std::function<double(double, double)> f;  // rightmost real part at (x, y); +inf if undefined
-  // Rightmost roots at (x, y) (for the tie-following refinement).
-  std::function<std::vector<std::complex<double>>(double, double)> roots;
-  // D(lambda; x, y), which must be affine in (x, y) (true for the gains of a rank-one loop:
-  // D = det(lambda I - A) - e^{-lambda tau} k^T adj(lambda I - A) b is linear in k). Used to
-  // solve for a triple real root (multiplicity-induced dominancy) exactly.
-  std::function<std::complex<double>(double, double, std::complex<double>)> characteristic;
-};
-
-// Minimises f over the box: coarse grid, Nelder-Mead with restarts from the best grid minima,
-// then a refinement by the structure of the active roots at the Nelder-Mead point (a triple
-// real root, or a tie of two or three root groups); a refined point is kept only if f is
-// lower there. The result may leave the box slightly when the optimum lies outside.
-OptimumResult minimiseMaxRe(const MaxReProblem& problem, const Box2& box,
-                            const OptimiseOptions& opt = {});
-
-// Triple real root of an affine D(lambda; x, y) near s0: solves D = D' = D'' = 0 for (s, x, y)
-// (derivatives by Cauchy integrals). Returns false if it does not converge.
-bool tripleRealRoot(
-    const std::function<std::complex<double>(double, double, std::complex<double>)>& D, double s0,
-    double& s, double& x, double& y);
+// ---- Optimal gains (delay_stability's max-Re minimiser) ----
 
 // The most stable (P_Y, P_psi1) for fixed P_psi2: x = P_Y, y = P_psi1.
-OptimumResult optimiseGains(const TrailerStability& model, double P_psi2, const LoopOptions& o,
-                            const Box2& box, const OptimiseOptions& opt = {});
+delay_stability::OptimumResult optimiseGains(const TrailerStability& model, double P_psi2,
+                                             const LoopOptions& o, const delay_stability::Box2& box,
+                                             const delay_stability::OptimiseOptions& opt = {});
 
 // Default search box for optimiseGains/charts: P_Y in [-3, 0) rad/m, P_psi1 in [-5, 30] scaled
 // with the vehicle (works for the paper's two vehicles).
-Box2 defaultGainBox();
+delay_stability::Box2 defaultGainBox();
 
 }  // namespace trailer_control

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "trailer_dynamics/param_map.h"
+#include "sim_core/param_map.h"
 
 namespace trailer_dynamics {
 
@@ -30,13 +30,13 @@ struct CarTrailerParams {
 const char* const* carTrailerParamKeys();  // null-terminated list
 
 // Reads and validates every key (all must be present, finite and positive). Throws ParamError.
-CarTrailerParams carTrailerParamsFromMap(const ParamMap& map);
+CarTrailerParams carTrailerParamsFromMap(const sim_core::ParamMap& map);
 
 // Validates a filled struct (all positive and finite). Throws ParamError naming the key.
 void validate(const CarTrailerParams& p);
 
 // The struct as a ParamMap (the inverse of carTrailerParamsFromMap).
-ParamMap toParamMap(const CarTrailerParams& p);
+sim_core::ParamMap toParamMap(const CarTrailerParams& p);
 
 // The longitudinal speed must be finite and non-zero: the model is singular at V = 0.
 // Throws ParamError for key `key`.

@@ -2,9 +2,9 @@
 // its private namespace into a ParamMap and calls plantConfigFromMap).
 #pragma once
 
+#include "sim_core/param_map.h"
 #include "trailer_dynamics/car_trailer_model.h"
 #include "trailer_dynamics/car_trailer_simulator.h"
-#include "trailer_dynamics/param_map.h"
 
 namespace trailer_dynamics {
 
@@ -25,6 +25,6 @@ struct PlantConfig {
 // Reads every key (vehicle keys required unless use_robot_description, where the caller fills
 // the geometry from the URDF afterwards; the rest optional with the defaults above).
 // Throws ParamError naming key, value and allowed range.
-PlantConfig plantConfigFromMap(const ParamMap& map);
+PlantConfig plantConfigFromMap(const sim_core::ParamMap& map);
 
 }  // namespace trailer_dynamics

@@ -15,9 +15,9 @@
 #include <mutex>
 #include <optional>
 
+#include "sim_ros/sim_loop.h"
 #include "trailer_dynamics/car_trailer_simulator.h"
 #include "trailer_dynamics/plant_config.h"
-#include "trailer_dynamics/sim_loop.h"
 #include "trailer_dynamics/state_outputs.h"
 
 namespace trailer_dynamics {
@@ -43,7 +43,7 @@ class PlantNode {
   ros::NodeHandle nh_, pnh_;
   PlantConfig cfg_;
   std::unique_ptr<CarTrailerSimulator> sim_;
-  std::unique_ptr<SimLoop> loop_;
+  std::unique_ptr<sim_ros::SimLoop> loop_;
   std::unique_ptr<StateOutputs> outputs_;
   ros::Subscriber cmd_sub_;
   ros::ServiceServer reset_srv_, pause_srv_;

@@ -12,7 +12,7 @@
 
 namespace vsc_delay {
 
-// Real part of the rightmost root by the shared engine (trailer_control::rightmostRoots).
+// Real part of the rightmost root by the shared engine (delay_stability::rightmostRoots).
 double rightmostRe(const PlantMatrix& M, double kv, double kr, double tau);
 
 // A double complex pair lambda = -zeta +- i omega (the peak of a shifted D-curve, eq. 43-44).

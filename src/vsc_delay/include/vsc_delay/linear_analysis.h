@@ -8,7 +8,7 @@
 #include <complex>
 #include <optional>
 
-#include "trailer_control/dde_roots.h"
+#include "delay_stability/dde_roots.h"
 #include "vsc_delay/vsc_params.h"
 
 namespace vsc_delay {
@@ -38,8 +38,8 @@ std::optional<double> zetaMaxTripleRoot(double b0, double c0, double tau);
 // The gains (k_v, k_r) at which lambda = -zeta (of eq. 41) is a triple root of D.
 Eigen::Vector2d tripleRootGains(const PlantMatrix& A, double tau, double zeta);
 
-// The rank-one form used by trailer_control::rightmostRoots: b = [0, 1], k = [k_v, -k_r].
-trailer_control::RankOneDde rankOne(const PlantMatrix& A, double kv, double kr, double tau);
+// The rank-one form used by delay_stability::rightmostRoots: b = [0, 1], k = [k_v, -k_r].
+delay_stability::RankOneDde rankOne(const PlantMatrix& A, double kv, double kr, double tau);
 
 // D(lambda) of eq. (21) (and dD/dlambda, d2D/dlambda2 when asked): the closed form, not the
 // generic determinant.

@@ -15,7 +15,7 @@
 
 #include <string>
 
-#include "trailer_dynamics/param_map.h"
+#include "sim_core/param_map.h"
 
 namespace vsc_delay {
 
@@ -30,8 +30,8 @@ struct Pac2002Coefficients {
   double lambda_gamma_y = 1.0, xi_2 = 1.0, xi_3 = 1.0;
 
   // Reads the `tyre/...` keys (doc/interfaces.md) plus the optional `tyre/lambda_*`, `tyre/xi_*`.
-  // Throws trailer_dynamics::ParamError naming the key.
-  static Pac2002Coefficients fromParams(const trailer_dynamics::ParamMap& map,
+  // Throws sim_core::ParamError naming the key.
+  static Pac2002Coefficients fromParams(const sim_core::ParamMap& map,
                                         const std::string& prefix = "tyre/");
 };
 

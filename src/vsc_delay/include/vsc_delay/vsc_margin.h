@@ -4,17 +4,17 @@
 // rank one (b = [0, 1], k = [k_v, -k_r]) and affine in (k_v, k_r).
 #pragma once
 
-#include "trailer_control/d_boundary.h"
-#include "trailer_control/delay_margin.h"
+#include "delay_stability/d_boundary.h"
+#include "delay_stability/delay_margin.h"
 #include "vsc_delay/linear_analysis.h"
 
 namespace vsc_delay {
 
 // x = k_v, y = k_r (tau = 0; the margin engines ignore it).
-trailer_control::AffineLoop vscAffineLoop(const PlantMatrix& M);
+delay_stability::AffineLoop vscAffineLoop(const PlantMatrix& M);
 
-trailer_control::DelayMarginResult vscDelayMargin(
+delay_stability::DelayMarginResult vscDelayMargin(
     const PlantMatrix& M, double kv, double kr,
-    const trailer_control::DelayMarginOptions& opt = {});
+    const delay_stability::DelayMarginOptions& opt = {});
 
 }  // namespace vsc_delay

@@ -1,7 +1,7 @@
 // Vehicle parameters of paper 003 (Tables 1 and 2), read from a ParamMap in one place.
 #pragma once
 
-#include "trailer_dynamics/param_map.h"
+#include "sim_core/param_map.h"
 #include "vsc_delay/tyre.h"
 
 namespace vsc_delay {
@@ -9,7 +9,7 @@ namespace vsc_delay {
 enum class TyreKind { kLinear, kPac2002 };
 
 // The optional key tyre_model: 'pac2002' (default) or 'linear'. Throws ParamError otherwise.
-TyreKind tyreKindFromParams(const trailer_dynamics::ParamMap& map);
+TyreKind tyreKindFromParams(const sim_core::ParamMap& map);
 
 struct VscParams {
   double m = 0.0;         // mass [kg]
@@ -30,8 +30,8 @@ struct VscParams {
   double understeerMoment() const { return C_f * a - C_r * b; }  // eq. (10) [N m]
 
   // Required: m, I_z, a, b, C_f, C_r, mu_f, mu_r; optional g (9.81) and the tyre map (all its
-  // keys once one is present). Throws trailer_dynamics::ParamError naming key, value, range.
-  static VscParams fromParams(const trailer_dynamics::ParamMap& map);
+  // keys once one is present). Throws sim_core::ParamError naming key, value, range.
+  static VscParams fromParams(const sim_core::ParamMap& map);
 };
 
 // Driver inputs, checked: u > 0 (the model of paper 003 is for forward driving), |delta| < 1.

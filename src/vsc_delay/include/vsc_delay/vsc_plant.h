@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <memory>
 
-#include "trailer_dynamics/param_map.h"
+#include "sim_core/param_map.h"
 #include "vsc_delay/bicycle_model.h"
 
 namespace vsc_delay {
@@ -32,7 +32,7 @@ struct PlantSettings {
   // or "linear"), u, delta, dt, publish_every, real_time_factor, lockstep, lockstep_timeout,
   // command_timeout, yaw_moment_limit, duration, start_at_equilibrium, initial/v, initial/r,
   // perturb/time, perturb/dv, perturb/dr, start_paused. Throws ParamError naming the key.
-  static PlantSettings fromParams(const trailer_dynamics::ParamMap& map);
+  static PlantSettings fromParams(const sim_core::ParamMap& map);
 };
 
 class VscPlant {

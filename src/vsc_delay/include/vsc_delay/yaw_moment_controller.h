@@ -1,14 +1,14 @@
 // Delayed yaw-moment controller of paper 003, eq. (7), with the gains scaled by I_z (eq. 19):
 //   M_z(t) = I_z (k_v (v(t - tau) - v0) - k_r (r(t - tau) - r0)).
-// The delay is the shared time-true trailer_control::DelayBuffer of the measured (v, r); before
+// The delay is the shared time-true sim_core::DelayBuffer of the measured (v, r); before
 // tau of history exists, the oldest sample is used (a constant initial history, as in the DDE).
 // Time is passed in; no ROS.
 #pragma once
 
 #include <string>
 
-#include "trailer_control/delay_buffer.h"
-#include "trailer_dynamics/param_map.h"
+#include "sim_core/delay_buffer.h"
+#include "sim_core/param_map.h"
 
 namespace vsc_delay {
 
@@ -23,7 +23,7 @@ struct ControllerSettings {
 
   // Keys: k_v, k_r, tau, enable, equilibrium_auto, v0, r0, yaw_moment_limit (all optional,
   // defaults above). Throws ParamError naming the key.
-  static ControllerSettings fromParams(const trailer_dynamics::ParamMap& map, double tau_max);
+  static ControllerSettings fromParams(const sim_core::ParamMap& map, double tau_max);
   // Throws ParamError naming the field when a value is not finite or out of range.
   void validate(double tau_max) const;
 };
@@ -45,19 +45,19 @@ class YawMomentController {
   struct Output {
     double Mz = 0.0;  // [N m]
     bool limited = false;
-    trailer_control::DelayBuffer::Status status = trailer_control::DelayBuffer::Status::kEmpty;
+    sim_core::DelayBuffer::Status status = sim_core::DelayBuffer::Status::kEmpty;
   };
   // The command at time t; zero when disabled or without any sample.
   Output compute(double t) const;
 
   void reset() { buf_.clear(); }
-  const trailer_control::DelayBuffer& buffer() const { return buf_; }
+  const sim_core::DelayBuffer& buffer() const { return buf_; }
 
  private:
   double I_z_, tau_max_;
   ControllerSettings s_;
   double v0_ = 0.0, r0_ = 0.0;
-  trailer_control::DelayBuffer buf_;
+  sim_core::DelayBuffer buf_;
 };
 
 }  // namespace vsc_delay

@@ -1,0 +1,15 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>sim_core</name>
+  <version>0.1.0</version>
+  <description>ROS-free core shared by the packages of the suite: validated parameter maps
+    (ParamMap, Range, ParamError, checked*), YAML parameter files, the RK4 step and the time-true
+    delay buffer. No vehicle knowledge.</description>
+  <maintainer email="maintainers@trailer-suite.org">Trailer suite maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>pkg-config</build_depend>
+  <depend>yaml-cpp</depend>
+  <test_depend>rosunit</test_depend>
+</package>

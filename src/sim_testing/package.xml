@@ -1,0 +1,12 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>sim_testing</name>
+  <version>0.1.0</version>
+  <description>Test-only helpers of the suite's ROS tests (header-only): waiting on the wall clock
+    for connections, messages and states. Used only as a test_depend.</description>
+  <maintainer email="maintainers@trailer-suite.org">Trailer suite maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>roscpp</depend>
+</package>
