@@ -29,7 +29,7 @@ double boundary(F stable, double a, double b) {
 }  // namespace
 
 TEST(RigGains, MiddleOfTheStableRegion) {
-  const ParamMap g = loadParamFile(GAINS_FILE);
+  const sim_core::ParamMap g = sim_core::loadParamFile(GAINS_FILE);
   const double PY = g.numbers.at("P_Y"), P1 = g.numbers.at("P_psi1"), P2 = g.numbers.at("P_psi2");
   const double V = g.numbers.at("V");
   EXPECT_EQ(V, -0.3);

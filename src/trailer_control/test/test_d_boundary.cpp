@@ -445,7 +445,7 @@ TEST(DelayMargin, SmallLoopGainIsStableForEveryDelay) {
 }
 
 // Margin map against the single-point margin and the delayed charts.
-TEST(delay_stability::MarginMap, ConsistentWithChartsAndThePointMargin) {
+TEST(MarginMap, ConsistentWithChartsAndThePointMargin) {
   const TrailerStability m = vehicle(kFull, -1.0);
   const int n = 24;
   delay_stability::GridAxis gx{-2.5, 0.2, n}, gy{-2.0, 12.0, n};
@@ -488,7 +488,7 @@ TEST(delay_stability::MarginMap, ConsistentWithChartsAndThePointMargin) {
 
 // "Delay helps": a small delay makes the decay faster where the map says so (engine), and the
 // optimum over the gains improves with tau = 0.05 s (doc/stability.md: -0.4637 -> -0.4876).
-TEST(delay_stability::MarginMap, DelayHelpsWhereMarked) {
+TEST(MarginMap, DelayHelpsWhereMarked) {
   const TrailerStability m = vehicle(kFull, -1.0);
   const delay_stability::MarginMap map(trailerAffineLoop(m, 10.0, {}));
   int helps = 0, checked = 0;
