@@ -15,6 +15,7 @@
   <build_depend>eigen</build_depend>
   <build_export_depend>eigen</build_export_depend>
   <depend>libsodium-dev</depend>
+  <depend>sim_core</depend>
   <depend>trailer_dynamics</depend>
   <test_depend>rosunit</test_depend>
 </package>

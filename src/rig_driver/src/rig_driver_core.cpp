@@ -5,10 +5,10 @@
 
 namespace rig_driver {
 
-using trailer_dynamics::checkedParam;
-using trailer_dynamics::Range;
+using sim_core::checkedParam;
+using sim_core::Range;
 
-DriverConfig driverConfigFromMap(const trailer_dynamics::ParamMap& m) {
+DriverConfig driverConfigFromMap(const sim_core::ParamMap& m) {
   DriverConfig c;
   c.calibration = calibrationFromMap(m);
   c.limits = limitsFromMap(m);
@@ -16,12 +16,12 @@ DriverConfig driverConfigFromMap(const trailer_dynamics::ParamMap& m) {
   c.estimator_tau = checkedParam(m, "estimator_tau", Range::closed(0.0, 1.0), c.estimator_tau);
   c.jackknife_limit = checkedParam(m, "jackknife_limit", Range{0.0, 3.141592653589793, true, false},
                                    c.jackknife_limit);
-  const std::string key_file = trailer_dynamics::textParam(m, "key_file", "");
+  const std::string key_file = sim_core::textParam(m, "key_file", "");
   const bool allow_v1 = checkedParam(m, "allow_unauthenticated", Range::closed(0, 1), 0.0) != 0.0;
   try {
     c.link = rig_rt::linkConfigFrom(key_file, allow_v1);
   } catch (const rig_rt::KeyError& e) {
-    throw trailer_dynamics::ParamError("key_file",
+    throw sim_core::ParamError("key_file",
                                        std::string("parameter 'key_file': ") + e.what());
   }
   return c;

@@ -16,7 +16,7 @@
 #include "rig_driver/sequence_tracker.h"
 #include "rig_driver/state_estimator.h"
 #include "rig_rt/secure_link.h"
-#include "trailer_dynamics/param_map.h"
+#include "sim_core/param_map.h"
 
 namespace rig_driver {
 
@@ -31,7 +31,7 @@ struct DriverConfig {
 
 // Every key of the parts above plus estimator_tau [0, 1], jackknife_limit (0, pi], key_file
 // (the rig link's key, loaded and checked here) and allow_unauthenticated.
-DriverConfig driverConfigFromMap(const trailer_dynamics::ParamMap& map);
+DriverConfig driverConfigFromMap(const sim_core::ParamMap& map);
 
 // One measurement in SI units.
 struct RigSample {
