@@ -21,8 +21,7 @@ DriverConfig driverConfigFromMap(const sim_core::ParamMap& m) {
   try {
     c.link = rig_rt::linkConfigFrom(key_file, allow_v1);
   } catch (const rig_rt::KeyError& e) {
-    throw sim_core::ParamError("key_file",
-                                       std::string("parameter 'key_file': ") + e.what());
+    throw sim_core::ParamError("key_file", std::string("parameter 'key_file': ") + e.what());
   }
   return c;
 }
