@@ -22,11 +22,14 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 add_library(${PROJECT_NAME}
   src/boundary_io.cpp
+  src/cli.cpp
   src/d_boundary.cpp
   src/dde_roots.cpp
   src/delay_margin.cpp
   src/grid_axis.cpp
+  src/json_writer.cpp
   src/max_re_minimiser.cpp
+  src/parallel_for.cpp
   src/sampled_spectrum.cpp
   src/tool_process.cpp
 )
@@ -46,4 +49,6 @@ catkin_install_python(PROGRAMS scripts/plot_margin.py
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_dde_roots test/test_dde_roots.cpp)
   target_link_libraries(test_dde_roots ${PROJECT_NAME} gtest_main)
+  catkin_add_gtest(test_stability_kit test/test_stability_kit.cpp)
+  target_link_libraries(test_stability_kit ${PROJECT_NAME} gtest_main)
 endif()

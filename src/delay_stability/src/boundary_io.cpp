@@ -1,4 +1,4 @@
-// Boundary, region and margin-map files. See include/trailer_control/boundary_io.h.
+// Boundary, region and margin-map files. See boundary_io.h.
 #include "delay_stability/boundary_io.h"
 
 #include <cmath>
@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "delay_stability/json_writer.h"
 
 namespace delay_stability {
 
@@ -33,18 +35,11 @@ void closeFile(std::ofstream& f, const std::string& path) {
 std::string ring(const std::vector<Eigen::Vector2d>& r) {
   std::string s = "[";
   for (std::size_t i = 0; i < r.size(); ++i)
-    s += (i ? ", [" : "[") + jsonNumber(r[i][0]) + ", " + jsonNumber(r[i][1]) + "]";
+    s += (i ? ", [" : "[") + jsonNumber(r[i][0], 15) + ", " + jsonNumber(r[i][1], 15) + "]";
   return s + "]";
 }
 
 }  // namespace
-
-std::string jsonNumber(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.15g", v);
-  return b;
-}
 
 void writeBoundaryCsv(const std::string& path, const std::vector<BoundaryCurve>& curves,
                       const std::string& x, const std::string& y) {
@@ -95,8 +90,8 @@ std::string boundaryJson(const std::vector<BoundaryCurve>& curves,
     const char* side = k.unstable_side > 0 ? "left" : (k.unstable_side < 0 ? "right" : "mixed");
     s << (c ? ", " : "") << "{\"id\": " << c << ", \"kind\": \"" << crossingKindName(k.kind)
       << "\", \"points\": " << k.points.size()
-      << ", \"omega_first\": " << jsonNumber(k.points.front().omega)
-      << ", \"omega_last\": " << jsonNumber(k.points.back().omega)
+      << ", \"omega_first\": " << jsonNumber(k.points.front().omega, 15)
+      << ", \"omega_last\": " << jsonNumber(k.points.back().omega, 15)
       << ", \"crossing_roots\": " << k.crossing_roots << ", \"unstable_side\": \"" << side << "\"}";
   }
   s << "], \"point_count\": " << points << ", \"points\": [";
@@ -104,8 +99,8 @@ std::string boundaryJson(const std::vector<BoundaryCurve>& curves,
   for (std::size_t c = 0; c < curves.size(); ++c)
     for (const CurvePoint& p : curves[c].points) {
       s << (first ? "" : ", ") << "{\"curve\": " << c << ", \"kind\": \""
-        << crossingKindName(curves[c].kind) << "\", \"omega\": " << jsonNumber(p.omega)
-        << ", \"x\": " << jsonNumber(p.x) << ", \"y\": " << jsonNumber(p.y) << "}";
+        << crossingKindName(curves[c].kind) << "\", \"omega\": " << jsonNumber(p.omega, 15)
+        << ", \"x\": " << jsonNumber(p.x, 15) << ", \"y\": " << jsonNumber(p.y, 15) << "}";
       first = false;
     }
   s << "], \"regions\": [";
@@ -113,8 +108,9 @@ std::string boundaryJson(const std::vector<BoundaryCurve>& curves,
     const Region& g = regions[r];
     s << (r ? ", " : "") << "{\"vertices\": " << ring(g.vertices) << ", \"holes\": [";
     for (std::size_t h = 0; h < g.holes.size(); ++h) s << (h ? ", " : "") << ring(g.holes[h]);
-    s << "], \"area\": " << jsonNumber(g.area) << ", \"unstable_roots\": " << g.unstable_roots
-      << ", \"sample\": [" << jsonNumber(g.sample[0]) << ", " << jsonNumber(g.sample[1]) << "]}";
+    s << "], \"area\": " << jsonNumber(g.area, 15) << ", \"unstable_roots\": " << g.unstable_roots
+      << ", \"sample\": [" << jsonNumber(g.sample[0], 15) << ", " << jsonNumber(g.sample[1], 15)
+      << "]}";
   }
   s << "]";
   return s.str();
@@ -142,17 +138,19 @@ std::string marginJson(const std::vector<MarginPoint>& pts, const std::vector<do
   }
   std::ostringstream s;
   s << "\"points\": " << pts.size() << ", \"stable_at_zero\": " << stable0
-    << ", \"stable_every_tau\": " << every << ", \"largest_finite_margin\": " << jsonNumber(tmax)
-    << ", \"best_max_re_0\": " << jsonNumber(best) << ", \"best_at\": [" << jsonNumber(bx) << ", "
-    << jsonNumber(by) << "], \"levels\": [";
+    << ", \"stable_every_tau\": " << every
+    << ", \"largest_finite_margin\": " << jsonNumber(tmax, 15)
+    << ", \"best_max_re_0\": " << jsonNumber(best, 15) << ", \"best_at\": [" << jsonNumber(bx, 15)
+    << ", " << jsonNumber(by, 15) << "], \"levels\": [";
   for (std::size_t i = 0; i < levels.size(); ++i) {
     long above = 0;
     for (const MarginPoint& p : pts) above += p.tau_margin > levels[i];
-    s << (i ? ", " : "") << "{\"tau\": " << jsonNumber(levels[i]) << ", \"points_above\": " << above
-      << "}";
+    s << (i ? ", " : "") << "{\"tau\": " << jsonNumber(levels[i], 15)
+      << ", \"points_above\": " << above << "}";
   }
-  s << "], \"delay_helps\": {\"points\": " << helps << ", \"x_range\": [" << jsonNumber(hx0) << ", "
-    << jsonNumber(hx1) << "], \"y_range\": [" << jsonNumber(hy0) << ", " << jsonNumber(hy1) << "]}";
+  s << "], \"delay_helps\": {\"points\": " << helps << ", \"x_range\": [" << jsonNumber(hx0, 15)
+    << ", " << jsonNumber(hx1, 15) << "], \"y_range\": [" << jsonNumber(hy0, 15) << ", "
+    << jsonNumber(hy1, 15) << "]}";
   return s.str();
 }
 

@@ -3,11 +3,10 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
+
+#include "delay_stability/parallel_for.h"
 
 namespace delay_stability {
 
@@ -354,34 +353,13 @@ MarginPoint MarginMap::at(double x, double y) const {
 std::vector<MarginPoint> MarginMap::grid(const std::vector<double>& xs,
                                          const std::vector<double>& ys, int threads,
                                          const std::function<void(long, long)>& progress) const {
-  const long total = static_cast<long>(xs.size()) * static_cast<long>(ys.size());
-  std::vector<MarginPoint> out(total);
-  std::atomic<int> next{0};
-  std::atomic<long> done{0};
-  std::mutex mu;
-  std::exception_ptr err;
-  const int nx = static_cast<int>(xs.size());
-  auto work = [&]() {
-    try {
-      for (int i = next++; i < nx; i = next++) {
+  std::vector<MarginPoint> out(xs.size() * ys.size());
+  parallelFor(
+      static_cast<long>(xs.size()), std::max(1, std::min(threads, 64)),
+      [&](long i) {
         for (std::size_t j = 0; j < ys.size(); ++j) out[i * ys.size() + j] = at(xs[i], ys[j]);
-        const long d = done += static_cast<long>(ys.size());
-        if (progress) {
-          std::lock_guard<std::mutex> lk(mu);
-          progress(d, total);
-        }
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lk(mu);
-      if (!err) err = std::current_exception();
-      next = nx;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, std::min(threads, 64)); ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (err) std::rethrow_exception(err);
+      },
+      progress, static_cast<long>(ys.size()));
   return out;
 }
 

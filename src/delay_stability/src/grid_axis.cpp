@@ -1,29 +1,55 @@
 #include "delay_stability/grid_axis.h"
 
 #include <cmath>
-#include <sstream>
+#include <cstdlib>
+#include <vector>
 
 #include "sim_core/param_map.h"
 
 namespace delay_stability {
 
-using sim_core::ParamError;
+namespace {
 
-GridAxis parseAxis(const std::string& text, const std::string& key) {
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> o(1);
+  for (char ch : s) {
+    if (ch == sep)
+      o.emplace_back();
+    else
+      o.back() += ch;
+  }
+  return o;
+}
+
+bool toNumber(const std::string& t, double& v) {
+  if (t.empty()) return false;
+  char* end = nullptr;
+  v = std::strtod(t.c_str(), &end);
+  return *end == '\0' && std::isfinite(v);
+}
+
+}  // namespace
+
+GridAxis parseAxis(const std::string& text, const std::string& key, const AxisRules& rules) {
+  const std::string form = rules.n_optional ? "A:B or A:B:N" : "A:B:N";
+  const auto bad = [&](const std::string& why) {
+    return sim_core::ParamError(key, "'" + key + "' = '" + text + "' " + why);
+  };
+  const auto parts = split(text, ':');
+  if (parts.size() != 3 && !(rules.n_optional && parts.size() == 2))
+    throw bad("is not an axis: expected " + form + ", e.g. -3:0.5:200");
   GridAxis a;
-  std::istringstream in(text);
-  char c1 = 0, c2 = 0;
-  std::string rest;
-  double n = 0;
-  if (!(in >> a.lo >> c1 >> a.hi >> c2 >> n) || c1 != ':' || c2 != ':' || (in >> rest)) {
-    throw ParamError(
-        key, "'" + key + "' = '" + text + "' is not an axis: expected A:B:N, e.g. -3:0.5:200");
+  if (!toNumber(parts[0], a.lo) || !toNumber(parts[1], a.hi))
+    throw bad("is not an axis: A and B must be finite numbers (" + form + ")");
+  a.n = rules.default_n;
+  if (parts.size() == 3) {
+    double n = 0.0;
+    if (!toNumber(parts[2], n) || n != std::floor(n) || n < 1 || n > rules.max_n)
+      throw bad("is not an axis: N must be a whole number in [1, " + std::to_string(rules.max_n) +
+                "]");
+    a.n = static_cast<int>(n);
   }
-  if (!std::isfinite(a.lo) || !std::isfinite(a.hi) || n != std::floor(n) || n < 1 || n > 10000) {
-    throw ParamError(key, "'" + key + "' = '" + text +
-                              "': A and B must be finite and N a whole number in [1, 10000]");
-  }
-  a.n = static_cast<int>(n);
+  if (rules.increasing && a.n > 1 && !(a.hi > a.lo)) throw bad("needs A < B");
   return a;
 }
 

@@ -10,13 +10,6 @@ namespace delay_stability {
 
 using cd = std::complex<double>;
 
-namespace {
-
-struct Vertex {
-  double x, y, f;
-};
-
-// Nelder-Mead (standard coefficients) from (x0, y0) with initial steps hx, hy.
 Vertex nelderMead(const std::function<double(double, double)>& f, double x0, double y0, double hx,
                   double hy, double tol_x, double tol_y, int max_evals, int& evals) {
   Vertex v[3] = {{x0, y0, f(x0, y0)}, {x0 + hx, y0, 0}, {x0, y0 + hy, 0}};
@@ -63,6 +56,8 @@ Vertex nelderMead(const std::function<double(double, double)>& f, double x0, dou
   sortv();
   return v[0];
 }
+
+namespace {
 
 // Root of `roots(x, y)` nearest to `ref` (tracking a branch under small parameter changes).
 cd nearest(const std::vector<cd>& rs, cd ref) {

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "delay_stability/parallel_for.h"
 #include "trailer_control/git_revision.h"
 #include "trailer_dynamics/car_trailer_params.h"
 
@@ -327,35 +328,10 @@ std::vector<RowResult> runRows(const BatchDefinition& def, RowRange range, int t
   }
   const long n = std::max(0L, range.end - range.begin);
   std::vector<RowResult> out(static_cast<std::size_t>(n));
-  std::atomic<long> next{0}, done{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr first;
-  std::mutex mutex;
-  auto work = [&] {
-    while (!failed) {
-      const long i = next++;
-      if (i >= n) break;
-      try {
-        out[static_cast<std::size_t>(i)] = runRow(def, range.begin + i, nominal);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!first) first = std::current_exception();
-        failed = true;
-        break;
-      }
-      const long d = ++done;
-      if (progress.callback) {
-        std::lock_guard<std::mutex> lock(mutex);
-        progress.callback(d, n);
-      }
-    }
-  };
-  const int t = std::max(1, std::min<int>(threads, static_cast<int>(std::max(1L, n))));
-  std::vector<std::thread> pool;
-  for (int k = 1; k < t; ++k) pool.emplace_back(work);
-  work();
-  for (auto& th : pool) th.join();
-  if (first) std::rethrow_exception(first);
+  delay_stability::parallelFor(
+      n, threads,
+      [&](long i) { out[static_cast<std::size_t>(i)] = runRow(def, range.begin + i, nominal); },
+      progress.callback);
   return out;
 }
 

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "delay_stability/parallel_for.h"
 #include "delay_stability/tool_process.h"
 #include "trailer_dynamics/car_trailer_params.h"
 
@@ -382,27 +383,6 @@ std::string plotScript() {
   return delay_stability::findToolScript("trailer_control", "plot_batch.py", "TRAILER_BATCH_PLOT");
 }
 
-class Progress {
- public:
-  Progress(std::ostream& err, std::string what) : err_(err), what_(std::move(what)) {}
-  void operator()(long done, long total) {
-    const auto now = std::chrono::steady_clock::now();
-    if (done < total && now - last_ < std::chrono::milliseconds(1000)) return;
-    last_ = now;
-    const double el = std::chrono::duration<double>(now - t0_).count();
-    const double eta = done > 0 ? el * static_cast<double>(total - done) / done : 0.0;
-    err_ << what_ << ": " << done << "/" << total << " runs (" << std::fixed << std::setprecision(1)
-         << 100.0 * done / std::max(1L, total) << "%), elapsed " << el << " s, ETA " << eta
-         << " s\n"
-         << std::defaultfloat << std::flush;
-  }
-
- private:
-  std::ostream& err_;
-  std::string what_;
-  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now(), last_ = t0_;
-};
-
 }  // namespace
 
 int batchRun(const BatchRunOptions& o, std::ostream& out, std::ostream& err) {
@@ -415,9 +395,11 @@ int batchRun(const BatchRunOptions& o, std::ostream& out, std::ostream& err) {
       throw UsageError("flag --out: cannot write '" + o.out + "'");
   }
   const auto t0 = std::chrono::steady_clock::now();
-  Progress progress(
-      err, def.command + (o.N > 1 ? " shard " + std::to_string(o.K) + "/" + std::to_string(o.N)
-                                  : std::string()));
+  delay_stability::ProgressEta progress(
+      err,
+      def.command +
+          (o.N > 1 ? " shard " + std::to_string(o.K) + "/" + std::to_string(o.N) : std::string()),
+      "runs");
   BatchProgress bp;
   bp.callback = [&progress](long d, long t) { progress(d, t); };
   const std::vector<RowResult> rows = runRows(def, range, o.threads, bp);

@@ -3,13 +3,10 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
-#include <mutex>
 #include <sstream>
-#include <thread>
-#include <unsupported/Eigen/MatrixFunctions>
+#include "delay_stability/parallel_for.h"
 
 namespace trailer_control {
 
@@ -106,43 +103,22 @@ std::vector<ChartPoint> stabilityChart(const TrailerStability& model, double P_p
   validate(o);
   checkFinite("P_psi2", P_psi2);
   if (py.n < 1 || ppsi1.n < 1) throw ParamError("py", "chart axes need N >= 1");
-  const long total = static_cast<long>(py.n) * ppsi1.n;
-  std::vector<ChartPoint> out(total);
+  std::vector<ChartPoint> out(static_cast<long>(py.n) * ppsi1.n);
   const int threads = std::max(1, std::min(co.threads, 64));
-  std::atomic<long> done{0};
-  std::atomic<int> next_row{0};
-  std::mutex progress_mutex;
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&]() {
-    try {
-      for (int r = next_row++; r < py.n; r = next_row++) {
+  delay_stability::parallelFor(
+      py.n, threads,
+      [&](long r) {
         for (int c = 0; c < ppsi1.n; ++c) {
-          ChartPoint& p = out[static_cast<long>(r) * ppsi1.n + c];
-          p.P_Y = py.at(r);
+          ChartPoint& p = out[r * ppsi1.n + c];
+          p.P_Y = py.at(static_cast<int>(r));
           p.P_psi1 = ppsi1.at(c);
           const delay_stability::Spectrum s = model.spectrum({p.P_Y, p.P_psi1, P_psi2}, o, 1);
           p.max_re = s.max_re;
           p.unstable = s.unstable;
           p.converged = s.converged;
         }
-        const long d = done += ppsi1.n;
-        if (co.progress) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          co.progress(d, total);
-        }
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next_row = py.n;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+      },
+      co.progress, ppsi1.n);
   return out;
 }
 

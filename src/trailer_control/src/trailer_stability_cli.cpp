@@ -15,6 +15,7 @@
 
 #include "delay_stability/boundary_io.h"
 #include "delay_stability/delay_margin.h"
+#include "delay_stability/parallel_for.h"
 #include "delay_stability/tool_process.h"
 #include "sim_core/param_file.h"
 #include "trailer_control/trailer_boundary.h"
@@ -327,19 +328,9 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
   if (!csv) throw UsageError("flag --out: cannot write '" + outFile + "'");
 
   const auto t0 = std::chrono::steady_clock::now();
-  auto last = t0;
   ChartOptions co;
   co.threads = threads;
-  co.progress = [&](long done, long total) {
-    const auto now = std::chrono::steady_clock::now();
-    if (done < total && now - last < std::chrono::milliseconds(1000)) return;
-    last = now;
-    const double el = std::chrono::duration<double>(now - t0).count();
-    const double eta = done > 0 ? el * (total - done) / done : 0.0;
-    err << "chart: " << done << "/" << total << " points (" << std::fixed << std::setprecision(1)
-        << 100.0 * done / total << "%), elapsed " << el << " s, ETA " << eta << " s\n"
-        << std::defaultfloat;
-  };
+  co.progress = delay_stability::ProgressEta(err, "chart", "points");
   const std::vector<ChartPoint> pts = stabilityChart(m, P2, py, p1, o, co);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   csv << "PY,Ppsi1,max_re,unstable_roots\n" << std::setprecision(12);
@@ -520,17 +511,9 @@ int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
   for (int i = 0; i < py.n; ++i) xs.push_back(py.at(i));
   for (int j = 0; j < p1.n; ++j) ys.push_back(p1.at(j));
   const auto t0 = std::chrono::steady_clock::now();
-  auto last = t0;
   const delay_stability::MarginMap map(trailerAffineLoop(m, P2, o));
   const std::vector<delay_stability::MarginPoint> pts =
-      map.grid(xs, ys, threads, [&](long done, long total) {
-        const auto now = std::chrono::steady_clock::now();
-        if (done < total && now - last < std::chrono::milliseconds(1000)) return;
-        last = now;
-        const double el = std::chrono::duration<double>(now - t0).count();
-        err << "margin-chart: " << done << "/" << total << " points, elapsed " << el << " s, ETA "
-            << (done > 0 ? el * (total - done) / done : 0.0) << " s\n";
-      });
+      map.grid(xs, ys, threads, delay_stability::ProgressEta(err, "margin-chart", "points"));
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   try {
     writeMarginCsv(outFile, pts);

@@ -22,7 +22,8 @@ PlantMatrix plant(const char* file, bool linear) {
   return M;
 }
 
-void run(benchmark::State& st, const PlantMatrix& M, double tau, GridSpec kv, GridSpec kr) {
+void run(benchmark::State& st, const PlantMatrix& M, double tau, delay_stability::GridAxis kv,
+         delay_stability::GridAxis kr) {
   ChartStats s;
   for (auto _ : st) {
     auto c = computeChart(M, tau, kv, kr, 2, nullptr, &s);

@@ -1,5 +1,6 @@
 #include "vsc_delay/decay_optimum.h"
 
+#include "delay_stability/max_re_minimiser.h"
 #include "vsc_delay/d_subdivision.h"
 
 #include <Eigen/Dense>
@@ -83,54 +84,6 @@ bool polishTriple(const PlantMatrix& M, double tau, double& lam, double& kv, dou
     return true;
   }
   return false;
-}
-
-// Nelder-Mead on a 2-D function.
-Eigen::Vector2d nelderMead(const std::function<double(const Eigen::Vector2d&)>& f,
-                           Eigen::Vector2d x0, Eigen::Vector2d step, int iters) {
-  std::vector<Eigen::Vector2d> s = {x0, x0 + Eigen::Vector2d(step[0], 0),
-                                    x0 + Eigen::Vector2d(0, step[1])};
-  std::vector<double> v = {f(s[0]), f(s[1]), f(s[2])};
-  for (int it = 0; it < iters; ++it) {
-    std::vector<int> o = {0, 1, 2};
-    std::sort(o.begin(), o.end(), [&](int a, int b) { return v[a] < v[b]; });
-    const int b = o[0], m = o[1], w = o[2];
-    const Eigen::Vector2d c = 0.5 * (s[b] + s[m]);
-    const Eigen::Vector2d xr = c + (c - s[w]);
-    const double fr = f(xr);
-    if (fr < v[b]) {
-      const Eigen::Vector2d xe = c + 2.0 * (c - s[w]);
-      const double fe = f(xe);
-      if (fe < fr) {
-        s[w] = xe;
-        v[w] = fe;
-      } else {
-        s[w] = xr;
-        v[w] = fr;
-      }
-    } else if (fr < v[m]) {
-      s[w] = xr;
-      v[w] = fr;
-    } else {
-      const Eigen::Vector2d xc =
-          fr < v[w] ? Eigen::Vector2d(c + 0.5 * (xr - c)) : Eigen::Vector2d(c + 0.5 * (s[w] - c));
-      const double fc = f(xc);
-      if (fc < std::min(fr, v[w])) {
-        s[w] = xc;
-        v[w] = fc;
-      } else {  // shrink towards the best
-        for (int i : {m, w}) {
-          s[i] = s[b] + 0.5 * (s[i] - s[b]);
-          v[i] = f(s[i]);
-        }
-      }
-    }
-    if ((s[0] - s[1]).norm() + (s[0] - s[2]).norm() < 1e-12 * (1.0 + s[0].norm())) break;
-  }
-  int b = 0;
-  for (int i = 1; i < 3; ++i)
-    if (v[i] < v[b]) b = i;
-  return s[b];
 }
 
 }  // namespace
@@ -224,8 +177,17 @@ DecayOptimum optimiseDecay(const PlantMatrix& M, double tau) {
     }
   }
   const Eigen::Vector2d step((kv_hi - kv_lo) / ng, (kr_hi - kr_lo) / ng);
-  Eigen::Vector2d k = nelderMead(obj, best, step, 300);
-  k = nelderMead(obj, k, 0.1 * step, 300);  // restart: Nelder-Mead stalls on kinks
+  // Nelder-Mead (delay_stability's), restarted once with a smaller simplex: it stalls on kinks.
+  auto search = [&](const Eigen::Vector2d& x0, const Eigen::Vector2d& h) {
+    auto f = [&](double kv, double kr) { return obj(Eigen::Vector2d(kv, kr)); };
+    const double tol = 1e-12 * (1.0 + x0.norm());
+    int evals = 0;
+    const delay_stability::Vertex v =
+        delay_stability::nelderMead(f, x0[0], x0[1], h[0], h[1], tol, tol, 900, evals);
+    return Eigen::Vector2d(v.x, v.y);
+  };
+  Eigen::Vector2d k = search(best, step);
+  k = search(k, 0.1 * step);
   const double f_nm = obj(k);
   r.zeta = -f_nm;
   r.kv = k[0];

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "delay_stability/parallel_for.h"
+
 namespace vsc_delay {
 
 Trajectory simulateDelayedLoop(const BicycleModel& model, const LoopSetup& s,
@@ -106,26 +108,16 @@ double fittedExponent(const Trajectory& tr, const Eigen::Vector2d& x_eq, double 
 
 }  // namespace vsc_delay
 
-#include <atomic>
-#include <thread>
-
 namespace vsc_delay {
 
 std::vector<Trajectory> phasePlane(const BicycleModel& model, const LoopSetup& s,
                                    const std::vector<Eigen::Vector2d>& starts,
                                    const SimOptions& opt, int threads) {
   std::vector<Trajectory> out(starts.size());
-  std::atomic<std::size_t> next{0};
-  auto work = [&]() {
-    for (std::size_t i = next++; i < starts.size(); i = next++) {
-      const Eigen::Vector2d x(s.u * std::tan(starts[i][0]), starts[i][1]);
-      out[i] = simulateDelayedLoop(model, s, x, x, opt);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  delay_stability::parallelFor(static_cast<long>(starts.size()), threads, [&](long i) {
+    const Eigen::Vector2d x(s.u * std::tan(starts[i][0]), starts[i][1]);
+    out[i] = simulateDelayedLoop(model, s, x, x, opt);
+  });
   return out;
 }
 

@@ -4,9 +4,8 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
-#include <mutex>
-#include <thread>
 
+#include "delay_stability/parallel_for.h"
 #include "vsc_delay/d_subdivision.h"
 
 namespace vsc_delay {
@@ -14,19 +13,6 @@ namespace vsc_delay {
 using cd = std::complex<double>;
 
 namespace {
-
-template <class F>
-void parallelRows(int rows, int threads, const F& row) {
-  threads = std::max(1, std::min(threads, rows));
-  std::atomic<int> next{0};
-  auto work = [&]() {
-    for (int j = next++; j < rows; j = next++) row(j);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-}
 
 struct RowSolver {
   const PlantMatrix& M;
@@ -82,31 +68,29 @@ struct RowSolver {
 
 }  // namespace
 
-std::vector<ChartPoint> computeChart(const PlantMatrix& M, double tau, const GridSpec& kv,
-                                     const GridSpec& kr, int threads, const Progress& progress,
-                                     ChartStats* stats) {
+std::vector<ChartPoint> computeChart(const PlantMatrix& M, double tau,
+                                     const delay_stability::GridAxis& kv,
+                                     const delay_stability::GridAxis& kr, int threads,
+                                     const Progress& progress, ChartStats* stats) {
   std::vector<ChartPoint> out(static_cast<std::size_t>(kv.n) * kr.n);
-  std::atomic<long> done{0}, engine{0};
-  std::mutex pm;
-  parallelRows(kr.n, threads, [&](int j) {
-    RowSolver rs{M, tau, {}, 0};
-    for (int i = 0; i < kv.n; ++i) {
-      ChartPoint& p = out[static_cast<std::size_t>(j) * kv.n + i];
-      p.kv = kv.at(i);
-      p.kr = kr.at(j);
-      p.max_re = rs.solve(p.kv, p.kr);
-      // the verified max_re < 0 already proves that no root is unstable
-      p.unstable = p.max_re < -1e-9 ? 0 : stepanCount(M, p.kv, p.kr, tau, 0.0);
-      if (p.unstable < 0)
-        p.unstable = delay_stability::unstableRootCount(rankOne(M, p.kv, p.kr, tau));
-    }
-    engine += rs.engine_calls;
-    const long d = done += kv.n;
-    if (progress) {
-      std::lock_guard<std::mutex> lock(pm);
-      progress(d, static_cast<long>(kv.n) * kr.n);
-    }
-  });
+  std::atomic<long> engine{0};
+  delay_stability::parallelFor(
+      kr.n, threads,
+      [&](long j) {
+        RowSolver rs{M, tau, {}, 0};
+        for (int i = 0; i < kv.n; ++i) {
+          ChartPoint& p = out[static_cast<std::size_t>(j) * kv.n + i];
+          p.kv = kv.at(i);
+          p.kr = kr.at(j);
+          p.max_re = rs.solve(p.kv, p.kr);
+          // the verified max_re < 0 already proves that no root is unstable
+          p.unstable = p.max_re < -1e-9 ? 0 : stepanCount(M, p.kv, p.kr, tau, 0.0);
+          if (p.unstable < 0)
+            p.unstable = delay_stability::unstableRootCount(rankOne(M, p.kv, p.kr, tau));
+        }
+        engine += rs.engine_calls;
+      },
+      progress, kv.n);
   if (stats) {
     stats->engine_calls = engine;
     stats->points = static_cast<long>(out.size());
@@ -116,49 +100,46 @@ std::vector<ChartPoint> computeChart(const PlantMatrix& M, double tau, const Gri
 
 std::vector<GlobalPoint> computeGlobalMap(const BicycleModel& model, double delta, double u,
                                           const Equilibrium& desired, double tau,
-                                          const GridSpec& kv, const GridSpec& kr, int threads,
+                                          const delay_stability::GridAxis& kv,
+                                          const delay_stability::GridAxis& kr, int threads,
                                           const Progress& progress) {
   PlantMatrix M;
   M.A = desired.J;
   const auto chart = computeChart(M, tau, kv, kr, threads, nullptr);
   const EquilibriumFinder finder(model, delta, u);
   std::vector<GlobalPoint> out(chart.size());
-  std::atomic<long> done{0};
-  std::mutex pm;
-  parallelRows(kr.n, threads, [&](int j) {
-    for (int i = 0; i < kv.n; ++i) {
-      const std::size_t idx = static_cast<std::size_t>(j) * kv.n + i;
-      GlobalPoint& g = out[idx];
-      g.kv = chart[idx].kv;
-      g.kr = chart[idx].kr;
-      g.max_re = chart[idx].max_re;
-      g.unstable = chart[idx].unstable;
-      const auto eqs = finder.find(g.kv, g.kr, desired.v, desired.r);
-      g.equilibria = static_cast<int>(eqs.size());
-      double best = std::numeric_limits<double>::infinity();
-      g.epsilon = std::nan("");
-      for (const auto& e : eqs) {
-        if (e.type != "saddle") continue;
-        ++g.saddles;
-        const double d = std::abs(e.r - desired.r);
-        if (d < best) {
-          best = d;
-          g.beta_u = e.beta;
-          g.epsilon = std::log(std::abs(desired.beta - e.beta));  // (45)
+  delay_stability::parallelFor(
+      kr.n, threads,
+      [&](long j) {
+        for (int i = 0; i < kv.n; ++i) {
+          const std::size_t idx = static_cast<std::size_t>(j) * kv.n + i;
+          GlobalPoint& g = out[idx];
+          g.kv = chart[idx].kv;
+          g.kr = chart[idx].kr;
+          g.max_re = chart[idx].max_re;
+          g.unstable = chart[idx].unstable;
+          const auto eqs = finder.find(g.kv, g.kr, desired.v, desired.r);
+          g.equilibria = static_cast<int>(eqs.size());
+          double best = std::numeric_limits<double>::infinity();
+          g.epsilon = std::nan("");
+          for (const auto& e : eqs) {
+            if (e.type != "saddle") continue;
+            ++g.saddles;
+            const double d = std::abs(e.r - desired.r);
+            if (d < best) {
+              best = d;
+              g.beta_u = e.beta;
+              g.epsilon = std::log(std::abs(desired.beta - e.beta));  // (45)
+            }
+          }
+          if (g.unstable != 0) {
+            g.cls = 0;
+          } else {
+            g.cls = g.equilibria <= 1 ? 1 : 2;
+          }
         }
-      }
-      if (g.unstable != 0) {
-        g.cls = 0;
-      } else {
-        g.cls = g.equilibria <= 1 ? 1 : 2;
-      }
-    }
-    const long d = done += kv.n;
-    if (progress) {
-      std::lock_guard<std::mutex> lock(pm);
-      progress(d, static_cast<long>(kv.n) * kr.n);
-    }
-  });
+      },
+      progress, kv.n);
   return out;
 }
 

@@ -108,7 +108,7 @@ TEST(Stepan, CountEqualsTheSpectralCountOnRandomGains) {
 TEST(Chart, WarmStartedChartEqualsPerPointEngineSolves) {
   const PlantMatrix M = nonlinearJacobian("vsc_oversteer.yaml", 0.07, 15.0);
   const double tau = 0.2;
-  const GridSpec kv{-1.0, 1.5, 25}, kr{-5.0, 12.0, 21};
+  const delay_stability::GridAxis kv{-1.0, 1.5, 25}, kr{-5.0, 12.0, 21};
   ChartStats st;
   const auto chart = computeChart(M, tau, kv, kr, 2, nullptr, &st);
   ASSERT_EQ(chart.size(), 25u * 21u);

@@ -146,7 +146,7 @@ TEST(VscMargin, StableForEveryDelayWithoutCrossing) {
 // Margin map and the delayed gain charts of paper 003 agree.
 TEST(VscMargin, MapConsistentWithCharts) {
   const PlantMatrix M = linearMatrix(params(kOs), 30.0);
-  const GridSpec kv{-10.0, 20.0, 21}, kr{-10.0, 30.0, 21};
+  const delay_stability::GridAxis kv{-10.0, 20.0, 21}, kr{-10.0, 30.0, 21};
   std::vector<double> xs, ys;
   for (int i = 0; i < kv.n; ++i) xs.push_back(kv.at(i));
   for (int j = 0; j < kr.n; ++j) ys.push_back(kr.at(j));

@@ -32,7 +32,5 @@ std::string marginJson(const std::vector<MarginPoint>& pts, const std::vector<do
 
 // "out.csv" -> "out<suffix>" (or out + suffix when there is no .csv).
 std::string sidecarName(const std::string& out, const std::string& suffix);
-// Number for JSON (null when not finite).
-std::string jsonNumber(double v);
 
 }  // namespace delay_stability

@@ -11,6 +11,17 @@
 
 namespace delay_stability {
 
+// A point of a two-parameter minimisation and its value.
+struct Vertex {
+  double x, y, f;
+};
+
+// Nelder-Mead (standard coefficients) on f from (x0, y0) with initial steps hx, hy; stops when
+// the simplex spans at most tol_x by tol_y or after max_evals evaluations of f (counted into
+// evals). Returns the best vertex.
+Vertex nelderMead(const std::function<double(double, double)>& f, double x0, double y0, double hx,
+                  double hy, double tol_x, double tol_y, int max_evals, int& evals);
+
 struct Box2 {
   double x_lo, x_hi, y_lo, y_hi;
 };

@@ -6,19 +6,14 @@
 #include <string>
 #include <vector>
 
+#include "delay_stability/grid_axis.h"
+#include "delay_stability/parallel_for.h"
 #include "vsc_delay/bicycle_model.h"
 #include "vsc_delay/linear_analysis.h"
 
 namespace vsc_delay {
 
-// A:B:N on the command line: N >= 1 values from A to B.
-struct GridSpec {
-  double lo = 0.0, hi = 0.0;
-  int n = 1;
-  double at(int i) const { return n == 1 ? lo : lo + (hi - lo) * i / (n - 1); }
-};
-
-using Progress = std::function<void(long done, long total)>;
+using Progress = delay_stability::ProgressFn;
 
 struct ChartPoint {
   double kv = 0.0, kr = 0.0;
@@ -34,8 +29,9 @@ struct ChartStats {
 // Row by row (k_r fixed, k_v running): warm-started Newton from the neighbour's rightmost roots,
 // each result verified by Stepan's count of the roots right of max_re (shifted formula (39)/(27));
 // a failed check falls back to the shared engine. Rows are spread over `threads` threads.
-std::vector<ChartPoint> computeChart(const PlantMatrix& M, double tau, const GridSpec& kv,
-                                     const GridSpec& kr, int threads = 2,
+std::vector<ChartPoint> computeChart(const PlantMatrix& M, double tau,
+                                     const delay_stability::GridAxis& kv,
+                                     const delay_stability::GridAxis& kr, int threads = 2,
                                      const Progress& progress = nullptr,
                                      ChartStats* stats = nullptr);
 
@@ -53,7 +49,8 @@ struct GlobalPoint {
 
 std::vector<GlobalPoint> computeGlobalMap(const BicycleModel& model, double delta, double u,
                                           const Equilibrium& desired, double tau,
-                                          const GridSpec& kv, const GridSpec& kr, int threads = 2,
+                                          const delay_stability::GridAxis& kv,
+                                          const delay_stability::GridAxis& kr, int threads = 2,
                                           const Progress& progress = nullptr);
 
 }  // namespace vsc_delay
