@@ -14,7 +14,9 @@
 #include <vector>
 
 #include "delay_stability/boundary_io.h"
+#include "delay_stability/cli.h"
 #include "delay_stability/delay_margin.h"
+#include "delay_stability/json_writer.h"
 #include "delay_stability/parallel_for.h"
 #include "delay_stability/tool_process.h"
 #include "sim_core/param_file.h"
@@ -26,12 +28,9 @@ namespace trailer_control {
 
 namespace {
 
+using delay_stability::cli::Args;
+using delay_stability::cli::UsageError;
 using sim_core::ParamError;
-
-// Bad command line: exit status 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 const char* kUsage =
     "usage:\n"
@@ -54,133 +53,15 @@ const char* kUsage =
     "V < 0 is reversing; delay, filter time constant, sampling period and actuator lag in s\n"
     "(default 0). --help (-h) prints this.\n";
 
-struct Args {
-  std::string command;
-  std::map<std::string, std::string> values;
-  bool json = false;
-
-  bool has(const std::string& f) const { return values.count(f) > 0; }
-  const std::string& get(const std::string& f) const {
-    auto it = values.find(f);
-    if (it == values.end()) throw UsageError("missing required flag --" + f);
-    return it->second;
-  }
-};
-
-Args parse(int argc, char** argv) {
-  static const std::map<std::string, std::set<std::string>> allowed = {
-      {"roots", {"params", "speed", "gains", "delay", "filter", "sample", "lag", "count"}},
-      {"optimize", {"params", "speed", "ppsi2", "delay", "filter", "sample", "lag", "py", "ppsi1"}},
-      {"chart",
-       {"params", "speed", "ppsi2", "py", "ppsi1", "delay", "filter", "sample", "lag", "out", "png",
-        "threads"}},
-      {"boundary",
-       {"params", "speed", "ppsi2", "py", "ppsi1", "delay", "filter", "sample", "lag", "out"}},
-      {"delay-margin", {"params", "speed", "gains", "filter", "lag"}},
-      {"margin-chart",
-       {"params", "speed", "ppsi2", "py", "ppsi1", "filter", "lag", "levels", "out", "png",
-        "threads"}}};
-  Args a;
-  if (argc < 2)
-    throw UsageError(
-        "missing command (roots, optimize, chart, boundary, delay-margin or margin-chart)");
-  a.command = argv[1];
-  if (a.command == "optimise") a.command = "optimize";
-  if (a.command == "--help" || a.command == "-h") {
-    a.command = "help";
-    return a;
-  }
-  auto cmd = allowed.find(a.command);
-  if (cmd == allowed.end())
-    throw UsageError("unknown command '" + a.command +
-                     "'; allowed: roots, optimize, chart, boundary, delay-margin, margin-chart");
-  for (int i = 2; i < argc; ++i) {
-    std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") {
-      a.command = "help";
-      return a;
-    }
-    if (arg.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + arg + "'");
-    std::string name = arg.substr(2), value;
-    bool attached = false;
-    const auto eq = name.find('=');
-    if (eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-      attached = true;
-    }
-    if (name == "json") {
-      if (attached) throw UsageError("flag --json takes no value");
-      a.json = true;
-      continue;
-    }
-    if (!cmd->second.count(name)) {
-      std::string list;
-      for (const auto& f : cmd->second) list += " --" + f;
-      throw UsageError("unknown flag --" + name + " for '" + a.command + "'; allowed:" + list +
-                       " --json");
-    }
-    if (!attached) {
-      if (i + 1 >= argc) throw UsageError("flag --" + name + " needs a value");
-      value = argv[++i];  // may start with '-' (negative numbers)
-    }
-    if (a.values.count(name)) throw UsageError("flag --" + name + " given twice");
-    a.values[name] = value;
-  }
-  return a;
-}
-
-double number(const Args& a, const std::string& flag) {
-  const std::string& s = a.get(flag);
-  std::size_t pos = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(s, &pos);
-  } catch (const std::exception&) {
-    pos = 0;
-  }
-  if (pos == 0 || pos != s.size() || !std::isfinite(v))
-    throw UsageError("flag --" + flag + " = '" + s + "' is not a finite number");
-  return v;
-}
-
-double numberOr(const Args& a, const std::string& flag, double fallback) {
-  return a.has(flag) ? number(a, flag) : fallback;
-}
-
-std::vector<double> numberList(const Args& a, const std::string& flag, std::size_t n) {
-  std::vector<double> v;
-  std::stringstream ss(a.get(flag));
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t pos = 0;
-    double x = 0;
-    try {
-      x = std::stod(item, &pos);
-    } catch (const std::exception&) {
-      pos = 0;
-    }
-    if (pos == 0 || pos != item.size() || !std::isfinite(x))
-      throw UsageError("flag --" + flag + " = '" + a.get(flag) + "': '" + item +
-                       "' is not a finite number");
-    v.push_back(x);
-  }
-  if (n > 0 && v.size() != n) {  // n = 0: any number of values
-    std::ostringstream m;
-    m << "flag --" << flag << " = '" << a.get(flag) << "' needs " << n
-      << " comma-separated values (PY,Ppsi1,Ppsi2)";
-    throw UsageError(m.str());
-  }
-  return v;
-}
+int threadsFlag(const Args& a) { return a.integer("threads", 1, 64, 2); }
 
 // Flag values validated by the core are re-labelled with the flag's name.
 LoopOptions loopOptions(const Args& a) {
   LoopOptions o;
-  o.tau = numberOr(a, "delay", 0.0);
-  o.T_f = numberOr(a, "filter", 0.0);
-  o.T_s = numberOr(a, "sample", 0.0);
-  o.T_a = numberOr(a, "lag", 0.0);
+  o.tau = a.numberOr("delay", 0.0);
+  o.T_f = a.numberOr("filter", 0.0);
+  o.T_s = a.numberOr("sample", 0.0);
+  o.T_a = a.numberOr("lag", 0.0);
   try {
     validate(o);
   } catch (const ParamError& e) {
@@ -191,7 +72,7 @@ LoopOptions loopOptions(const Args& a) {
 
 TrailerStability model(const Args& a) {
   const std::string file = a.get("params");
-  const double V = number(a, "speed");
+  const double V = a.number("speed");
   try {
     trailer_dynamics::checkSpeed(V, "speed");
   } catch (const ParamError& e) {
@@ -202,22 +83,8 @@ TrailerStability model(const Args& a) {
   return TrailerStability(p, V);
 }
 
-std::string jnum(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream s;
-  s << std::setprecision(15) << v;
-  return s.str();
-}
-
-std::string jstr(const std::string& v) {
-  std::string o = "\"";
-  for (char c : v) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    o += c;
-  }
-  return o + "\"";
-}
+std::string jnum(double v) { return delay_stability::jsonNumber(v, 15); }
+std::string jstr(const std::string& v) { return delay_stability::jsonString(v); }
 
 std::string loopJson(double V, const LoopOptions& o) {
   return "\"speed\": " + jnum(V) + ", \"delay\": " + jnum(o.tau) + ", \"filter\": " + jnum(o.T_f) +
@@ -226,19 +93,12 @@ std::string loopJson(double V, const LoopOptions& o) {
 
 int cmdRoots(const Args& a, std::ostream& out) {
   const LoopOptions o = loopOptions(a);
-  const std::vector<double> g = numberList(a, "gains", 3);
-  int count = 6;
-  if (a.has("count")) {
-    const double c = number(a, "count");
-    if (c != std::floor(c) || c < 1 || c > 1000)
-      throw UsageError("flag --count = '" + a.get("count") +
-                       "' must be a whole number in [1, 1000]");
-    count = static_cast<int>(c);
-  }
+  const std::vector<double> g = a.list("gains", 3, "PY,Ppsi1,Ppsi2");
+  const int count = a.integer("count", 1, 1000, 6);
   const TrailerStability m = model(a);
   const delay_stability::Spectrum s = m.spectrum({g[0], g[1], g[2]}, o, count);
   const bool stable = s.max_re < 0.0 && s.unstable == 0;
-  if (a.json) {
+  if (a.flag("json")) {
     out << "{\"roots\": [";
     for (std::size_t i = 0; i < s.roots.size(); ++i)
       out << (i ? ", " : "") << "{\"re\": " << jnum(s.roots[i].real())
@@ -278,7 +138,7 @@ void boxAxis(const Args& a, const std::string& flag, double& lo, double& hi, int
 
 int cmdOptimize(const Args& a, std::ostream& out, std::ostream& err) {
   const LoopOptions o = loopOptions(a);
-  const double P2 = number(a, "ppsi2");
+  const double P2 = a.number("ppsi2");
   delay_stability::Box2 box = defaultGainBox();
   delay_stability::OptimiseOptions opt;
   boxAxis(a, "py", box.x_lo, box.x_hi, opt.grid);
@@ -287,7 +147,7 @@ int cmdOptimize(const Args& a, std::ostream& out, std::ostream& err) {
   err << "optimize: multi-start Nelder-Mead on a " << opt.grid << "x" << opt.grid
       << " grid, then tie/triple-root refinement\n";
   const delay_stability::OptimumResult r = optimiseGains(m, P2, o, box, opt);
-  if (a.json) {
+  if (a.flag("json")) {
     out << "{\"PY\": " << jnum(r.x) << ", \"Ppsi1\": " << jnum(r.y) << ", \"max_re\": " << jnum(r.f)
         << ", \"max_re_engine\": " << jnum(r.f_engine)
         << ", \"triple_root\": " << jnum(r.triple_root)
@@ -306,7 +166,7 @@ int cmdOptimize(const Args& a, std::ostream& out, std::ostream& err) {
 
 int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
   const LoopOptions o = loopOptions(a);
-  const double P2 = number(a, "ppsi2");
+  const double P2 = a.number("ppsi2");
   delay_stability::GridAxis py, p1;
   try {
     py = delay_stability::parseAxis(a.get("py"), "py");
@@ -315,14 +175,7 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
     throw UsageError(std::string("flag --") + e.key() + ": " + e.what());
   }
   const std::string outFile = a.get("out");
-  int threads = 2;
-  if (a.has("threads")) {
-    const double t = number(a, "threads");
-    if (t != std::floor(t) || t < 1 || t > 64)
-      throw UsageError("flag --threads = '" + a.get("threads") +
-                       "' must be a whole number in [1, 64]");
-    threads = static_cast<int>(t);
-  }
+  const int threads = threadsFlag(a);
   const TrailerStability m = model(a);
   std::ofstream csv(outFile);
   if (!csv) throw UsageError("flag --out: cannot write '" + outFile + "'");
@@ -379,7 +232,7 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
       rc = 1;
     }
   }
-  if (a.json) {
+  if (a.flag("json")) {
     out << "{\"points\": " << pts.size() << ", \"stable_points\": " << stable
         << ", \"unconverged_points\": " << unconverged << ", \"seconds\": " << jnum(secs)
         << ", \"threads\": " << threads << ", \"out\": " << jstr(outFile) << boundaryJsonFields
@@ -407,26 +260,9 @@ void windowAxis(const Args& a, const std::string& flag, double& lo, double& hi) 
   hi = ax.hi;
 }
 
-delay_stability::GridAxis gridAxis(const Args& a, const std::string& flag) {
-  try {
-    return delay_stability::parseAxis(a.get(flag), flag);
-  } catch (const ParamError& e) {
-    throw UsageError(std::string("flag --") + e.key() + ": " + e.what());
-  }
-}
-
-int threadsFlag(const Args& a) {
-  if (!a.has("threads")) return 2;
-  const double t = number(a, "threads");
-  if (t != std::floor(t) || t < 1 || t > 64)
-    throw UsageError("flag --threads = '" + a.get("threads") +
-                     "' must be a whole number in [1, 64]");
-  return static_cast<int>(t);
-}
-
 int cmdBoundary(const Args& a, std::ostream& out, std::ostream& err) {
   const LoopOptions o = loopOptions(a);
-  const double P2 = number(a, "ppsi2");
+  const double P2 = a.number("ppsi2");
   delay_stability::GainWindow w;
   windowAxis(a, "py", w.x_lo, w.x_hi);
   windowAxis(a, "ppsi1", w.y_lo, w.y_hi);
@@ -441,7 +277,7 @@ int cmdBoundary(const Args& a, std::ostream& out, std::ostream& err) {
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   writeBoundaryCsv(outFile, b.curves);
-  if (a.json) {
+  if (a.flag("json")) {
     out << "{" << boundaryJson(b.curves, b.regions)
         << ", \"singular_points\": " << b.stats.singular_points
         << ", \"branch_ends\": " << b.stats.branch_ends
@@ -463,10 +299,10 @@ int cmdBoundary(const Args& a, std::ostream& out, std::ostream& err) {
 
 int cmdDelayMargin(const Args& a, std::ostream& out) {
   const LoopOptions o = loopOptions(a);
-  const std::vector<double> g = numberList(a, "gains", 3);
+  const std::vector<double> g = a.list("gains", 3, "PY,Ppsi1,Ppsi2");
   const TrailerStability m = model(a);
   const delay_stability::DelayMarginResult r = trailerDelayMargin(m, {g[0], g[1], g[2]}, o);
-  if (a.json) {
+  if (a.flag("json")) {
     out << "{\"tau_margin\": " << jnum(r.tau_margin) << ", \"omega\": " << jnum(r.omega)
         << ", \"method\": " << jstr(r.method) << ", \"crossing_omegas\": [";
     for (std::size_t i = 0; i < r.crossing_omegas.size(); ++i)
@@ -491,7 +327,7 @@ int cmdDelayMargin(const Args& a, std::ostream& out) {
 
 std::vector<double> levelList(const Args& a) {
   if (!a.has("levels")) return {};
-  const std::vector<double> v = numberList(a, "levels", 0);
+  const std::vector<double> v = a.list("levels", 0);
   for (double x : v)
     if (!(x > 0.0) || x > 100.0)
       throw UsageError("flag --levels = '" + a.get("levels") + "': " + jnum(x) +
@@ -501,8 +337,8 @@ std::vector<double> levelList(const Args& a) {
 
 int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
   LoopOptions o = loopOptions(a);
-  const double P2 = number(a, "ppsi2");
-  const delay_stability::GridAxis py = gridAxis(a, "py"), p1 = gridAxis(a, "ppsi1");
+  const double P2 = a.number("ppsi2");
+  const delay_stability::GridAxis py = a.axis("py"), p1 = a.axis("ppsi1");
   const std::vector<double> levels = levelList(a);
   const std::string outFile = a.get("out");
   const int threads = threadsFlag(a);
@@ -537,7 +373,7 @@ int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
       rc = 1;
     }
   }
-  if (a.json) {
+  if (a.flag("json")) {
     out << "{" << marginJson(pts, levels) << ", \"seconds\": " << jnum(secs)
         << ", \"threads\": " << threads << ", \"out\": " << jstr(outFile)
         << ", \"Ppsi2\": " << jnum(P2) << ", \"speed\": " << jnum(m.speed())
@@ -548,31 +384,86 @@ int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
   return rc;
 }
 
+int cmdRootsTool(const Args& a, std::ostream& out, std::ostream& /*err*/) {
+  return cmdRoots(a, out);
+}
+int cmdDelayMarginTool(const Args& a, std::ostream& out, std::ostream& /*err*/) {
+  return cmdDelayMargin(a, out);
+}
+
+const delay_stability::cli::Tool& tool() {
+  static const delay_stability::cli::Tool t = [] {
+    delay_stability::cli::Tool t;
+    t.name = "trailer_stability";
+    t.usage = kUsage;
+    t.aliases = {{"optimise", "optimize"}};
+    t.commands.push_back(
+        {"roots",
+         "  trailer_stability roots    --params F --speed V --gains PY,Ppsi1,Ppsi2 [--delay TAU]\n"
+         "                             [--filter T_f] [--sample T_s] [--lag T_a] [--count K] "
+         "[--json]\n",
+         {"params", "speed", "gains", "delay", "filter", "sample", "lag", "count"},
+         {"json"},
+         {},
+         cmdRootsTool});
+    t.commands.push_back(
+        {"optimize",
+         "  trailer_stability optimize --params F --speed V --ppsi2 P [--delay TAU] [--filter "
+         "T_f]\n"
+         "                             [--sample T_s] [--lag T_a] [--py A:B[:N]] [--ppsi1 "
+         "A:B[:N]]\n"
+         "                             [--json]\n",
+         {"params", "speed", "ppsi2", "delay", "filter", "sample", "lag", "py", "ppsi1"},
+         {"json"},
+         {},
+         cmdOptimize});
+    t.commands.push_back(
+        {"chart",
+         "  trailer_stability chart    --params F --speed V --ppsi2 P --py A:B:N --ppsi1 A:B:N\n"
+         "                             [--delay TAU] [--filter T_f] [--sample T_s] [--lag T_a]\n"
+         "                             --out chart.csv [--png chart.png] [--threads T] [--json]\n",
+         {"params", "speed", "ppsi2", "py", "ppsi1", "delay", "filter", "sample", "lag", "out",
+          "png", "threads"},
+         {"json"},
+         {},
+         cmdChart});
+    t.commands.push_back(
+        {"boundary",
+         "  trailer_stability boundary --params F --speed V --ppsi2 P --py A:B --ppsi1 A:B\n"
+         "                             [--delay TAU] [--filter T_f] [--sample T_s] [--lag T_a]\n"
+         "                             --out boundary.csv [--json]\n",
+         {"params", "speed", "ppsi2", "py", "ppsi1", "delay", "filter", "sample", "lag", "out"},
+         {"json"},
+         {},
+         cmdBoundary});
+    t.commands.push_back({"delay-margin",
+                          "  trailer_stability delay-margin --params F --speed V --gains "
+                          "PY,Ppsi1,Ppsi2 [--filter T_f]\n"
+                          "                             [--lag T_a] [--json]\n",
+                          {"params", "speed", "gains", "filter", "lag"},
+                          {"json"},
+                          {},
+                          cmdDelayMarginTool});
+    t.commands.push_back({"margin-chart",
+                          "  trailer_stability margin-chart --params F --speed V --ppsi2 P --py "
+                          "A:B:N --ppsi1 A:B:N\n"
+                          "                             [--filter T_f] [--lag T_a] [--levels "
+                          "t1,t2,...] --out m.csv\n"
+                          "                             [--png m.png] [--threads T] [--json]\n",
+                          {"params", "speed", "ppsi2", "py", "ppsi1", "filter", "lag", "levels",
+                           "out", "png", "threads"},
+                          {"json"},
+                          {},
+                          cmdMarginChart});
+    return t;
+  }();
+  return t;
+}
+
 }  // namespace
 
 int runTrailerStability(int argc, char** argv, std::ostream& out, std::ostream& err) {
-  try {
-    const Args a = parse(argc, argv);
-    if (a.command == "help") {
-      out << kUsage;
-      return 0;
-    }
-    if (a.command == "roots") return cmdRoots(a, out);
-    if (a.command == "optimize") return cmdOptimize(a, out, err);
-    if (a.command == "boundary") return cmdBoundary(a, out, err);
-    if (a.command == "delay-margin") return cmdDelayMargin(a, out);
-    if (a.command == "margin-chart") return cmdMarginChart(a, out, err);
-    return cmdChart(a, out, err);
-  } catch (const UsageError& e) {
-    err << "trailer_stability: " << e.what() << "\n" << kUsage;
-    return 2;
-  } catch (const ParamError& e) {
-    err << "trailer_stability: bad parameter '" << e.key() << "': " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    err << "trailer_stability: error: " << e.what() << "\n";
-    return 1;
-  }
+  return delay_stability::cli::runTool(tool(), argc, argv, out, err);
 }
 
 }  // namespace trailer_control
