@@ -14,6 +14,8 @@
 #include <sstream>
 #include <thread>
 
+#include "delay_stability/cli.h"
+#include "delay_stability/json_writer.h"
 #include "delay_stability/parallel_for.h"
 #include "delay_stability/tool_process.h"
 #include "trailer_dynamics/car_trailer_params.h"
@@ -24,9 +26,7 @@ namespace {
 
 using sim_core::ParamError;
 
-struct UsageError : std::runtime_error {  // exit status 2
-  using std::runtime_error::runtime_error;
-};
+using delay_stability::cli::UsageError;  // exit status 2
 
 const char* kUsage =
     "usage:\n"
@@ -350,22 +350,8 @@ BatchRunOptions runOptions(const Args& a) {
   return o;
 }
 
-std::string jstr(const std::string& v) {
-  std::string o = "\"";
-  for (char c : v) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    o += c;
-  }
-  return o + "\"";
-}
-
-std::string jnum(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream s;
-  s << std::setprecision(15) << v;
-  return s.str();
-}
+std::string jstr(const std::string& v) { return delay_stability::jsonString(v); }
+std::string jnum(double v) { return delay_stability::jsonNumber(v, 15); }
 
 bool onPath(const std::string& exe) {
   const char* path = std::getenv("PATH");
