@@ -1,4 +1,4 @@
-// D-subdivision tracing and region assembly. See include/trailer_control/d_boundary.h.
+// D-subdivision tracing and region assembly. See delay_stability/d_boundary.h.
 #include "delay_stability/d_boundary.h"
 
 #include <Eigen/LU>

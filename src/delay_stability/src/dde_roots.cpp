@@ -1,5 +1,5 @@
 // Rank-one Chebyshev collocation of the infinitesimal generator plus Newton refinement.
-// See include/trailer_control/dde_roots.h for the contract.
+// See delay_stability/dde_roots.h for the contract.
 #include "delay_stability/dde_roots.h"
 
 #include <Eigen/Eigenvalues>

@@ -1,4 +1,4 @@
-// Spectral analyses of paper 003 that use the shared root engine (trailer_control/dde_roots.h):
+// Spectral analyses of paper 003 that use the shared root engine (delay_stability/dde_roots.h):
 // decay-rate optimum against eq. (41), Stepan's count against the spectral count, the fast chart
 // against per-point engine solves, eq. (44), and the delayed simulation against the rightmost root.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // Delay margins of the 2-state VSC loop (paper 003, eqs. 18-21): the VSC assembly of the generic
-// delay-margin engine (trailer_control/delay_margin.h). The plant matrix is the completely
+// delay-margin engine (delay_stability/delay_margin.h). The plant matrix is the completely
 // linearised (13) or the Jacobian (35) at the equilibrium; the feedback B = [0 0; k_v -k_r] is
 // rank one (b = [0, 1], k = [k_v, -k_r]) and affine in (k_v, k_r).
 #pragma once
