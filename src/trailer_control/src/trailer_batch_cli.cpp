@@ -14,6 +14,9 @@
 #include <sstream>
 #include <thread>
 
+#include "delay_stability/cli.h"
+#include "delay_stability/json_writer.h"
+#include "delay_stability/parallel_for.h"
 #include "delay_stability/tool_process.h"
 #include "trailer_dynamics/car_trailer_params.h"
 
@@ -23,9 +26,7 @@ namespace {
 
 using sim_core::ParamError;
 
-struct UsageError : std::runtime_error {  // exit status 2
-  using std::runtime_error::runtime_error;
-};
+using delay_stability::cli::UsageError;  // exit status 2
 
 const char* kUsage =
     "usage:\n"
@@ -349,22 +350,8 @@ BatchRunOptions runOptions(const Args& a) {
   return o;
 }
 
-std::string jstr(const std::string& v) {
-  std::string o = "\"";
-  for (char c : v) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    o += c;
-  }
-  return o + "\"";
-}
-
-std::string jnum(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream s;
-  s << std::setprecision(15) << v;
-  return s.str();
-}
+std::string jstr(const std::string& v) { return delay_stability::jsonString(v); }
+std::string jnum(double v) { return delay_stability::jsonNumber(v, 15); }
 
 bool onPath(const std::string& exe) {
   const char* path = std::getenv("PATH");
@@ -382,27 +369,6 @@ std::string plotScript() {
   return delay_stability::findToolScript("trailer_control", "plot_batch.py", "TRAILER_BATCH_PLOT");
 }
 
-class Progress {
- public:
-  Progress(std::ostream& err, std::string what) : err_(err), what_(std::move(what)) {}
-  void operator()(long done, long total) {
-    const auto now = std::chrono::steady_clock::now();
-    if (done < total && now - last_ < std::chrono::milliseconds(1000)) return;
-    last_ = now;
-    const double el = std::chrono::duration<double>(now - t0_).count();
-    const double eta = done > 0 ? el * static_cast<double>(total - done) / done : 0.0;
-    err_ << what_ << ": " << done << "/" << total << " runs (" << std::fixed << std::setprecision(1)
-         << 100.0 * done / std::max(1L, total) << "%), elapsed " << el << " s, ETA " << eta
-         << " s\n"
-         << std::defaultfloat << std::flush;
-  }
-
- private:
-  std::ostream& err_;
-  std::string what_;
-  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now(), last_ = t0_;
-};
-
 }  // namespace
 
 int batchRun(const BatchRunOptions& o, std::ostream& out, std::ostream& err) {
@@ -415,9 +381,11 @@ int batchRun(const BatchRunOptions& o, std::ostream& out, std::ostream& err) {
       throw UsageError("flag --out: cannot write '" + o.out + "'");
   }
   const auto t0 = std::chrono::steady_clock::now();
-  Progress progress(
-      err, def.command + (o.N > 1 ? " shard " + std::to_string(o.K) + "/" + std::to_string(o.N)
-                                  : std::string()));
+  delay_stability::ProgressEta progress(
+      err,
+      def.command +
+          (o.N > 1 ? " shard " + std::to_string(o.K) + "/" + std::to_string(o.N) : std::string()),
+      "runs");
   BatchProgress bp;
   bp.callback = [&progress](long d, long t) { progress(d, t); };
   const std::vector<RowResult> rows = runRows(def, range, o.threads, bp);
