@@ -54,8 +54,11 @@ std::optional<State> toModelState(const trailer_msgs::CarTrailerState& s) {
 
 StateOutputs::StateOutputs(ros::NodeHandle& nh, const std::string& child_frame, bool publish_tf)
     : child_frame_(child_frame), publish_tf_(publish_tf) {
-  // A deep queue: a recorder must not lose states when the plant runs faster than real time.
-  state_pub_ = nh.advertise<trailer_msgs::CarTrailerState>("state", 1000);
+  // A deep queue [messages]: a recorder or observer outside the lockstep loop must not lose
+  // states when the plant runs faster than it can read, also on a loaded machine (1000 lost
+  // 14 000 states of a lockstep run at load 12). 100 000 states are 100 s of sim at 1 kHz,
+  // about 12 MB per subscriber that falls that far behind.
+  state_pub_ = nh.advertise<trailer_msgs::CarTrailerState>("state", 100000);
   odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 10);
   joint_pub_ = nh.advertise<sensor_msgs::JointState>("joint_states", 10);
 }
