@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "delay_stability/json_writer.h"
 #include "delay_stability/parallel_for.h"
 #include "trailer_control/git_revision.h"
 #include "trailer_dynamics/car_trailer_params.h"
@@ -209,22 +210,7 @@ std::string BatchDefinition::header() const {
 
 namespace {
 
-std::string jstr(const std::string& v) {
-  std::string o = "\"";
-  for (char c : v) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else {
-      o += c;
-    }
-  }
-  return o + "\"";
-}
+using delay_stability::jsonString;
 
 std::string exact(double v) {  // round-trip text of a double
   char buf[64];
@@ -255,16 +241,16 @@ std::string BatchDefinition::definitionJson() const {
   if (command == "sweep") {
     o << "{\"vary\": [";
     for (std::size_t i = 0; i < axes.size(); ++i) {
-      o << (i ? ", " : "") << "{\"name\": " << jstr(axes[i].name)
+      o << (i ? ", " : "") << "{\"name\": " << jsonString(axes[i].name)
         << ", \"from\": " << exact(axes[i].axis.lo) << ", \"to\": " << exact(axes[i].axis.hi)
         << ", \"n\": " << axes[i].axis.n << "}";
     }
     o << "]}";
   } else {
-    o << "{\"runs\": " << runs << ", \"seed\": " << seed << ", \"dist\": " << jstr(toString(dist))
-      << ", \"perturb\": [";
+    o << "{\"runs\": " << runs << ", \"seed\": " << seed
+      << ", \"dist\": " << jsonString(toString(dist)) << ", \"perturb\": [";
     for (std::size_t i = 0; i < perturbations.size(); ++i) {
-      o << (i ? ", " : "") << "{\"key\": " << jstr(perturbations[i].key)
+      o << (i ? ", " : "") << "{\"key\": " << jsonString(perturbations[i].key)
         << ", \"rel\": " << exact(perturbations[i].rel) << "}";
     }
     o << "]}";
@@ -349,12 +335,12 @@ std::string metaJson(const BatchDefinition& def, int K, int N, RowRange range,
   std::ostringstream o;
   o << "{\n"
     << "  \"format\": \"trailer_batch/1\",\n"
-    << "  \"command\": " << jstr(def.command) << ",\n"
+    << "  \"command\": " << jsonString(def.command) << ",\n"
     << "  \"definition\": " << def.definitionJson() << ",\n"
-    << "  \"parameter_hash\": " << jstr(def.parameterHash()) << ",\n"
-    << "  \"header\": " << jstr(def.header()) << ",\n"
+    << "  \"parameter_hash\": " << jsonString(def.parameterHash()) << ",\n"
+    << "  \"header\": " << jsonString(def.header()) << ",\n"
     << "  \"rows\": " << def.rows() << ",\n"
-    << "  \"git_revision\": " << jstr(git_revision) << ",\n"
+    << "  \"git_revision\": " << jsonString(git_revision) << ",\n"
     << "  \"shard\": {\"K\": " << K << ", \"N\": " << N << ", \"begin\": " << range.begin
     << ", \"end\": " << range.end << "}\n"
     << "}\n";
