@@ -190,11 +190,14 @@ def run(mode, command):
     elif mode == "auto":
         use_software(env)
     stopping = []
+    pending = []  # signals that came before Popen returned, when there was no child to tell
     child = None
 
     def forward(sig, _frame):
         stopping.append(sig)
-        if child is not None and child.poll() is None:
+        if child is None:
+            pending.append(sig)
+        elif child.poll() is None:
             try:
                 child.send_signal(sig)
             except OSError:
@@ -207,6 +210,15 @@ def run(mode, command):
     except OSError as e:
         say("cannot run %s: %s" % (command[0], e))
         return 127
+    # The child may already run (and answer) before Popen returns: a stop asked for in that
+    # moment is passed on now, or it would be lost and this process would wait forever.
+    while pending:
+        sig = pending.pop(0)
+        if child.poll() is None:
+            try:
+                child.send_signal(sig)
+            except OSError:
+                pass
     while True:
         try:
             status = child.wait()

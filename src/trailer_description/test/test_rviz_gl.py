@@ -295,6 +295,37 @@ class WrapperProcessTest(unittest.TestCase):
         with open(mark) as f:
             self.assertEqual(f.read().strip(), "INT")
 
+    def test_a_stop_while_the_child_starts_is_not_lost(self):
+        # The child may run before Popen has returned in the wrapper. A SIGINT in that moment
+        # found no child to pass it on to, and the wrapper then waited forever (seen under
+        # load). Here the SIGINT comes, deterministically, inside Popen, after the child exists.
+        mark = os.path.join(self.tmp, "got_int")
+        child = ('trap "echo INT > %s; exit 0" INT; while :; do sleep 0.05; done' % mark)
+        driver = "\n".join([
+            "import importlib.util, os, signal, subprocess, sys, time",
+            "spec = importlib.util.spec_from_file_location('rviz_gl', %r)" % SCRIPT,
+            "m = importlib.util.module_from_spec(spec); spec.loader.exec_module(m)",
+            "real = subprocess.Popen",
+            "def late_popen(*a, **k):",
+            "    p = real(*a, **k)",
+            "    time.sleep(0.5)  # the child's shell has set its trap",
+            "    os.kill(os.getpid(), signal.SIGINT)",
+            "    return p",
+            "m.subprocess.Popen = late_popen",
+            "sys.exit(m.run('false', ['/bin/sh', '-c', %r]))" % child])
+        p = subprocess.Popen([sys.executable, "-c", driver], env=self.env(),
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             universal_newlines=True)
+        try:
+            out, err = p.communicate(timeout=20)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.communicate()
+            self.fail("a SIGINT that came while Popen returned was lost")
+        self.assertEqual(p.returncode, 0, err)
+        with open(mark) as f:
+            self.assertEqual(f.read().strip(), "INT")
+
     def test_child_dies_with_a_killed_wrapper(self):
         pidfile = os.path.join(self.tmp, "child.pid")
         p = subprocess.Popen([SCRIPT, "--software-gl", "false", "/bin/sh", "-c",
