@@ -50,12 +50,12 @@ add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 target_link_libraries(${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
 # Nodes (executables rig_driver and rig_emulator).
-add_executable(${PROJECT_NAME}_node src/rig_driver_node.cpp)
+add_executable(${PROJECT_NAME}_node src/driver_node.cpp)
 set_target_properties(${PROJECT_NAME}_node PROPERTIES OUTPUT_NAME ${PROJECT_NAME} PREFIX "")
 target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
-add_executable(${PROJECT_NAME}_emulator_node src/rig_emulator_node.cpp)
+add_executable(${PROJECT_NAME}_emulator_node src/emulator_node.cpp)
 set_target_properties(${PROJECT_NAME}_emulator_node PROPERTIES OUTPUT_NAME rig_emulator PREFIX "")
 target_link_libraries(${PROJECT_NAME}_emulator_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_emulator_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
