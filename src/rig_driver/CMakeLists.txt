@@ -27,7 +27,7 @@ generate_dynamic_reconfigure_options(cfg/DriverReconfigure.cfg cfg/EmulatorRecon
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure geometry_msgs nav_msgs
     rig_rt roscpp sensor_msgs sim_core sim_ros std_msgs std_srvs tf2_ros trailer_dynamics
     trailer_msgs
@@ -49,21 +49,25 @@ add_library(${PROJECT_NAME}_core
 add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 target_link_libraries(${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
-# Nodes (executables rig_driver and rig_emulator).
-add_executable(${PROJECT_NAME}_node src/driver_node.cpp)
-set_target_properties(${PROJECT_NAME}_node PROPERTIES OUTPUT_NAME ${PROJECT_NAME} PREFIX "")
-target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+# ROS side: the driver and emulator node classes (include/rig_driver/*_node.h).
+add_library(${PROJECT_NAME}_ros src/driver_node.cpp src/emulator_node.cpp)
+add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
-add_executable(${PROJECT_NAME}_emulator_node src/emulator_node.cpp)
+# Nodes (executables rig_driver and rig_emulator): thin mains in nodes/.
+add_executable(${PROJECT_NAME}_node nodes/rig_driver.cpp)
+set_target_properties(${PROJECT_NAME}_node PROPERTIES OUTPUT_NAME ${PROJECT_NAME} PREFIX "")
+target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+
+add_executable(${PROJECT_NAME}_emulator_node nodes/rig_emulator.cpp)
 set_target_properties(${PROJECT_NAME}_emulator_node PROPERTIES OUTPUT_NAME rig_emulator PREFIX "")
-target_link_libraries(${PROJECT_NAME}_emulator_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_emulator_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+target_link_libraries(${PROJECT_NAME}_emulator_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 
 catkin_install_python(PROGRAMS scripts/rig_calibrate
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_emulator_node ${PROJECT_NAME}_node
+  ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

@@ -1,13 +1,6 @@
-// rig_emulator node: the ROS side of the emulated rig. The rig itself is the rig_rt program
-// (--hal sim, its own process, rig_driver's emulator.launch starts it): one implementation of
-// the rig's behaviour. This node forwards the emulator's services and fault settings to
-// rig_rt's control socket and publishes its telemetry:
-//   ~truth (trailer_msgs/CarTrailerState, delta = the servo's actual position), ~servo_target
-//   (std_msgs/Float64 [rad]), ~armed (std_msgs/Bool: the PC's arm flag as the rig holds it);
-//   services ~link_drop, ~estop_button (std_srvs/SetBool), ~reset (trailer_msgs/SetState);
-//   dynamic_reconfigure: fault injection (seeded with ~fault/*, ~command_fault/*).
-//   ~rig_port: the rig's UDP port, read from ~port_file when given.
-// A restarted rig_rt is found again (hello) and gets the fault settings again.
+// The rig_emulator node (see rig_driver/emulator_node.h).
+#include "rig_driver/emulator_node.h"
+
 #include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
@@ -36,9 +29,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-class EmulatorNode {
+}  // namespace
+
+class EmulatorNode::Impl {
  public:
-  EmulatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+  Impl(ros::NodeHandle nh, ros::NodeHandle pnh)
       : nh_(nh),
         pnh_(pnh),
         p_(emulatorNodeParamsFromMap(sim_ros::loadParamMap(pnh))),
@@ -67,9 +62,9 @@ class EmulatorNode {
       if (f >> port) pnh_.setParam("rig_port", port);
     }
 
-    srv_drop_ = pnh_.advertiseService("link_drop", &EmulatorNode::onLinkDrop, this);
-    srv_estop_ = pnh_.advertiseService("estop_button", &EmulatorNode::onEstopButton, this);
-    srv_reset_ = pnh_.advertiseService("reset", &EmulatorNode::onReset, this);
+    srv_drop_ = pnh_.advertiseService("link_drop", &Impl::onLinkDrop, this);
+    srv_estop_ = pnh_.advertiseService("estop_button", &Impl::onEstopButton, this);
+    srv_reset_ = pnh_.advertiseService("reset", &Impl::onReset, this);
     reconfigure_ =
         std::make_unique<dynamic_reconfigure::Server<rig_driver::EmulatorReconfigureConfig>>(
             reconfigure_mutex_, pnh_);
@@ -100,7 +95,7 @@ class EmulatorNode {
              p_.control_socket.c_str(), V_.load(), meas_faults_.loss, int(meas_faults_.link_drop));
   }
 
-  ~EmulatorNode() {
+  ~Impl() {
     stop_ = true;
     if (reader_.joinable()) reader_.join();
   }
@@ -255,23 +250,9 @@ class EmulatorNode {
   std::thread reader_;
 };
 
-}  // namespace
-}  // namespace rig_driver
+EmulatorNode::EmulatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : impl_(std::make_unique<Impl>(nh, pnh)) {}
 
-int main(int argc, char** argv) {
-  ros::init(argc, argv, "rig_emulator");
-  ros::NodeHandle nh, pnh("~");
-  std::unique_ptr<rig_driver::EmulatorNode> node;
-  try {
-    node = std::make_unique<rig_driver::EmulatorNode>(nh, pnh);
-  } catch (const sim_core::ParamError& e) {
-    ROS_FATAL("rig_emulator: bad parameter: %s", e.what());
-    return 2;
-  } catch (const std::runtime_error& e) {
-    ROS_FATAL("rig_emulator: %s", e.what());
-    return 1;
-  }
-  ros::spin();
-  node.reset();
-  return 0;
-}
+EmulatorNode::~EmulatorNode() = default;
+
+}  // namespace rig_driver
