@@ -10,7 +10,7 @@ catkin_package(CATKIN_DEPENDS rosbag roscpp topic_tools)
 
 include_directories(include ${catkin_INCLUDE_DIRS})
 add_library(${PROJECT_NAME}_core src/recorder_options.cpp)
-add_executable(recorder nodes/recorder.cpp)
+add_executable(recorder src/recorder.cpp)
 target_link_libraries(recorder ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 install(TARGETS ${PROJECT_NAME}_core recorder
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -59,10 +59,10 @@ add_executable(vsc_stability nodes/vsc_stability.cpp)
 target_link_libraries(vsc_stability ${PROJECT_NAME}_cli)
 
 # Nodes (thin: parameters, topics, dynamic_reconfigure; the work is in the core).
-add_executable(vsc_plant nodes/vsc_plant.cpp)
+add_executable(vsc_plant src/plant_node.cpp)
 add_dependencies(vsc_plant ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 target_link_libraries(vsc_plant ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_executable(vsc_controller nodes/vsc_controller.cpp)
+add_executable(vsc_controller src/controller_node.cpp)
 add_dependencies(vsc_controller ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 target_link_libraries(vsc_controller ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
