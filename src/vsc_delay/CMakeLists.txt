@@ -24,7 +24,7 @@ generate_dynamic_reconfigure_options(cfg/VscPlant.cfg cfg/VscController.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_cli ${PROJECT_NAME}_core
+  LIBRARIES ${PROJECT_NAME}_cli ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   CATKIN_DEPENDS delay_stability dynamic_reconfigure geometry_msgs nav_msgs roscpp sim_core sim_ros
                  std_msgs std_srvs tf2_ros trailer_msgs
   DEPENDS EIGEN3
@@ -58,15 +58,17 @@ target_link_libraries(${PROJECT_NAME}_cli ${PROJECT_NAME}_core)
 add_executable(vsc_stability nodes/vsc_stability.cpp)
 target_link_libraries(vsc_stability ${PROJECT_NAME}_cli)
 
-# Nodes (thin: parameters, topics, dynamic_reconfigure; the work is in the core).
-add_executable(vsc_plant src/plant_node.cpp)
-add_dependencies(vsc_plant ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
-target_link_libraries(vsc_plant ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_executable(vsc_controller src/controller_node.cpp)
-add_dependencies(vsc_controller ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
-target_link_libraries(vsc_controller ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+# ROS side: the plant and controller node classes (parameters, topics, dynamic_reconfigure; the
+# work is in the core), and their thin mains in nodes/.
+add_library(${PROJECT_NAME}_ros src/controller_node.cpp src/plant_node.cpp)
+add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_executable(vsc_plant nodes/vsc_plant.cpp)
+target_link_libraries(vsc_plant ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+add_executable(vsc_controller nodes/vsc_controller.cpp)
+target_link_libraries(vsc_controller ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 
-install(TARGETS ${PROJECT_NAME}_cli ${PROJECT_NAME}_core
+install(TARGETS ${PROJECT_NAME}_cli ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}

@@ -1,9 +1,6 @@
-// Delayed yaw-moment controller node of paper 003: eq. (7) with the gains scaled by I_z (eq. 19),
-// the delay through the shared sim_core::DelayBuffer. Answers every vsc/state
-// (trailer_msgs/VehicleState) once with vsc/yaw_moment (trailer_msgs/YawMoment, state_stamp =
-// the state's stamp: lockstep key). Non-finite states are answered with the safe M_z = 0; a state
-// after a gap longer than ~state_timeout, or with an older stamp (plant reset), restarts the
-// history. dynamic_reconfigure: enable, k_v, k_r, tau, equilibrium_auto, v0, r0.
+// The ControllerNode class (see vsc_delay/controller_node.h).
+#include "vsc_delay/controller_node.h"
+
 #include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
 #include <trailer_msgs/VehicleState.h>
@@ -26,9 +23,9 @@ namespace vsc_delay {
 using sim_core::checkedParam;
 using sim_core::Range;
 
-class ControllerNode {
+class ControllerNode::Impl {
  public:
-  ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  Impl(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
     const sim_core::ParamMap map = sim_ros::loadParamMap(pnh_);
     params_ = VscParams::fromParams(map);
     model_ = std::make_unique<BicycleModel>(params_, tyreKindFromParams(map));
@@ -40,8 +37,7 @@ class ControllerNode {
     accepted_ = ctl_->settings();
 
     pub_ = nh_.advertise<trailer_msgs::YawMoment>("vsc/yaw_moment", 10);
-    sub_ = nh_.subscribe("vsc/state", 10, &ControllerNode::onState, this,
-                         ros::TransportHints().tcpNoDelay());
+    sub_ = nh_.subscribe("vsc/state", 10, &Impl::onState, this, ros::TransportHints().tcpNoDelay());
 
     reconfigure_ = std::make_unique<dynamic_reconfigure::Server<VscControllerConfig>>(
         reconfigure_mutex_, pnh_);
@@ -158,19 +154,9 @@ class ControllerNode {
   long non_finite_ = 0;
 };
 
-}  // namespace vsc_delay
+ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : impl_(std::make_unique<Impl>(nh, pnh)) {}
 
-int main(int argc, char** argv) {
-  ros::init(argc, argv, "vsc_controller");
-  try {
-    vsc_delay::ControllerNode node(ros::NodeHandle(), ros::NodeHandle("~"));
-    ros::spin();
-  } catch (const sim_core::ParamError& e) {
-    ROS_FATAL("vsc_controller: %s", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    ROS_FATAL("vsc_controller: %s", e.what());
-    return 1;
-  }
-  return 0;
-}
+ControllerNode::~ControllerNode() = default;
+
+}  // namespace vsc_delay

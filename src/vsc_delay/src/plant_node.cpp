@@ -1,10 +1,6 @@
-// Plant node of paper 003: the bicycle model with PAC2002 (or linear) tyres and the yaw moment of
-// the stability controller, driven by sim_ros::SimLoop (owns /clock with use_sim_time,
-// pacing, lockstep). Publishes vsc/state (trailer_msgs/VehicleState), vsc/odom and the tf
-// odom -> vsc_base_link; subscribes vsc/yaw_moment (trailer_msgs/YawMoment), vsc/steer and
-// vsc/speed (std_msgs/Float64, the driver); dynamic_reconfigure for u, delta, pacing; services
-// ~pause (std_srvs/SetBool, true = hold) and ~reset (std_srvs/Trigger: time restarts at 0 from
-// the start state for the current delta and u, the perturbation armed again).
+// The PlantNode class (see vsc_delay/plant_node.h).
+#include "vsc_delay/plant_node.h"
+
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -30,9 +26,9 @@
 
 namespace vsc_delay {
 
-class PlantNode {
+class PlantNode::Impl {
  public:
-  PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  Impl(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
     const sim_core::ParamMap map = sim_ros::loadParamMap(pnh_);
     params_ = VscParams::fromParams(map);
     cfg_ = PlantSettings::fromParams(map);
@@ -44,8 +40,8 @@ class PlantNode {
     // A deep queue: a recorder must not lose states when the plant runs faster than real time.
     state_pub_ = nh_.advertise<trailer_msgs::VehicleState>("vsc/state", 1000);
     odom_pub_ = nh_.advertise<nav_msgs::Odometry>("vsc/odom", 50);
-    steer_sub_ = nh_.subscribe("vsc/steer", 10, &PlantNode::onSteer, this);
-    speed_sub_ = nh_.subscribe("vsc/speed", 10, &PlantNode::onSpeed, this);
+    steer_sub_ = nh_.subscribe("vsc/steer", 10, &Impl::onSteer, this);
+    speed_sub_ = nh_.subscribe("vsc/speed", 10, &Impl::onSpeed, this);
 
     sim_ros::SimLoop::Options o;
     o.dt = cfg_.dt;
@@ -64,9 +60,9 @@ class PlantNode {
       ros::shutdown();
     };
     loop_ = std::make_unique<sim_ros::SimLoop>(nh_, o, h);
-    mz_sub_ = loop_->subscribeCommand(nh_, "vsc/yaw_moment", &PlantNode::onYawMoment, this);
-    pause_srv_ = pnh_.advertiseService("pause", &PlantNode::onPause, this);
-    reset_srv_ = pnh_.advertiseService("reset", &PlantNode::onReset, this);
+    mz_sub_ = loop_->subscribeCommand(nh_, "vsc/yaw_moment", &Impl::onYawMoment, this);
+    pause_srv_ = pnh_.advertiseService("pause", &Impl::onPause, this);
+    reset_srv_ = pnh_.advertiseService("reset", &Impl::onReset, this);
 
     reconfigure_ =
         std::make_unique<dynamic_reconfigure::Server<VscPlantConfig>>(reconfigure_mutex_, pnh_);
@@ -81,7 +77,7 @@ class PlantNode {
              cfg_.lockstep ? "on" : "off");
     loop_->start(0.0);
   }
-  ~PlantNode() {
+  ~Impl() {
     if (loop_) loop_->stop();
   }
 
@@ -263,19 +259,9 @@ class PlantNode {
   long rejected_ = 0;
 };
 
-}  // namespace vsc_delay
+PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : impl_(std::make_unique<Impl>(nh, pnh)) {}
 
-int main(int argc, char** argv) {
-  ros::init(argc, argv, "vsc_plant");
-  try {
-    vsc_delay::PlantNode node(ros::NodeHandle(), ros::NodeHandle("~"));
-    ros::spin();
-  } catch (const sim_core::ParamError& e) {
-    ROS_FATAL("vsc_plant: %s", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    ROS_FATAL("vsc_plant: %s", e.what());
-    return 1;
-  }
-  return 0;
-}
+PlantNode::~PlantNode() = default;
+
+}  // namespace vsc_delay
