@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.10)
 project(launch_configs)
 
 # Launch files, parameter sets, the run-info publisher and the bag analysis (python), and the
-# lossless recorder (C++: launch_configs_core parses its command line, no ROS; nodes/recorder).
+# lossless recorder (C++: launch_configs_core parses its command line, no ROS; the Recorder
+# class in src/recorder.cpp, its main in nodes/recorder.cpp).
 find_package(catkin REQUIRED COMPONENTS rosbag roscpp topic_tools)
 
 catkin_python_setup()
@@ -10,7 +11,7 @@ catkin_package(CATKIN_DEPENDS rosbag roscpp topic_tools)
 
 include_directories(include ${catkin_INCLUDE_DIRS})
 add_library(${PROJECT_NAME}_core src/recorder_options.cpp)
-add_executable(recorder src/recorder.cpp)
+add_executable(recorder nodes/recorder.cpp src/recorder.cpp)
 target_link_libraries(recorder ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 install(TARGETS ${PROJECT_NAME}_core recorder
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
