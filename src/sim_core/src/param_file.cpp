@@ -44,6 +44,7 @@ ParamMap parseParamYaml(const std::string& text, const std::string& origin) {
                                  "' must be a YAML map with the keys at the top level");
   }
   ParamMap out;
+  out.origin = origin;
   flatten(root, "", out);
   return out;
 }

@@ -82,3 +82,90 @@ TEST(ParamMap, ChoicesAndText) {
   EXPECT_NE(errorOf("num", [&] { textParam(m, "num", ""); }).find("is a number"),
             std::string::npos);
 }
+
+TEST(UnknownKeys, EditDistanceIgnoresCaseAndCountsTranspositions) {
+  EXPECT_EQ(keyDistance("lockstep", "lockstep"), 0u);
+  EXPECT_EQ(keyDistance("lockstepp", "lockstep"), 1u);  // an insertion
+  EXPECT_EQ(keyDistance("lokcstep", "lockstep"), 1u);   // two neighbours swapped
+  EXPECT_EQ(keyDistance("c_f", "C_F"), 0u);             // case is ignored
+  EXPECT_EQ(keyDistance("dt", "tau"), 3u);
+  EXPECT_EQ(keyDistance("", "abc"), 3u);
+  EXPECT_EQ(keyDistance("kitten", "sitting"), 3u);
+}
+
+TEST(UnknownKeys, NearestKeyOnlyWhenReasonablyClose) {
+  const std::set<std::string> keys = {"dt", "duration", "lockstep", "lockstep_timeout", "V"};
+  EXPECT_EQ(nearestKey("lockstepp", keys), "lockstep");
+  EXPECT_EQ(nearestKey("lockstep_timout", keys), "lockstep_timeout");
+  EXPECT_EQ(nearestKey("durtaion", keys), "duration");
+  EXPECT_EQ(nearestKey("DT", keys), "dt");
+  EXPECT_EQ(nearestKey("v", keys), "V");
+  // Far from every key: no suggestion. ("dx" is 1 edit from "dt", allowed for 2 characters.)
+  EXPECT_EQ(nearestKey("publish_every", keys), "");
+  EXPECT_EQ(nearestKey("xyz", keys), "");
+  EXPECT_EQ(nearestKey("dx", keys), "dt");
+  EXPECT_EQ(nearestKey("lxxxstep", keys), "");  // 3 edits, 8 characters allow 2
+  EXPECT_EQ(nearestKey("lockstepp", {}), "");
+}
+
+TEST(UnknownKeys, EveryReadRecordsItsKeyPresentOrNot) {
+  ParamMap m;
+  m.origin = "/trailer_plant";
+  m.numbers = {{"lockstepp", 1.0}, {"dt", 0.001}};
+  EXPECT_EQ(m.unknownKeys(), (std::vector<std::string>{"dt", "lockstepp"}));
+  checkedParam(m, "dt", Range::positive(), 0.001);
+  checkedParam(m, "lockstep", Range::closed(0, 1), 0.0);  // absent: known all the same
+  EXPECT_EQ(m.knownKeys(), (std::set<std::string>{"dt", "lockstep"}));
+  EXPECT_EQ(m.unknownKeys(), (std::vector<std::string>{"lockstepp"}));
+  EXPECT_EQ(errorOf("lockstepp", [&] { rejectUnknownKeys(m); }),
+            "unknown parameter key 'lockstepp' in /trailer_plant (did you mean 'lockstep'?)");
+}
+
+TEST(UnknownKeys, FarKeysListTheAllowedOnes) {
+  ParamMap m;
+  m.origin = "vehicle.yaml";
+  m.numbers = {{"m1", 1.0}, {"wheelbase", 2.7}};
+  checkedParam(m, "m1", Range::positive());
+  checkedParam(m, "m2", Range::positive(), 1.0);
+  EXPECT_EQ(errorOf("wheelbase", [&] { rejectUnknownKeys(m); }),
+            "unknown parameter key 'wheelbase' in vehicle.yaml; allowed: 'm1', 'm2'");
+}
+
+TEST(UnknownKeys, DeclaredForeignKeysAndPrefixesAreAccepted) {
+  ParamMap m;
+  m.numbers = {{"m1", 1.0}, {"fault/loss", 0.1}, {"bound_port", 5000}};
+  m.text = {{"calibration_file", "/tmp/c.yaml"}, {"mode", "event"}, {"faults/loss", "x"}};
+  checkedParam(m, "m1", Range::positive());
+  checkedChoice(m, "mode", {"event", "timer"}, "event");
+  m.declare({"calibration_file", "bound_port"});
+  m.declarePrefix("fault/");
+  // "faults/loss" is not under "fault/"; with no origin the message says "the parameters".
+  EXPECT_EQ(m.unknownKeys(), (std::vector<std::string>{"faults/loss"}));
+  const std::string e = errorOf("faults/loss", [&] { rejectUnknownKeys(m); });
+  EXPECT_EQ(e.rfind("unknown parameter key 'faults/loss' in the parameters; allowed: ", 0), 0u)
+      << e;
+  EXPECT_NE(e.find("'fault/...'"), std::string::npos) << e;
+  m.declare("faults/loss");
+  EXPECT_NO_THROW(rejectUnknownKeys(m));
+}
+
+TEST(UnknownKeys, TextKeysAndSeveralUnknownKeysInOneMessage) {
+  ParamMap m;
+  m.origin = "/trailer_controller";
+  m.numbers = {{"P_YY", 1.0}};
+  m.text = {{"moed", "timer"}};
+  checkedParam(m, "P_Y", Range::any(), 0.0);
+  checkedChoice(m, "mode", {"event", "timer"}, "event");
+  EXPECT_EQ(errorOf("P_YY", [&] { rejectUnknownKeys(m); }),
+            "unknown parameter key 'P_YY' in /trailer_controller (did you mean 'P_Y'?); "
+            "unknown parameter key 'moed' in /trailer_controller (did you mean 'mode'?)");
+}
+
+TEST(UnknownKeys, FilesNameThemselvesAndHasRecordsTheKey) {
+  const ParamMap f = parseParamYaml("m1: 1\ntyre:\n  p_Cy1: 1.2\n", "car.yaml");
+  EXPECT_EQ(f.origin, "car.yaml");
+  EXPECT_FALSE(f.has("absent"));
+  EXPECT_TRUE(f.isKnown("absent"));
+  f.declarePrefix("tyre/");
+  EXPECT_EQ(f.unknownKeys(), (std::vector<std::string>{"m1"}));
+}

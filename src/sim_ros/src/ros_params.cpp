@@ -30,6 +30,7 @@ void flatten(XmlRpc::XmlRpcValue& v, const std::string& key, sim_core::ParamMap&
 
 sim_core::ParamMap loadParamMap(const ros::NodeHandle& nh) {
   sim_core::ParamMap out;
+  out.origin = nh.getNamespace();
   XmlRpc::XmlRpcValue all;
   if (nh.getParam(nh.getNamespace(), all)) flatten(all, "", out);
   return out;
