@@ -108,7 +108,8 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch)
   add_rostest_gtest(test_plant_node test/plant_contract.test test/test_plant_node.cpp)
   target_compile_definitions(test_plant_node PRIVATE PLANT_BINARY="$<TARGET_FILE:trailer_plant>"
-    BAD_VEHICLE_FILE="${PROJECT_SOURCE_DIR}/test/bad_vehicle.yaml")
+    BAD_VEHICLE_FILE="${PROJECT_SOURCE_DIR}/test/bad_vehicle.yaml"
+    VEHICLE_FILE="${PROJECT_SOURCE_DIR}/config/car_trailer_full.yaml")
   target_include_directories(test_plant_node SYSTEM PRIVATE ${sim_testing_INCLUDE_DIRS})
   target_link_libraries(test_plant_node ${catkin_LIBRARIES})
   add_dependencies(test_plant_node trailer_plant)

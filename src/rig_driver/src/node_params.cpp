@@ -36,6 +36,9 @@ DriverNodeParams driverNodeParamsFromMap(const ParamMap& m) {
   p.calibrate_y = checkedParam(m, "calibrate_y", Range::closed(0, 1), p.calibrate_y) != 0.0;
   p.loss_warn = checkedParam(m, "loss_warn", Range::closed(0.0, 1.0), p.loss_warn);
   p.latency_warn = checkedParam(m, "latency_warn", Range::positive(), p.latency_warn);
+  // Read (calibration_file) and set (bound_port, the offsets) by the node itself.
+  m.declare({"calibration_file", "bound_port"});
+  sim_core::rejectUnknownKeys(m);
   return p;
 }
 
@@ -82,6 +85,10 @@ EmulatorNodeParams emulatorNodeParamsFromMap(const ParamMap& m) {
   p.truth_every = checkedInt(m, "truth_every", 1, 100000, p.truth_every);
   p.measurement_faults = faultsFromMap(m, "fault/");
   p.command_faults = faultsFromMap(m, "command_fault/");
+  m.declarePrefix("fault/");  // checked key by key by rig_rt's reader (checkAllUsed)
+  m.declarePrefix("command_fault/");
+  m.declare({"port_file", "rig_port"});  // read and set by the node itself
+  sim_core::rejectUnknownKeys(m);
   return p;
 }
 

@@ -55,7 +55,7 @@ class DriverNode {
   DriverNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : nh_(nh),
         pnh_(pnh),
-        p_(driverNodeParamsFromMap(sim_ros::loadParamMap(pnh))),
+        p_(driverNodeParamsFromMap(sim_ros::loadParamMap<DriverReconfigureConfig>(pnh))),
         core_(p_.core),
         socket_(makeAddress(p_.local_host, p_.local_port, "local"),
                 makeAddress(p_.rig_host, rigPort(p_), "rig")),

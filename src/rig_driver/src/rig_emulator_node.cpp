@@ -41,7 +41,8 @@ class EmulatorNode {
   EmulatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : nh_(nh),
         pnh_(pnh),
-        p_(emulatorNodeParamsFromMap(sim_ros::loadParamMap(pnh))),
+        p_(emulatorNodeParamsFromMap(
+            sim_ros::loadParamMap<rig_driver::EmulatorReconfigureConfig>(pnh))),
         client_(p_.control_socket),
         meas_faults_(p_.measurement_faults),
         cmd_faults_(p_.command_faults) {

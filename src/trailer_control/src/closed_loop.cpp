@@ -45,10 +45,18 @@ void takeBlock(const ParamMap& from, const std::string& prefix, ParamMap& out) {
 
 LoopParamMaps loopParamMaps(const std::string& vehicle_file, const std::string& scenario_file) {
   LoopParamMaps m;
+  const std::string from =
+      " (" + vehicle_file + (scenario_file.empty() ? "" : ", " + scenario_file) + ")";
+  m.plant.origin = "trailer_plant" + from;
+  m.controller.origin = "trailer_controller" + from;
   if (!scenario_file.empty()) {
     const ParamMap s = sim_core::loadParamFile(scenario_file);
     takeBlock(s, "trailer_plant", m.plant);
     takeBlock(s, "trailer_controller", m.controller);
+    // A block for another node (or a misspelt node name) would be dropped without a word.
+    s.declarePrefix("trailer_plant/");
+    s.declarePrefix("trailer_controller/");
+    sim_core::rejectUnknownKeys(s);
   }
   const ParamMap v = sim_core::loadParamFile(vehicle_file);
   for (const auto& kv : v.numbers) {

@@ -85,6 +85,8 @@ ReferencePath referenceFromMap(const ParamMap& map, double speed) {
                ? ReferencePath::Kind::kStraight
                : ReferencePath::Kind::kLaneChange;
   r.Y0 = checkedParam(map, "reference/Y0", Range::closed(-1e4, 1e4), 0.0);
+  // Known for a straight reference too (only a lane change reads them).
+  map.declare({"reference/width", "reference/start", "reference/duration", "reference/length"});
   if (r.kind == ReferencePath::Kind::kLaneChange) {
     r.width = checkedParam(map, "reference/width", Range::closed(-1e3, 1e3));
     r.start = checkedParam(map, "reference/start", Range::closed(-1e9, 1e9), 0.0);

@@ -62,7 +62,7 @@ bool finiteState(const trailer_msgs::CarTrailerState& m) {
 
 ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh), pnh_(pnh), updater_(nh, pnh, pnh.getNamespace()) {
-  params_ = controllerParamsFromMap(sim_ros::loadParamMap(pnh_));
+  params_ = controllerParamsFromMap(sim_ros::loadParamMap<ControllerConfig>(pnh_));
   law_ = std::make_unique<ControlLaw>(params_.settings, params_.tau_max, params_.min_state_period,
                                       params_.reference);
   accepted_ = params_.settings;

@@ -29,6 +29,7 @@ ControllerParams controllerParamsFromMap(const sim_core::ParamMap& map) {
   const double V = map.has("V") ? checkedParam(map, "V", Range::any())
                                 : std::numeric_limits<double>::quiet_NaN();
   p.reference = referenceFromMap(map, V);
+  sim_core::rejectUnknownKeys(map);
   return p;
 }
 

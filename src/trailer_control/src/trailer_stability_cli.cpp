@@ -80,6 +80,7 @@ TrailerStability model(const Args& a) {
   }
   const sim_core::ParamMap map = sim_core::loadParamFile(file);
   const trailer_dynamics::CarTrailerParams p = trailer_dynamics::carTrailerParamsFromMap(map);
+  sim_core::rejectUnknownKeys(map);  // the vehicle keys only
   return TrailerStability(p, V);
 }
 

@@ -71,5 +71,24 @@ TEST(ControllerParams, ReadsAndChecks) {
   EXPECT_EQ(keyOf(bad), "P_Y");
 }
 
+TEST(ControllerParams, UnknownKeysAreErrorsLaneChangeKeysAreKnownForAStraightRoad) {
+  ParamMap m;
+  m.text["reference/type"] = "straight";
+  m.numbers["reference/width"] = 3.5;  // read only for a lane change, known all the same
+  m.numbers["reference/duration"] = 20.0;
+  EXPECT_EQ(keyOf(m), "");
+  m.origin = "/trailer_controller";
+  m.numbers["reference/widht"] = 3.5;
+  try {
+    controllerParamsFromMap(m);
+    ADD_FAILURE() << "reference/widht accepted";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.key(), "reference/widht");
+    EXPECT_STREQ(e.what(),
+                 "unknown parameter key 'reference/widht' in /trailer_controller (did you mean "
+                 "'reference/width'?)");
+  }
+}
+
 }  // namespace
 }  // namespace trailer_control

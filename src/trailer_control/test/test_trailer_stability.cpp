@@ -356,3 +356,22 @@ TEST(Cli, BadParameterFilesExitTwoNamingTheKey) {
     EXPECT_NE(r.err.find(c.second), std::string::npos) << r.err;
   }
 }
+
+TEST(Cli, MisspeltVehicleKeysExitTwoWithTheNearestKey) {
+  std::ifstream in(kFull);
+  std::stringstream full;
+  full << in.rdbuf();
+  // An extra key one edit from C_T.
+  const std::string p1 = tempFile("extra_key.yaml", full.str() + "C_TT: 1.0\n");
+  CliRun r = cli({"roots", "--params", p1, "--speed", "-1", "--gains", "-0.6,6,10"});
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find("unknown parameter key 'C_TT' in " + p1 + " (did you mean 'C_T'?)"),
+            std::string::npos)
+      << r.err;
+  // A key far from every vehicle key: the allowed keys are listed.
+  const std::string p3 = tempFile("far_key.yaml", full.str() + "wheelbase: 2.7\n");
+  r = cli({"roots", "--params", p3, "--speed", "-1", "--gains", "-0.6,6,10"});
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find("unknown parameter key 'wheelbase'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("allowed: 'b', 'C_F', 'C_R', 'C_T', 'e_f'"), std::string::npos) << r.err;
+}

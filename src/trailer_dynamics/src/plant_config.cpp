@@ -15,6 +15,8 @@ PlantConfig plantConfigFromMap(const sim_core::ParamMap& m) {
   PlantConfig c;
   c.use_robot_description = flag(m, "use_robot_description", false);
   if (c.use_robot_description) {
+    // The geometry and inertia come from the URDF: the vehicle file's other keys are known.
+    for (const char* const* k = carTrailerParamKeys(); *k != nullptr; ++k) m.declare(*k);
     c.vehicle.C_F = sim_core::checkedParam(m, "C_F", sim_core::Range::positive());
     c.vehicle.C_R = sim_core::checkedParam(m, "C_R", sim_core::Range::positive());
     c.vehicle.C_T = sim_core::checkedParam(m, "C_T", sim_core::Range::positive());
@@ -49,6 +51,7 @@ PlantConfig plantConfigFromMap(const sim_core::ParamMap& m) {
         "parameter 'initial/psi2' must be inside the jackknife limit " +
             sim_core::Range::open(-c.sim.jackknife_limit, c.sim.jackknife_limit).describe());
   }
+  sim_core::rejectUnknownKeys(m);
   return c;
 }
 

@@ -10,7 +10,7 @@
 namespace trailer_dynamics {
 
 PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
-  cfg_ = plantConfigFromMap(sim_ros::loadParamMap(pnh_));
+  cfg_ = plantConfigFromMap(sim_ros::loadParamMap<PlantReconfigureConfig>(pnh_));
   if (cfg_.use_robot_description) {
     std::string urdf;
     if (!nh_.getParam("robot_description", urdf)) {

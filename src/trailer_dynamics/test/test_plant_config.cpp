@@ -53,3 +53,23 @@ TEST(PlantConfig, RobotDescriptionNeedsOnlyTyres) {
   m.numbers.erase("C_T");
   EXPECT_THROW(plantConfigFromMap(m), sim_core::ParamError);
 }
+
+TEST(PlantConfig, UnknownKeysAreErrorsKeysOfOtherModesAreNot) {
+  sim_core::ParamMap m = toParamMap(CarTrailerParams::table1());
+  m.origin = "/trailer_plant";
+  m.numbers["lockstepp"] = 1;
+  try {
+    plantConfigFromMap(m);
+    ADD_FAILURE() << "lockstepp accepted";
+  } catch (const sim_core::ParamError& e) {
+    EXPECT_EQ(e.key(), "lockstepp");
+    EXPECT_STREQ(e.what(),
+                 "unknown parameter key 'lockstepp' in /trailer_plant (did you mean 'lockstep'?)");
+  }
+  // With the geometry from the URDF the vehicle file's keys are still known; declared keys too.
+  m = toParamMap(CarTrailerParams::table1());
+  m.numbers["use_robot_description"] = 1;
+  m.numbers["reconfigure_only"] = 1;
+  m.declare("reconfigure_only");
+  EXPECT_TRUE(plantConfigFromMap(m).use_robot_description);
+}

@@ -8,10 +8,13 @@
 #include <trailer_msgs/SetState.h>
 #include <trailer_msgs/SteeringCommand.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "sim_testing/wall_wait.h"
@@ -173,6 +176,50 @@ TEST(PlantContract, BadParameterFileMakesTheNodeExitNonZeroNamingTheKey) {
   EXPECT_NE(out.find("'l_c'"), std::string::npos) << out;
   EXPECT_NE(out.find("-0.7"), std::string::npos) << out;
   EXPECT_NE(out.find("(0, inf)"), std::string::npos) << out;
+}
+
+// A plant started in `ns` (a private namespace loaded with the vehicle file, then `extra`
+// rosparam set commands): its exit status and output.
+std::pair<int, std::string> runPlant(const std::string& ns, const std::string& extra) {
+  const std::string load = std::string("rosparam load ") + VEHICLE_FILE + " /" + ns + extra;
+  EXPECT_EQ(std::system(load.c_str()), 0) << load;
+  const std::string cmd = std::string(PLANT_BINARY) + " __name:=" + ns + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return {-1, "popen failed"};
+  std::string out;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) out += buf;
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(PlantContract, MisspeltKeyMakesTheNodeExitTwoWithTheNearestKey) {
+  const auto r = runPlant("misspelt_plant", " && rosparam set /misspelt_plant/lockstepp true");
+  EXPECT_EQ(r.first, 2) << r.second;
+  EXPECT_NE(r.second.find("unknown parameter key 'lockstepp' in /misspelt_plant (did you mean "
+                          "'lockstep'?)"),
+            std::string::npos)
+      << r.second;
+}
+
+TEST(PlantContract, WhatARunningPlantLeftInItsNamespaceIsKnown) {
+  // The namespace of the running plant (its launch parameters and what its reconfigure server
+  // set) copied to a fresh name, plus one unknown key: only that key is reported (and the
+  // plant exits before it would publish /clock next to the running one).
+  const std::string dump = "/tmp/plant_contract_ns_" + std::to_string(getpid()) + ".yaml";
+  const std::string copy = "rosparam dump " + dump + " /trailer_plant";
+  ASSERT_EQ(std::system(copy.c_str()), 0) << copy;
+  const auto r = runPlant("restarted_plant", " && rosparam load " + dump +
+                                                 " /restarted_plant && rosparam set "
+                                                 "/restarted_plant/not_a_plant_key 1");
+  std::remove(dump.c_str());
+  EXPECT_EQ(r.first, 2) << r.second;
+  EXPECT_NE(r.second.find("unknown parameter key 'not_a_plant_key' in /restarted_plant"),
+            std::string::npos)
+      << r.second;
+  EXPECT_EQ(r.second.find("unknown parameter key '", r.second.find("not_a_plant_key") + 1),
+            std::string::npos)
+      << "only one unknown key: " << r.second;
 }
 
 int main(int argc, char** argv) {

@@ -29,7 +29,7 @@ using sim_core::Range;
 class ControllerNode {
  public:
   ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
-    const sim_core::ParamMap map = sim_ros::loadParamMap(pnh_);
+    const sim_core::ParamMap map = sim_ros::loadParamMap<VscControllerConfig>(pnh_);
     params_ = VscParams::fromParams(map);
     model_ = std::make_unique<BicycleModel>(params_, tyreKindFromParams(map));
     tau_max_ = checkedParam(map, "tau_max", Range{0.0, 10.0, true, false}, 2.0);
@@ -37,6 +37,7 @@ class ControllerNode {
     state_timeout_ = checkedParam(map, "state_timeout", Range::positive(), 0.5);
     ctl_ = std::make_unique<YawMomentController>(params_.I_z, tau_max_, dt_min);
     ctl_->setSettings(ControllerSettings::fromParams(map, tau_max_));
+    sim_core::rejectUnknownKeys(map);
     accepted_ = ctl_->settings();
 
     pub_ = nh_.advertise<trailer_msgs::YawMoment>("vsc/yaw_moment", 10);

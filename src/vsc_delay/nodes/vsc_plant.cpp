@@ -33,9 +33,10 @@ namespace vsc_delay {
 class PlantNode {
  public:
   PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
-    const sim_core::ParamMap map = sim_ros::loadParamMap(pnh_);
+    const sim_core::ParamMap map = sim_ros::loadParamMap<VscPlantConfig>(pnh_);
     params_ = VscParams::fromParams(map);
     cfg_ = PlantSettings::fromParams(map);
+    sim_core::rejectUnknownKeys(map);
     plant_ = std::make_unique<VscPlant>(params_, cfg_.tyre);
     delta_ = cfg_.delta;
     u_ = cfg_.u;

@@ -97,7 +97,10 @@ struct Setup {
 
 Setup setup(const Args& a, bool need_model = true) {
   Setup s;
-  s.p = VscParams::fromParams(sim_core::loadParamFile(a.get("params")));
+  const sim_core::ParamMap file = sim_core::loadParamFile(a.get("params"));
+  s.p = VscParams::fromParams(file);
+  file.declare("tyre_model");  // the plant's choice; here --linear chooses
+  sim_core::rejectUnknownKeys(file);
   s.u = checkSpeed(a.number("speed"));
   s.delta = a.has("steer") ? checkSteering(a.number("steer")) : 0.0;
   s.linear = a.flag("linear") || a.command == "linear";

@@ -126,6 +126,32 @@ TEST(Cli, BadInputExitsTwoNamingTheFlagOrKey) {
   std::remove(bad.c_str());
 }
 
+TEST(Cli, MisspeltKeysInTheVehicleFileExitTwoWithTheNearestKey) {
+  std::ifstream in(kUs);
+  std::stringstream us;
+  us << in.rdbuf();
+  // The optional tyre scaling lambda_Cy misspelt (inside the tyre block), and the plant's own
+  // tyre_model key, which the tool knows (and leaves to --linear).
+  std::string text = us.str() + "tyre_model: linear\n", misspelt;
+  const std::string path = "/tmp/vsc_cli_misspelt_params.yaml";
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line))
+    misspelt += line + (line.rfind("tyre:", 0) == 0 ? "\n  lamda_Cy: 1.0" : "") + "\n";
+  std::ofstream(path) << text;
+  CliRun r = run({"linear", "--params", path, "--speed", "15", "--json"});
+  EXPECT_EQ(r.rc, 0) << r.err;
+  std::ofstream(path) << misspelt;
+  r = run({"linear", "--params", path, "--speed", "15", "--json"});
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find("unknown parameter key 'tyre/lamda_Cy' in " + path +
+                       " (did you mean 'tyre/lambda_Cy'?)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(r.out.empty());
+  std::remove(path.c_str());
+}
+
 TEST(Cli, ChartCsvColumnsAndStepanCount) {
   const std::string out = "/tmp/vsc_cli_chart_test.csv";
   const CliRun r = run({"chart", "--params", kOs, "--speed", "35", "--linear", "--delay", "0.2",

@@ -1,5 +1,7 @@
 // Parameters of the driver and emulator nodes beyond the core configurations: addresses,
-// frames, periods. Filled from a ParamMap in one place each; errors name the key.
+// frames, periods. Filled from a ParamMap in one place each; errors name the key. Each loader
+// reads the node's whole namespace: a key it does not know is an error
+// (sim_core::rejectUnknownKeys).
 #pragma once
 
 #include <string>

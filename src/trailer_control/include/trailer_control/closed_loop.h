@@ -47,11 +47,13 @@ struct LoopParamMaps {
 
 // Reads a vehicle file and an optional scenario file (empty path: none) into the two maps the
 // way car_trailer_sim.launch loads them (dt = 0.001 and publish_every = 1 as the launch's
-// defaults, lockstep on). Throws ParamError (key "file") when a file cannot be read.
+// defaults, lockstep on). Throws ParamError (key "file") when a file cannot be read, or naming
+// a scenario key outside the trailer_plant and trailer_controller blocks.
 LoopParamMaps loopParamMaps(const std::string& vehicle_file, const std::string& scenario_file);
 
-// Validates both maps exactly as the nodes do (plantConfigFromMap, controllerParamsFromMap)
-// and checks that the controller is in event mode. Throws ParamError naming the key.
+// Validates both maps exactly as the nodes do (plantConfigFromMap, controllerParamsFromMap,
+// unknown keys included) and checks that the controller is in event mode. Throws ParamError
+// naming the key.
 ClosedLoopConfig closedLoopConfig(const LoopParamMaps& maps);
 
 // One recorded state: what the plant publishes on `state` at t_k.

@@ -31,7 +31,8 @@ struct ControllerParams {
   double state_timeout = 0.5;   // [s]
 };
 
-// Throws sim_core::ParamError naming the key, the value and what is allowed.
+// Throws sim_core::ParamError naming the key, the value and what is allowed, or a key of the map
+// that the controller does not know (keys declared on the map beforehand count as known).
 ControllerParams controllerParamsFromMap(const sim_core::ParamMap& map);
 
 }  // namespace trailer_control

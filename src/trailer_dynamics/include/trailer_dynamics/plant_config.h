@@ -24,7 +24,8 @@ struct PlantConfig {
 
 // Reads every key (vehicle keys required unless use_robot_description, where the caller fills
 // the geometry from the URDF afterwards; the rest optional with the defaults above).
-// Throws ParamError naming key, value and allowed range.
+// Throws ParamError naming key, value and allowed range, or an unknown key of the map (keys
+// declared on the map beforehand, e.g. dynamic_reconfigure's, are known).
 PlantConfig plantConfigFromMap(const sim_core::ParamMap& map);
 
 }  // namespace trailer_dynamics
