@@ -183,7 +183,8 @@ TEST(PlantContract, BadParameterFileMakesTheNodeExitNonZeroNamingTheKey) {
 std::pair<int, std::string> runPlant(const std::string& ns, const std::string& extra) {
   const std::string load = std::string("rosparam load ") + VEHICLE_FILE + " /" + ns + extra;
   EXPECT_EQ(std::system(load.c_str()), 0) << load;
-  const std::string cmd = std::string(PLANT_BINARY) + " __name:=" + ns + " 2>&1";
+  // (timeout: a plant that accepted its parameters would run until killed)
+  const std::string cmd = "timeout 20 " + std::string(PLANT_BINARY) + " __name:=" + ns + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return {-1, "popen failed"};
   std::string out;
