@@ -186,6 +186,9 @@ def main():
     ap.add_argument("--out", required=True, help="directory of the JUnit XML")
     ap.add_argument("--keep", action="store_true", help="keep the temporary install")
     a = ap.parse_args()
+    # Absolute paths: a relative one would be searched for as a bare word ("build") in every
+    # installed file, and found.
+    a.ws, a.build, a.devel = (os.path.abspath(p) for p in (a.ws, a.build, a.devel))
     os.makedirs(a.out, exist_ok=True)
     tmp = tempfile.mkdtemp(prefix="trailer_install_")
     cases = []
