@@ -17,6 +17,7 @@ launch_configs.theory), not from bag_report's own output:
 - quiet bag: verdict quiet, no event, no decay rate.
 """
 import csv
+import fcntl
 import json
 import os
 import shutil
@@ -27,6 +28,10 @@ import unittest
 from launch_configs import sweep
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+# The machine-wide lock of the heavy tests (rig_rt's load test, the Slurm test, the long
+# fuzzers): the bags are recorded in real time, and two test runs recording at once starve
+# each other's emulated rigs, so they take turns.
+HEAVY_LOCK = "/tmp/trailer_suite_heavy.lock"
 BAG_REPORT = os.path.join(os.path.dirname(HERE), "scripts", "bag_report")
 COMMON = ["loss:=0.05", "arm:=true"]
 PUSHES = ["perturb:=0.03", "perturb_every:=12", "perturb_first:=3", "perturb_count:=3",
@@ -94,11 +99,14 @@ class RigBags(unittest.TestCase):
         cls.dir = tempfile.mkdtemp(prefix="rig_bags_")
         bags = os.path.join(cls.dir, "bags")
         os.makedirs(bags)
-        cls.stable = [record(os.path.join(bags, "stable_%d.bag" % k), PUSHES + g) for k, g in
-                      enumerate((["P_Y:=-12", "P_psi1:=11.5"], ["P_Y:=-14", "P_psi1:=11.5"]))]
-        cls.unstable = record(os.path.join(bags, "unstable.bag"),
-                              UNSTABLE_PUSHES + ["P_Y:=-10", "P_psi1:=12.5"])
-        cls.quiet = record(os.path.join(bags, "quiet.bag"), ["duration:=15"])
+        with open(HEAVY_LOCK, "a") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file is closed
+            cls.stable = [record(os.path.join(bags, "stable_%d.bag" % k), PUSHES + g)
+                          for k, g in enumerate((["P_Y:=-12", "P_psi1:=11.5"],
+                                                 ["P_Y:=-14", "P_psi1:=11.5"]))]
+            cls.unstable = record(os.path.join(bags, "unstable.bag"),
+                                  UNSTABLE_PUSHES + ["P_Y:=-10", "P_psi1:=12.5"])
+            cls.quiet = record(os.path.join(bags, "quiet.bag"), ["duration:=15"])
         cls.bags = bags
 
     @classmethod
