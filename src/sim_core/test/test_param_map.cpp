@@ -133,7 +133,7 @@ TEST(UnknownKeys, FarKeysListTheAllowedOnes) {
 
 TEST(UnknownKeys, DeclaredForeignKeysAndPrefixesAreAccepted) {
   ParamMap m;
-  m.numbers = {{"m1", 1.0}, {"fault/loss", 0.1}, {"bound_port", 5000}};
+  m.numbers = {{"m1", 1.0}, {"fault/loss", 0.1}, {"bound_port", 0.0}};
   m.text = {{"calibration_file", "/tmp/c.yaml"}, {"mode", "event"}, {"faults/loss", "x"}};
   checkedParam(m, "m1", Range::positive());
   checkedChoice(m, "mode", {"event", "timer"}, "event");
