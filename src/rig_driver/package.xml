@@ -31,5 +31,6 @@
   <test_depend>roslaunch</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>sim_testing</test_depend>
   <test_depend>trailer_control</test_depend>
 </package>
