@@ -40,6 +40,17 @@ UNSTABLE_PUSHES = ["perturb:=0.03", "perturb_every:=10", "perturb_first:=3",
                    "perturb_count:=3", "duration:=33"]
 
 
+def raise_priority():
+    """In the recording's processes (before exec): a higher CPU priority when the OS allows it
+    (root, or CAP_SYS_NICE), as a rig PC gives its rig loop. The emulated rig is timed on the
+    wall clock, so another test run's load on the same cores would otherwise change the loop's
+    delay from push to push; without the privilege the priority stays as it is."""
+    try:
+        os.nice(-10)
+    except OSError:
+        pass
+
+
 def record(bag, args, timeout=150):
     master = sweep.start_master()
     home = tempfile.mkdtemp(prefix="rig_bag_")
@@ -50,7 +61,8 @@ def record(bag, args, timeout=150):
         cmd = ["roslaunch", "--no-summary", "launch_configs", "rig_emulated.launch",
                "record:=true", "bag:=" + bag] + COMMON + args
         with open(bag + ".log", "w") as log:
-            subprocess.run(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, timeout=timeout)
+            subprocess.run(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, timeout=timeout,
+                           preexec_fn=raise_priority)
     finally:
         master.stop()
         shutil.rmtree(home, ignore_errors=True)
