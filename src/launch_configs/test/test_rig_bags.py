@@ -29,7 +29,7 @@ from launch_configs import sweep
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 # The machine-wide lock of the heavy tests (rig_rt's load test, the Slurm test, the long
-# fuzzers): the bags are recorded in real time, and two test runs recording at once starve
+# fuzzers, the rig_driver rostests that time the rig link): the bags are recorded in real time, and two test runs recording at once starve
 # each other's emulated rigs, so they take turns.
 HEAVY_LOCK = "/tmp/trailer_suite_heavy.lock"
 BAG_REPORT = os.path.join(os.path.dirname(HERE), "scripts", "bag_report")

@@ -28,10 +28,9 @@ function(sim_testing_add_heavy_rostest file)
   string(REPLACE "/" "_" _name ${_name})
   get_filename_component(_output_name ${_name} NAME_WE)
   set(_output_name "${_output_name}.xml")
-  set(cmd "${SIM_TESTING_FLOCK} ${SIM_TESTING_HEAVY_LOCK} ${PYTHON_EXECUTABLE} ${SIM_TESTING_ROSTEST}"
-    " --pkgdir=${PROJECT_SOURCE_DIR} --package=${PROJECT_NAME}"
+  string(CONCAT cmd "${SIM_TESTING_FLOCK} ${SIM_TESTING_HEAVY_LOCK} ${PYTHON_EXECUTABLE} "
+    "${SIM_TESTING_ROSTEST} --pkgdir=${PROJECT_SOURCE_DIR} --package=${PROJECT_NAME}"
     " --results-filename ${_output_name} --results-base-dir \"${CATKIN_TEST_RESULTS_DIR}\" ${_file}")
-  string(CONCAT cmd ${cmd})
   catkin_run_tests_target("rostest" ${_name} "rostest-${_output_name}" COMMAND ${cmd}
     DEPENDENCIES ${_heavy_DEPENDENCIES})
 endfunction()
