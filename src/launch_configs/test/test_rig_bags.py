@@ -18,10 +18,12 @@ launch_configs.theory), not from bag_report's own output:
 """
 import csv
 import fcntl
+import functools
 import json
 import os
 import shutil
 import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -29,8 +31,8 @@ from launch_configs import sweep
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 # The machine-wide lock of the heavy tests (rig_rt's load test, the Slurm test, the long
-# fuzzers, the rig_driver rostests that time the rig link): the bags are recorded in real time, and two test runs recording at once starve
-# each other's emulated rigs, so they take turns.
+# fuzzers, the rig_driver rostests that time the rig link): the bags are recorded in real time,
+# and two test runs recording at once starve each other's emulated rigs, so they take turns.
 HEAVY_LOCK = "/tmp/trailer_suite_heavy.lock"
 BAG_REPORT = os.path.join(os.path.dirname(HERE), "scripts", "bag_report")
 COMMON = ["loss:=0.05", "arm:=true"]
@@ -105,7 +107,29 @@ def rel(a, b):
     return abs(a - b) / abs(b)
 
 
+def keeps_bags(test):
+    """A test that fails keeps the bags, their launch logs (rig_rt's loop statistics included)
+    and the reports, and names their folder: a recording disturbed by the machine cannot be
+    recorded again."""
+
+    @functools.wraps(test)
+    def run(self):
+        try:
+            test(self)
+        except AssertionError as e:
+            type(self).failed = True
+            kept = "(bags, launch logs and reports kept in %s)" % self.dir
+            raise AssertionError("%s\n%s" % (e, kept)) from e
+        except BaseException:
+            type(self).failed = True
+            raise
+
+    return run
+
+
 class RigBags(unittest.TestCase):
+    failed = False
+
     @classmethod
     def setUpClass(cls):
         cls.dir = tempfile.mkdtemp(prefix="rig_bags_")
@@ -123,7 +147,8 @@ class RigBags(unittest.TestCase):
 
     @classmethod
     def tearDownClass(cls):
-        if os.environ.get("KEEP_RIG_BAGS"):
+        if os.environ.get("KEEP_RIG_BAGS") or cls.failed:
+            sys.stderr.write("test_rig_bags: bags, launch logs and reports kept in %s\n" % cls.dir)
             return
         shutil.rmtree(cls.dir, ignore_errors=True)
 
@@ -143,8 +168,8 @@ class RigBags(unittest.TestCase):
         self.assertIn("Effective delay and actuator lag", md)
         self.assertTrue(os.path.isfile(os.path.join(out, "events.png")))
         lat = s["latency"]
-        self.assertLess(lat["controller"]["median"], 0.05)
-        self.assertLess(lat["round_trip"]["median"], 0.05)
+        self.assertLess(lat["controller"]["median"], 0.05, lat)
+        self.assertLess(lat["round_trip"]["median"], 0.05, lat)
         self.assertEqual(lat["round_trip_source"], "rig_raw latency")
         idf = s["identification"]
         self.assertIsNotNone(idf["tau"], idf.get("message"))
@@ -157,12 +182,15 @@ class RigBags(unittest.TestCase):
         self.assertGreater(rel(s["event_summary"]["median_rate"], ideal), 0.15)
         return s
 
+    @keeps_bags
     def test_stable_point_0(self):
         self.check_stable(0)
 
+    @keeps_bags
     def test_stable_point_1(self):
         self.check_stable(1)
 
+    @keeps_bags
     def test_batch_identifies_one_delay_and_lag(self):
         j = batch(self.bags, os.path.join(self.dir, "batch"))
         self.assertEqual(j["runs"], 4)
@@ -184,6 +212,7 @@ class RigBags(unittest.TestCase):
             self.assertLess(rel(float(r["decay_rate"]), -th["max_re"]), 0.05,
                             (r["bag"], r["decay_rate"], th["max_re"], idf))
 
+    @keeps_bags
     def test_unstable_point(self):
         s, _ = report(self.unstable, os.path.join(self.dir, "unstable_report"))
         _, stable0 = theory_rate(s, 0.0, 0.0)
@@ -193,6 +222,7 @@ class RigBags(unittest.TestCase):
             self.assertIn(e["verdict"], ("unstable", "jackknife"), e["reason"])
         self.assertEqual(s["verdict"], "unstable")
 
+    @keeps_bags
     def test_quiet_bag(self):
         s, r = report(self.quiet, os.path.join(self.dir, "quiet_report"))
         self.assertEqual(s["verdict"], "quiet")
