@@ -157,10 +157,25 @@ bool SimulatedRig::read(double, HalReadings& out) {
   return true;
 }
 
-void SimulatedRig::writeServoPulse(double, std::uint16_t pulse) {
-  // Servo: first-order lag towards the target, rate limit, dead band, mechanical stop.
+void SimulatedRig::writeServoPulse(double t, std::uint16_t pulse) {
   servo_target_ = std::clamp(c_.servo_sign * (0.1 * pulse - c_.servo_center) / c_.servo_us_per_rad,
                              -c_.steering_limit, c_.steering_limit);
+  // The rig's physics follow the wall clock, not the loop: after a tick that came late (an
+  // overrun: the loop stays on its grid and skips the missed ticks) the model takes one step
+  // per period that has passed, at most kMaxStepsPerTick now and the rest at the next ticks.
+  // The first call takes one step.
+  behind_ += started_ ? std::clamp(t - last_t_, 0.0, kMaxBehind) : c_.dt;  // [s]
+  started_ = true;
+  last_t_ = t;
+  for (int n = 0; behind_ >= 0.5 * c_.dt && n < kMaxStepsPerTick; ++n) {
+    step();
+    behind_ -= c_.dt;
+  }
+  sampleSensors();
+}
+
+void SimulatedRig::step() {
+  // Servo: first-order lag towards the target, rate limit, dead band, mechanical stop.
   if (!servo_fault_) {
     const double err = servo_target_ - servo_pos_;
     if (std::abs(err) > c_.servo_deadband) {
@@ -176,7 +191,6 @@ void SimulatedRig::writeServoPulse(double, std::uint16_t pulse) {
     sim_.step(servo_pos_);
   else
     sim_.reset(sim_.state(), sim_.time() + c_.dt);
-  sampleSensors();
 }
 
 void SimulatedRig::sampleSensors() {

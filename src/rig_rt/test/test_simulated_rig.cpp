@@ -85,6 +85,53 @@ TEST(SimulatedRig, UncontrolledReversingIsUnstableForwardIsNot) {
   EXPECT_NEAR(fwd.hal.time(), 10.0, 1e-9);
 }
 
+// The physics keep to the wall clock when the loop overruns: ticks 3 ms apart (two of every
+// three missed) step the model as far, and to the same state, as ticks every 1 ms. Reversing,
+// the trailer pushed off straight, the servo neutral (no command): the same steps either way.
+TEST(SimulatedRig, LateTicksKeepThePhysicsOnTheWallClock) {
+  SimulatedRigConfig c = quiet();
+  c.initial[td::kPsi2] = 0.01;
+  Emu every(c), late(c);
+  every.step(3001);  // t = 1 ms ... 3.001 s
+  late.step();       // t = 1 ms (the first tick steps once), then 3 ms apart to 3.001 s
+  for (int i = 0; i < 1000; ++i) {
+    late.t += 0.003;
+    late.rt.tick(late.t);
+  }
+  EXPECT_NEAR(every.hal.time(), 3.001, 1e-9);
+  EXPECT_NEAR(late.hal.time(), 3.001, 1e-9);
+  EXPECT_GT(std::abs(every.hal.state()[td::kPsi2]), 0.02);  // it moved: the check has teeth
+  EXPECT_LT((late.hal.state() - every.hal.state()).norm(), 1e-12);
+  EXPECT_NEAR(late.hal.servoPosition(), 0.0, 1e-12);
+}
+
+// A long gap is caught up kMaxStepsPerTick (100) steps per tick; a gap beyond 10 s (a stopped
+// process) counts as 10 s; time running back steps nothing.
+TEST(SimulatedRig, AGapIsCaughtUpAHundredStepsATick) {
+  SimulatedRigConfig c = quiet();
+  c.V = 0.3;
+  Emu e(c);
+  e.step();  // the first tick: one step
+  EXPECT_NEAR(e.hal.time(), 0.001, 1e-12);
+  e.t = 0.5;
+  e.rt.tick(e.t);
+  EXPECT_NEAR(e.hal.time(), 0.101, 1e-9);
+  EXPECT_NEAR(e.hal.behind(), 0.399, 1e-9);
+  e.step(4);  // 4 ticks 1 ms apart: 0.403 s owed, 400 steps taken
+  EXPECT_NEAR(e.hal.time(), 0.501, 1e-9);
+  EXPECT_NEAR(e.hal.behind(), 0.003, 1e-9);
+  e.step();  // 0.004 s owed: caught up
+  EXPECT_NEAR(e.hal.time(), 0.505, 1e-9);
+  EXPECT_NEAR(e.hal.behind(), 0.0, 1e-9);
+  e.t -= 0.2;  // back in time
+  e.rt.tick(e.t);
+  EXPECT_NEAR(e.hal.time(), 0.505, 1e-9);
+  e.t += 1000.0;
+  for (int i = 0; i < 200; ++i) e.rt.tick(e.t);  // 200 ticks at the same instant
+  EXPECT_NEAR(e.hal.time(), 10.505, 1e-9);       // 10 s (10 000 steps), no more
+  EXPECT_NEAR(e.hal.behind(), 0.0, 1e-9);
+}
+
 TEST(SimulatedRig, StraightAtRestStaysStraight) {
   Emu e(quiet());  // equilibrium: zero state, neutral servo
   e.step(2000);

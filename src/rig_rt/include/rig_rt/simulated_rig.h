@@ -1,5 +1,6 @@
 // The simulated rig: a Hal whose "hardware" is the car-trailer model of paper 000 (Table 2 by
-// default, trailer_dynamics' CarTrailerSimulator) stepped once per period at the treadmill speed,
+// default, trailer_dynamics' CarTrailerSimulator) stepped by the period in step with the wall
+// clock (a loop overrun does not slow its physics) at the treadmill speed,
 // the sensors as mounted (encoder and rotary sensor offsets, signs, quantisation, Gaussian
 // noise), the steering servo (first-order lag, rate limit, dead band, mechanical stop), the
 // hardware e-stop and servo-fault inputs, and fault injection on both directions of the link.
@@ -67,7 +68,9 @@ class SimulatedRig : public Hal {
   ~SimulatedRig() override;
 
   bool read(double t, HalReadings& out) override;
-  // Applies the pulse, moves the servo and steps the model by dt.
+  // Applies the pulse, then moves the servo and steps the model by dt once per period of
+  // the wall clock t [s] since the last call (a late tick catches up, kMaxStepsPerTick at a
+  // time), so that the physics keep to real time when the loop overruns.
   void writeServoPulse(double t, std::uint16_t pulse) override;
   void poll(double t) override;  // the control socket, when configured
   void afterTick(double t, std::uint16_t status, bool armed, bool measurement) override;
@@ -82,6 +85,7 @@ class SimulatedRig : public Hal {
   void setServoFault(bool fault) { servo_fault_ = fault; }
 
   double time() const { return sim_.time(); }  // model time [s]
+  double behind() const { return behind_; }    // wall time the model has still to step [s]
   const trailer_dynamics::State& state() const { return sim_.state(); }
   double servoPosition() const { return servo_pos_; }   // steering applied [rad]
   double servoTarget() const { return servo_target_; }  // [rad]
@@ -93,7 +97,11 @@ class SimulatedRig : public Hal {
   std::string handleControl(const std::string& line);
 
  private:
+  void step();  // the servo and the model by dt
   void sampleSensors();
+
+  static constexpr int kMaxStepsPerTick = 100;  // catch-up steps in one call
+  static constexpr double kMaxBehind = 10.0;  // a longer gap (a stopped process) counts as this [s]
 
   SimulatedRigConfig c_;
   trailer_dynamics::CarTrailerSimulator sim_;
@@ -101,6 +109,8 @@ class SimulatedRig : public Hal {
   std::mt19937_64 noise_rng_;
   bool hw_estop_ = false, servo_fault_ = false;
   double servo_pos_ = 0.0, servo_target_ = 0.0;  // [rad]
+  bool started_ = false;
+  double last_t_ = 0.0, behind_ = 0.0;  // the last call's wall time, and steps owed [s]
   HalReadings sample_;
   std::uint16_t status_ = 0;
   bool armed_ = false;
