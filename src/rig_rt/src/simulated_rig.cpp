@@ -163,8 +163,8 @@ void SimulatedRig::writeServoPulse(double t, std::uint16_t pulse) {
   // The rig's physics follow the wall clock, not the loop: after a tick that came late (an
   // overrun: the loop stays on its grid and skips the missed ticks) the model takes one step
   // per period that has passed, at most kMaxStepsPerTick now and the rest at the next ticks.
-  // The first call takes one step.
-  behind_ += started_ ? std::clamp(t - last_t_, 0.0, kMaxBehind) : c_.dt;  // [s]
+  // The first call takes one step. Owed are at most kMaxBehind (a stopped process).
+  behind_ = std::min(kMaxBehind, behind_ + (started_ ? std::max(0.0, t - last_t_) : c_.dt));
   started_ = true;
   last_t_ = t;
   for (int n = 0; behind_ >= 0.5 * c_.dt && n < kMaxStepsPerTick; ++n) {

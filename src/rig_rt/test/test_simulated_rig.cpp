@@ -105,8 +105,8 @@ TEST(SimulatedRig, LateTicksKeepThePhysicsOnTheWallClock) {
   EXPECT_NEAR(late.hal.servoPosition(), 0.0, 1e-12);
 }
 
-// A long gap is caught up kMaxStepsPerTick (100) steps per tick; a gap beyond 10 s (a stopped
-// process) counts as 10 s; time running back steps nothing.
+// A long gap is caught up kMaxStepsPerTick (100) steps per tick; at most 10 s are owed (a
+// stopped process: the rest is dropped); time running back steps nothing.
 TEST(SimulatedRig, AGapIsCaughtUpAHundredStepsATick) {
   SimulatedRigConfig c = quiet();
   c.V = 0.3;
@@ -130,6 +130,12 @@ TEST(SimulatedRig, AGapIsCaughtUpAHundredStepsATick) {
   for (int i = 0; i < 200; ++i) e.rt.tick(e.t);  // 200 ticks at the same instant
   EXPECT_NEAR(e.hal.time(), 10.505, 1e-9);       // 10 s (10 000 steps), no more
   EXPECT_NEAR(e.hal.behind(), 0.0, 1e-9);
+  for (int i = 0; i < 100; ++i) {  // ticks 1 s apart: 0.1 s stepped at each, 10 s owed at most
+    e.t += 1.0;
+    e.rt.tick(e.t);
+  }
+  EXPECT_NEAR(e.hal.behind(), 10.0 - 0.1, 1e-9);  // capped at 10 s, then 0.1 s stepped
+  EXPECT_NEAR(e.hal.time(), 10.505 + 100 * 0.1, 1e-9);
 }
 
 TEST(SimulatedRig, StraightAtRestStaysStraight) {

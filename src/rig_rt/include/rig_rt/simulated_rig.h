@@ -101,7 +101,7 @@ class SimulatedRig : public Hal {
   void sampleSensors();
 
   static constexpr int kMaxStepsPerTick = 100;  // catch-up steps in one call
-  static constexpr double kMaxBehind = 10.0;  // a longer gap (a stopped process) counts as this [s]
+  static constexpr double kMaxBehind = 10.0;    // most wall time owed; more is dropped [s]
 
   SimulatedRigConfig c_;
   trailer_dynamics::CarTrailerSimulator sim_;
