@@ -32,7 +32,7 @@
   <arg name="rviz" default="false"/>
   <arg name="software_gl" default="auto" doc="rviz OpenGL: auto (probe the display) | true (software) | false (the display's)"/>
 
-  <param name="/use_sim_time" value="false"/>
+  <param name="/use_sim_time" type="bool" value="false"/>
 
   <include if="$(arg driver)" file="$(find rig_driver)/launch/driver.launch">
     <arg name="rig_port" value="$(arg rig_port)"/>
@@ -48,21 +48,21 @@
 
   <node pkg="trailer_control" type="trailer_controller" name="trailer_controller"
         output="screen">
-    <param name="mode" value="event"/>
-    <param if="$(eval speed != '')" name="V" value="$(arg speed)"/>
-    <param if="$(eval P_Y != '')" name="P_Y" value="$(arg P_Y)"/>
-    <param if="$(eval P_psi1 != '')" name="P_psi1" value="$(arg P_psi1)"/>
-    <param if="$(eval P_psi2 != '')" name="P_psi2" value="$(arg P_psi2)"/>
-    <param if="$(eval delay != '')" name="tau" value="$(arg delay)"/>
-    <param if="$(eval filter != '')" name="T_f" value="$(arg filter)"/>
-    <param if="$(eval sample != '')" name="T_s" value="$(arg sample)"/>
+    <param name="mode" type="str" value="event"/>
+    <param if="$(eval speed != '')" name="V" type="double" value="$(arg speed)"/>
+    <param if="$(eval P_Y != '')" name="P_Y" type="double" value="$(arg P_Y)"/>
+    <param if="$(eval P_psi1 != '')" name="P_psi1" type="double" value="$(arg P_psi1)"/>
+    <param if="$(eval P_psi2 != '')" name="P_psi2" type="double" value="$(arg P_psi2)"/>
+    <param if="$(eval delay != '')" name="tau" type="double" value="$(arg delay)"/>
+    <param if="$(eval filter != '')" name="T_f" type="double" value="$(arg filter)"/>
+    <param if="$(eval sample != '')" name="T_s" type="double" value="$(arg sample)"/>
   </node>
 
   <node pkg="launch_configs" type="run_info" name="run_info" output="screen">
-    <param name="scenario" value="$(arg scenario)"/>
-    <param name="vehicle_file" value="$(arg vehicle)"/>
-    <param name="scenario_file" value="$(arg scenario_file)"/>
-    <param name="namespaces" value="vehicle trailer_controller rig_driver rig_emulator"/>
+    <param name="scenario" type="str" value="$(arg scenario)"/>
+    <param name="vehicle_file" type="str" value="$(arg vehicle)"/>
+    <param name="scenario_file" type="str" value="$(arg scenario_file)"/>
+    <param name="namespaces" type="str" value="vehicle trailer_controller rig_driver rig_emulator"/>
   </node>
 
   <include file="$(find launch_configs)/launch/record.launch" if="$(arg record)">

@@ -41,12 +41,12 @@
   </include>
   <node if="$(arg _perturb_node)" pkg="launch_configs" type="rig_perturb" name="rig_perturb"
         output="screen" required="$(eval float(duration) > 0)">
-    <param name="amplitude" value="$(arg perturb)"/>
-    <param name="every" value="$(arg perturb_every)"/>
-    <param name="first" value="$(arg perturb_first)"/>
-    <param name="count" value="$(arg perturb_count)"/>
-    <param name="arm" value="$(arg arm)"/>
-    <param name="duration" value="$(arg duration)"/>
+    <param name="amplitude" type="double" value="$(arg perturb)"/>
+    <param name="every" type="double" value="$(arg perturb_every)"/>
+    <param name="first" type="double" value="$(arg perturb_first)"/>
+    <param name="count" type="int" value="$(arg perturb_count)"/>
+    <param name="arm" type="bool" value="$(arg arm)"/>
+    <param name="duration" type="double" value="$(arg duration)"/>
   </node>
   <include file="$(find launch_configs)/launch/rig.launch">
     <arg name="scenario" value="$(arg scenario)"/>

@@ -39,19 +39,19 @@
   </include>
   <!-- after the include: the scenario file, then the non-empty arguments, win -->
   <rosparam command="load" file="$(arg scenario_file)"/>
-  <param if="$(eval k_v != '')" name="vsc_controller/k_v" value="$(arg k_v)"/>
-  <param if="$(eval k_r != '')" name="vsc_controller/k_r" value="$(arg k_r)"/>
-  <param if="$(eval steer != '')" name="vsc_plant/delta" value="$(arg steer)"/>
+  <param if="$(eval k_v != '')" name="vsc_controller/k_v" type="double" value="$(arg k_v)"/>
+  <param if="$(eval k_r != '')" name="vsc_controller/k_r" type="double" value="$(arg k_r)"/>
+  <param if="$(eval steer != '')" name="vsc_plant/delta" type="double" value="$(arg steer)"/>
 
   <node pkg="launch_configs" type="run_info" name="run_info" output="screen">
-    <param name="scenario" value="$(arg scenario)"/>
-    <param name="vehicle_file" value="$(arg vehicle)"/>
-    <param name="scenario_file" value="$(arg scenario_file)"/>
-    <param name="namespaces" value="vsc_plant vsc_controller"/>
-    <param name="state_topic" value="vsc/state"/>
-    <param name="start_when_subscribed"
+    <param name="scenario" type="str" value="$(arg scenario)"/>
+    <param name="vehicle_file" type="str" value="$(arg vehicle)"/>
+    <param name="scenario_file" type="str" value="$(arg scenario_file)"/>
+    <param name="namespaces" type="str" value="vsc_plant vsc_controller"/>
+    <param name="state_topic" type="str" value="vsc/state"/>
+    <param name="start_when_subscribed" type="str"
            value="$(eval 'vsc_controller recorder' if record else 'vsc_controller')"/>
-    <param name="unpause_service" value="vsc_plant/pause"/>
+    <param name="unpause_service" type="str" value="vsc_plant/pause"/>
   </node>
 
   <include file="$(find launch_configs)/launch/record.launch" if="$(arg record)">

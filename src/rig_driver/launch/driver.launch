@@ -28,15 +28,15 @@
   <node pkg="rig_driver" type="rig_driver" name="rig_driver" output="$(arg output)" required="false">
     <rosparam command="load" file="$(arg config)"/>
     <rosparam if="$(eval offsets != '')" command="load" file="$(arg offsets)"/>
-    <param name="rig_host" value="$(arg rig_host)"/>
-    <param name="rig_port" value="$(arg rig_port)"/>
-    <param name="rig_port_file" value="$(arg rig_port_file)"/>
-    <param name="key_file" value="$(arg key_file)"/>
-    <param name="allow_unauthenticated" value="$(arg allow_unauthenticated)"/>
-    <param name="local_host" value="$(arg local_host)"/>
-    <param name="local_port" value="$(arg local_port)"/>
-    <param name="calibration_file" value="$(arg calibration_file)"/>
-    <param name="command_timeout" value="$(arg command_timeout)"/>
-    <param name="link_timeout" value="$(arg link_timeout)"/>
+    <param name="rig_host" type="str" value="$(arg rig_host)"/>
+    <param name="rig_port" type="int" value="$(arg rig_port)"/>
+    <param name="rig_port_file" type="str" value="$(arg rig_port_file)"/>
+    <param name="key_file" type="str" value="$(arg key_file)"/>
+    <param name="allow_unauthenticated" type="bool" value="$(arg allow_unauthenticated)"/>
+    <param name="local_host" type="str" value="$(arg local_host)"/>
+    <param name="local_port" type="int" value="$(arg local_port)"/>
+    <param name="calibration_file" type="str" value="$(arg calibration_file)"/>
+    <param name="command_timeout" type="double" value="$(arg command_timeout)"/>
+    <param name="link_timeout" type="double" value="$(arg link_timeout)"/>
   </node>
 </launch>

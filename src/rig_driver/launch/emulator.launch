@@ -38,13 +38,16 @@
               --set V=$(arg V) --set seed=$(arg seed) --set control_socket=$(arg port_file).ctl
               --set key_file=$(arg key_file)
               --port-file $(arg port_file) $(arg rt_args)">
-    <!-- runs when the launch is read, before any node starts: the key id (never the key) -->
-    <param name="key_id" command="rosrun rig_rt rig_keygen --force --out $(arg key_file)"/>
+    <!-- runs when the launch is read, before any node starts: the key id (never the key), as
+         rig_keygen prints it (8 hex digits and a newline). type="str": untyped, roslaunch read
+         an all-digit id such as 01234567 as the int 1234567 (test/test_key_id_param.py). -->
+    <param name="key_id" type="str"
+           command="rosrun rig_rt rig_keygen --force --out $(arg key_file)"/>
   </node>
   <node pkg="rig_driver" type="rig_emulator" name="rig_emulator" output="$(arg output)">
-    <param name="control_socket" value="$(arg port_file).ctl"/>
-    <param name="port_file" value="$(arg port_file)"/>
-    <param name="fault/loss" value="$(arg loss)"/>
-    <param name="command_fault/loss" value="$(arg loss)"/>
+    <param name="control_socket" type="str" value="$(arg port_file).ctl"/>
+    <param name="port_file" type="str" value="$(arg port_file)"/>
+    <param name="fault/loss" type="double" value="$(arg loss)"/>
+    <param name="command_fault/loss" type="double" value="$(arg loss)"/>
   </node>
 </launch>

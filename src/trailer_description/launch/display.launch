@@ -15,7 +15,7 @@
   <arg name="steer_angle" default="0.0" doc="initial steering angle delta [rad]"/>
 
   <!-- The model alone: wall-clock time (no plant owns /clock). -->
-  <param name="/use_sim_time" value="false"/>
+  <param name="/use_sim_time" type="bool" value="false"/>
   <param name="robot_description"
          textfile="$(find trailer_description)/urdf/$(arg vehicle).urdf"/>
 
@@ -25,15 +25,15 @@
 
   <node if="$(arg gui)" pkg="trailer_description" type="joint_sliders.py"
         name="joint_state_publisher">
-    <param name="zeros/hitch_joint" value="$(arg hitch_angle)"/>
-    <param name="zeros/front_left_steer_joint" value="$(arg steer_angle)"/>
-    <param name="zeros/front_right_steer_joint" value="$(arg steer_angle)"/>
+    <param name="zeros/hitch_joint" type="double" value="$(arg hitch_angle)"/>
+    <param name="zeros/front_left_steer_joint" type="double" value="$(arg steer_angle)"/>
+    <param name="zeros/front_right_steer_joint" type="double" value="$(arg steer_angle)"/>
   </node>
   <node unless="$(arg gui)" pkg="joint_state_publisher" type="joint_state_publisher"
         name="joint_state_publisher">
-    <param name="zeros/hitch_joint" value="$(arg hitch_angle)"/>
-    <param name="zeros/front_left_steer_joint" value="$(arg steer_angle)"/>
-    <param name="zeros/front_right_steer_joint" value="$(arg steer_angle)"/>
+    <param name="zeros/hitch_joint" type="double" value="$(arg hitch_angle)"/>
+    <param name="zeros/front_left_steer_joint" type="double" value="$(arg steer_angle)"/>
+    <param name="zeros/front_right_steer_joint" type="double" value="$(arg steer_angle)"/>
   </node>
 
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>

@@ -27,9 +27,9 @@
 
   <node pkg="trailer_description" type="viz_markers.py" name="viz_markers">
     <rosparam command="load" file="$(find trailer_description)/config/viz_$(arg vehicle).yaml"/>
-    <param if="$(eval Y_ref != '')" name="Y_ref" value="$(arg Y_ref)"/>
-    <param if="$(eval lane_width != '')" name="lane_width" value="$(arg lane_width)"/>
-    <param if="$(eval text_height != '')" name="text_height" value="$(arg text_height)"/>
+    <param if="$(eval Y_ref != '')" name="Y_ref" type="double" value="$(arg Y_ref)"/>
+    <param if="$(eval lane_width != '')" name="lane_width" type="double" value="$(arg lane_width)"/>
+    <param if="$(eval text_height != '')" name="text_height" type="double" value="$(arg text_height)"/>
   </node>
 
   <include if="$(arg rviz)" file="$(find trailer_description)/launch/include/rviz.launch">

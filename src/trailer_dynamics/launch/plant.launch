@@ -13,17 +13,17 @@
   <arg name="use_sim_time" default="true" doc="the plant owns /clock"/>
   <arg name="required" default="false" doc="end the launch when the plant stops"/>
 
-  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
+  <param name="/use_sim_time" type="bool" value="$(arg use_sim_time)"/>
   <node pkg="trailer_dynamics" type="trailer_plant" name="trailer_plant" output="screen"
         required="$(arg required)">
     <rosparam command="load" file="$(arg vehicle)"/>
-    <param name="V" value="$(arg speed)"/>
-    <param name="dt" value="$(arg dt)"/>
-    <param name="publish_every" value="$(arg publish_every)"/>
-    <param name="real_time_factor" value="$(arg real_time_factor)"/>
-    <param name="lockstep" value="$(arg lockstep)"/>
-    <param name="duration" value="$(arg duration)"/>
-    <param name="initial/psi2" value="$(arg initial_psi2)"/>
-    <param name="initial/Y" value="$(arg initial_Y)"/>
+    <param name="V" type="double" value="$(arg speed)"/>
+    <param name="dt" type="double" value="$(arg dt)"/>
+    <param name="publish_every" type="int" value="$(arg publish_every)"/>
+    <param name="real_time_factor" type="double" value="$(arg real_time_factor)"/>
+    <param name="lockstep" type="bool" value="$(arg lockstep)"/>
+    <param name="duration" type="double" value="$(arg duration)"/>
+    <param name="initial/psi2" type="double" value="$(arg initial_psi2)"/>
+    <param name="initial/Y" type="double" value="$(arg initial_Y)"/>
   </node>
 </launch>

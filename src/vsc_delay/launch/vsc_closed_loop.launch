@@ -32,27 +32,27 @@
   <arg name="k_r" default="0.9940" unless="$(arg us)"/>
   <arg name="u" default="15.0"/>
 
-  <param name="/use_sim_time" value="true"/>
+  <param name="/use_sim_time" type="bool" value="true"/>
 
   <node pkg="vsc_delay" type="vsc_plant" name="vsc_plant" output="screen" required="true">
     <rosparam command="load" file="$(arg vehicle)"/>
-    <param name="u" value="$(arg u)"/>
-    <param name="delta" value="$(arg delta)"/>
-    <param name="dt" value="0.001"/>
-    <param name="publish_every" value="1"/>
-    <param name="real_time_factor" value="$(arg real_time_factor)"/>
-    <param name="lockstep" value="$(arg lockstep)"/>
-    <param name="duration" value="$(arg duration)"/>
-    <param name="perturb/time" value="$(arg perturb_time)"/>
-    <param name="start_paused" value="$(arg start_paused)"/>
-    <param name="perturb/dr" value="$(arg perturb_dr)"/>
+    <param name="u" type="double" value="$(arg u)"/>
+    <param name="delta" type="double" value="$(arg delta)"/>
+    <param name="dt" type="double" value="0.001"/>
+    <param name="publish_every" type="int" value="1"/>
+    <param name="real_time_factor" type="double" value="$(arg real_time_factor)"/>
+    <param name="lockstep" type="bool" value="$(arg lockstep)"/>
+    <param name="duration" type="double" value="$(arg duration)"/>
+    <param name="perturb/time" type="double" value="$(arg perturb_time)"/>
+    <param name="start_paused" type="bool" value="$(arg start_paused)"/>
+    <param name="perturb/dr" type="double" value="$(arg perturb_dr)"/>
   </node>
 
   <node pkg="vsc_delay" type="vsc_controller" name="vsc_controller" output="screen">
     <rosparam command="load" file="$(arg vehicle)"/>
-    <param name="k_v" value="$(arg k_v)"/>
-    <param name="k_r" value="$(arg k_r)"/>
-    <param name="tau" value="$(arg tau)"/>
+    <param name="k_v" type="double" value="$(arg k_v)"/>
+    <param name="k_r" type="double" value="$(arg k_r)"/>
+    <param name="tau" type="double" value="$(arg tau)"/>
   </node>
 
   <node if="$(arg record)" pkg="rosbag" type="record" name="vsc_record"

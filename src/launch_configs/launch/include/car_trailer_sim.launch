@@ -34,7 +34,7 @@
   <arg name="start_after" default=""/>
   <arg name="autostart" default="true"/>
 
-  <param name="/use_sim_time" value="true"/>
+  <param name="/use_sim_time" type="bool" value="true"/>
 
   <!-- scenario blocks trailer_plant: / trailer_controller: land in the nodes' private ns -->
   <rosparam command="load" file="$(arg scenario_file)"/>
@@ -47,39 +47,39 @@
         args="$(eval 'load trailer_dynamics/PlantNodelet sim_manager' if nodelets else '')"
         output="screen" required="$(arg required)">
     <rosparam command="load" file="$(arg vehicle)"/>
-    <param name="dt" value="$(arg dt)"/>
-    <param name="publish_every" value="$(arg publish_every)"/>
-    <param name="real_time_factor" value="$(arg real_time_factor)"/>
-    <param name="lockstep" value="$(arg lockstep)"/>
-    <param name="start_paused" value="true"/>
-    <param if="$(eval speed != '')" name="V" value="$(arg speed)"/>
-    <param if="$(eval duration != '')" name="duration" value="$(arg duration)"/>
-    <param if="$(eval psi2_0 != '')" name="initial/psi2" value="$(arg psi2_0)"/>
+    <param name="dt" type="double" value="$(arg dt)"/>
+    <param name="publish_every" type="int" value="$(arg publish_every)"/>
+    <param name="real_time_factor" type="double" value="$(arg real_time_factor)"/>
+    <param name="lockstep" type="bool" value="$(arg lockstep)"/>
+    <param name="start_paused" type="bool" value="true"/>
+    <param if="$(eval speed != '')" name="V" type="double" value="$(arg speed)"/>
+    <param if="$(eval duration != '')" name="duration" type="double" value="$(arg duration)"/>
+    <param if="$(eval psi2_0 != '')" name="initial/psi2" type="double" value="$(arg psi2_0)"/>
   </node>
 
   <node pkg="$(eval 'nodelet' if nodelets else 'trailer_control')"
         type="$(eval 'nodelet' if nodelets else 'trailer_controller')" name="trailer_controller"
         args="$(eval 'load trailer_control/ControllerNodelet sim_manager' if nodelets else '')"
         output="screen">
-    <param name="mode" value="event"/>
-    <param if="$(eval speed != '')" name="V" value="$(arg speed)"/>
-    <param if="$(eval P_Y != '')" name="P_Y" value="$(arg P_Y)"/>
-    <param if="$(eval P_psi1 != '')" name="P_psi1" value="$(arg P_psi1)"/>
-    <param if="$(eval P_psi2 != '')" name="P_psi2" value="$(arg P_psi2)"/>
-    <param if="$(eval delay != '')" name="tau" value="$(arg delay)"/>
-    <param if="$(eval filter != '')" name="T_f" value="$(arg filter)"/>
-    <param if="$(eval sample != '')" name="T_s" value="$(arg sample)"/>
+    <param name="mode" type="str" value="event"/>
+    <param if="$(eval speed != '')" name="V" type="double" value="$(arg speed)"/>
+    <param if="$(eval P_Y != '')" name="P_Y" type="double" value="$(arg P_Y)"/>
+    <param if="$(eval P_psi1 != '')" name="P_psi1" type="double" value="$(arg P_psi1)"/>
+    <param if="$(eval P_psi2 != '')" name="P_psi2" type="double" value="$(arg P_psi2)"/>
+    <param if="$(eval delay != '')" name="tau" type="double" value="$(arg delay)"/>
+    <param if="$(eval filter != '')" name="T_f" type="double" value="$(arg filter)"/>
+    <param if="$(eval sample != '')" name="T_s" type="double" value="$(arg sample)"/>
   </node>
 
   <node pkg="launch_configs" type="run_info" name="run_info" output="screen"
         required="$(arg required)">
-    <param name="scenario" value="$(arg scenario)"/>
-    <param name="vehicle_file" value="$(arg vehicle)"/>
-    <param name="scenario_file" value="$(arg scenario_file)"/>
-    <param name="namespaces" value="trailer_plant trailer_controller"/>
-    <param name="start_when_subscribed" value="$(eval '' if not autostart else
+    <param name="scenario" type="str" value="$(arg scenario)"/>
+    <param name="vehicle_file" type="str" value="$(arg vehicle)"/>
+    <param name="scenario_file" type="str" value="$(arg scenario_file)"/>
+    <param name="namespaces" type="str" value="trailer_plant trailer_controller"/>
+    <param name="start_when_subscribed" type="str" value="$(eval '' if not autostart else
            ('trailer_controller recorder' if record else 'trailer_controller') + ' ' + start_after)"/>
-    <param name="unpause_service" value="trailer_plant/pause"/>
+    <param name="unpause_service" type="str" value="trailer_plant/pause"/>
     <rosparam subst_value="true">
       args: {speed: '$(arg speed)', P_Y: '$(arg P_Y)', P_psi1: '$(arg P_psi1)',
              P_psi2: '$(arg P_psi2)', delay: '$(arg delay)', filter: '$(arg filter)',
