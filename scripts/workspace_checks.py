@@ -10,6 +10,9 @@
 - package_graph: the ```package-graph block of doc/architecture.md lists, for every package
   under src/, exactly the workspace packages its package.xml depends on (build/exec and, after
   `| test:`, test-only), and the dependency graph has no cycle.
+- launch_param_types: every <param> with value= or command= in a .launch or .test file under
+  src/ has a type= (without one roslaunch guesses: an all-digit key id "01234567" becomes the
+  int 1234567).
 """
 import argparse
 import os
@@ -218,6 +221,44 @@ def check_no_outside_references(ws):
              ("these files mention %s: " % needle + ", ".join(sorted(hits))) if hits else None)]
 
 
+def untyped_params(path):
+    """[(line, name)] of the <param> elements of one launch/test file that have value= or
+    command= and no type=; raises ValueError (naming the line) when the file is not XML."""
+    import xml.parsers.expat
+    found = []
+    parser = xml.parsers.expat.ParserCreate()
+
+    def start(tag, attrs):
+        if tag == "param" and ("value" in attrs or "command" in attrs) and "type" not in attrs:
+            found.append((parser.CurrentLineNumber, attrs.get("name", "?")))
+
+    parser.StartElementHandler = start
+    with open(path, "rb") as f:
+        try:
+            parser.ParseFile(f)
+        except xml.parsers.expat.ExpatError as e:
+            raise ValueError("not XML: %s" % e)
+    return found
+
+
+def check_launch_param_types(ws):
+    src = os.path.join(ws, "src")
+    files = sorted(os.path.join(r_, n) for r_, _, names in os.walk(src) for n in names
+                   if n.endswith((".launch", ".test")))
+    bad = []
+    for path in files:
+        rel = os.path.relpath(path, ws)
+        try:
+            bad += ["%s:%d: <param name=\"%s\"> has no type= (str, double, int or bool)" %
+                    (rel, line, name) for line, name in untyped_params(path)]
+        except (OSError, ValueError) as e:
+            bad.append("%s: %s" % (rel, e))
+    msg = None
+    if bad:
+        msg = "%d <param> without type= (roslaunch would guess it):\n" % len(bad) + "\n".join(bad)
+    return [("launch_param_types_%d_files" % len(files), msg)]
+
+
 def check_warnings(logs):
     found = []
     for path in logs:
@@ -241,6 +282,7 @@ def main():
     for suite, fn in (("clang_format", check_format), ("catkin_lint", check_lint),
                       ("rosinstall", check_rosinstall), ("package_graph", check_package_graph),
                       ("outside_references", check_no_outside_references),
+                      ("launch_param_types", check_launch_param_types),
                       ("compiler_warnings", lambda ws: check_warnings(a.build_log))):
         cases = fn(a.ws)
         for name, msg in cases:

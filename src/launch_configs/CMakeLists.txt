@@ -55,6 +55,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_recorder_options ${PROJECT_NAME}_core gtest_main)
   catkin_add_nosetests(test/test_record.py TIMEOUT 300)
   catkin_add_nosetests(test/test_analysis.py)
+  # scripts/workspace_checks.py's launch_param_types check on planted launch/test files.
+  catkin_add_nosetests(test/test_launch_param_check.py)
   catkin_add_nosetests(test/test_bag_report.py TIMEOUT 600)
   # issue 17: emulated-rig bags recorded in real time (noise, 5 % loss, pushes by rig_perturb)
   catkin_add_nosetests(test/test_rig_bags.py TIMEOUT 1500)
