@@ -111,6 +111,8 @@ if(CATKIN_ENABLE_TESTING)
   include(${PROJECT_SOURCE_DIR}/fuzz/fuzz.cmake)
 
   roslaunch_add_file_check(launch)
+  # The key id parameters stay text when all digits (roslaunch's loader, no master).
+  catkin_add_nosetests(test/test_key_id_param.py)
   add_rostest(test/rig_calibrate.test)
   add_rostest(test/rig_loss.test)
   add_rostest(test/rig_shutdown.test)
