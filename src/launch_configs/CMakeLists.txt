@@ -58,8 +58,12 @@ if(CATKIN_ENABLE_TESTING)
   # scripts/workspace_checks.py's launch_param_types check on planted launch/test files.
   catkin_add_nosetests(test/test_launch_param_check.py)
   catkin_add_nosetests(test/test_bag_report.py TIMEOUT 600)
-  # issue 17: emulated-rig bags recorded in real time (noise, 5 % loss, pushes by rig_perturb)
-  catkin_add_nosetests(test/test_rig_bags.py TIMEOUT 1500)
+  # issue 17: emulated-rig bags (noise, 5 % loss, pushes by rig_perturb). test_rig_bags
+  # analyses the committed bags in test/data/rig_bags (read from the source tree, checked against
+  # their manifest.json; scripts/record_rig_bags.py records them); test_rig_live records one run
+  # in real time under the heavy-test lock (the time out includes waiting for the lock).
+  catkin_add_nosetests(test/test_rig_bags.py TIMEOUT 600)
+  catkin_add_nosetests(test/test_rig_live.py TIMEOUT 600)
   catkin_add_nosetests(test/test_events.py TIMEOUT 600)
   # The sweep runner with the real plant and controller (two closed-loop runs).
   catkin_add_nosetests(test/test_gain_sweep.py TIMEOUT 600)
