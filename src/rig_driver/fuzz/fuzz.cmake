@@ -1,10 +1,12 @@
 # Builds fuzz_decoder with clang (libFuzzer + AddressSanitizer + UBSan) from the codec and
-# driver-core sources, and registers test_rig_fuzz_decoder: a gtest that runs it for a bounded
-# time (cache variable rig_driver_FUZZ_SECONDS, default 20) on a copy of the seed corpus. Skipped with a warning when
+# driver-core sources, and registers test_rig_fuzz_decoder: a gtest that runs it for a fixed
+# number of inputs from seed 1 (cache variable rig_driver_FUZZ_RUNS) on a copy of the seed
+# corpus. Skipped with a warning when
 # clang or its fuzzer runtime is missing (scripts/deb-packages.txt lists clang and
 # libclang-rt-14-dev).
 find_program(RIG_CLANGXX NAMES clang++ clang++-14)
-set(${PROJECT_NAME}_FUZZ_SECONDS 20 CACHE STRING "run time of the decoder fuzzer in the tests [s]")
+set(${PROJECT_NAME}_FUZZ_RUNS 2400000 CACHE STRING
+  "inputs the decoder fuzzer runs in the tests (about 20 s alone on the 2-core machine)")
 if(RIG_CLANGXX)
   execute_process(COMMAND ${RIG_CLANGXX} --print-file-name=libclang_rt.fuzzer-x86_64.a
     OUTPUT_VARIABLE RIG_FUZZ_RT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
@@ -51,7 +53,7 @@ if(RIG_CLANGXX AND EXISTS "${RIG_FUZZ_RT}" AND EXISTS "${sim_core_SOURCE_PREFIX}
     FUZZ_BIN="${RIG_FUZZ_BIN}"
     FUZZ_SEEDS="${PROJECT_SOURCE_DIR}/fuzz/corpus"
     FUZZ_WORK="${CMAKE_CURRENT_BINARY_DIR}/fuzz_work"
-    FUZZ_SECONDS=${${PROJECT_NAME}_FUZZ_SECONDS})
+    FUZZ_RUNS=${${PROJECT_NAME}_FUZZ_RUNS} FUZZ_MAX_SECONDS=600)
 else()
   message(WARNING "${PROJECT_NAME}: clang++, libclang_rt.fuzzer or the sim_core sources not "
                   "found; the decoder fuzz test is not built (install clang and libclang-rt-14-dev)")

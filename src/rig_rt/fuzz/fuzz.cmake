@@ -1,10 +1,11 @@
 # Builds fuzz_rig_controller with clang (libFuzzer + AddressSanitizer + UBSan) from rig_rt's
-# portable sources and registers ${PROJECT_NAME}_test_fuzz_controller: a gtest that runs it for a bounded
-# time (cache variable rig_rt_FUZZ_SECONDS, default 20) on a copy of the seed corpus, inside the
-# heavy-test lock. Skipped with a warning when clang or its fuzzer runtime is missing
+# portable sources and registers ${PROJECT_NAME}_test_fuzz_controller: a gtest that runs it for a
+# fixed number of inputs from seed 1 (cache variable rig_rt_FUZZ_RUNS) on a copy of the seed
+# corpus: the same work under any load, so no heavy-test lock. Skipped with a warning when clang or its fuzzer runtime is missing
 # (scripts/deb-packages.txt lists clang and libclang-rt-14-dev).
 find_program(RIG_RT_CLANGXX NAMES clang++ clang++-14)
-set(${PROJECT_NAME}_FUZZ_SECONDS 20 CACHE STRING "run time of the RigController fuzzer in the tests [s]")
+set(${PROJECT_NAME}_FUZZ_RUNS 150000 CACHE STRING
+  "inputs the RigController fuzzer runs in the tests (about 20 s alone on the 2-core machine)")
 if(RIG_RT_CLANGXX)
   execute_process(COMMAND ${RIG_RT_CLANGXX} --print-file-name=libclang_rt.fuzzer-x86_64.a
     OUTPUT_VARIABLE RIG_RT_FUZZ_RT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
@@ -41,7 +42,7 @@ if(RIG_RT_CLANGXX AND EXISTS "${RIG_RT_FUZZ_RT}")
     FUZZ_BIN="${RIG_RT_FUZZ_BIN}"
     FUZZ_SEEDS="${PROJECT_SOURCE_DIR}/fuzz/corpus"
     FUZZ_WORK="${CMAKE_CURRENT_BINARY_DIR}/fuzz_work"
-    FUZZ_SECONDS=${${PROJECT_NAME}_FUZZ_SECONDS})
+    FUZZ_RUNS=${${PROJECT_NAME}_FUZZ_RUNS} FUZZ_MAX_SECONDS=600)
 else()
   message(WARNING "${PROJECT_NAME}: clang++ or libclang_rt.fuzzer not found; the RigController "
                   "fuzz test is not built (install clang and libclang-rt-14-dev)")
