@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The standalone build of rig_rt as on the rig's computer: configure, build and ctest with ROS
 # not sourced (env -i: nothing of the ROS environment), writing ctest's JUnit result to $3 so
-# the workspace's test summary counts every ctest test.
+# the workspace's test summary counts every ctest test. BUILD_DIR is kept from run to run: the
+# first run builds it whole, later runs rebuild what changed (cmake and make track the sources,
+# the flags and the configuration as in any build tree), so the test builds nothing twice.
 #   standalone_ctest.sh SOURCE_DIR BUILD_DIR JUNIT_FILE
 set -uo pipefail
 src="$1" build="$2" junit="$3"
@@ -13,16 +15,16 @@ fail() {  # $1 = what failed, $2 = log
   tail -40 "$2" >&2
   exit 1
 }
-rm -rf "$build"
 mkdir -p "$build"
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 clean_env=(env -i HOME="${HOME:-/tmp}" PATH=/usr/bin:/bin)
 "${clean_env[@]}" cmake -S "$src" -B "$build" -DRIG_RT_STANDALONE=ON -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_CXX_FLAGS="-Wall -Wextra" "${launcher[@]}" >"$build/configure.log" 2>&1 \
+  -DCMAKE_CXX_FLAGS="-Wall -Wextra -Werror" "${launcher[@]}" >"$build/configure.log" 2>&1 \
   || fail configure "$build/configure.log"
 "${clean_env[@]}" cmake --build "$build" -j"${BUILD_JOBS:-2}" >"$build/build.log" 2>&1 \
   || fail build "$build/build.log"
+# -Werror: a warning fails the build, and keeps failing it in later (incremental) runs.
 if grep -q "warning:" "$build/build.log"; then fail compiler_warnings "$build/build.log"; fi
 cd "$build" && "${clean_env[@]}" ctest --output-on-failure --output-junit "$junit" >"$build/ctest.log" 2>&1
 rc=$?
