@@ -306,6 +306,10 @@ TEST_F(ClosedLoop, Contract) {
   const auto& last = rec_.states.back();
   if (check == "converge") {
     const double tol = param("~tol", 1e-3);
+    std::printf(
+        "converge: at t = %.3f s |psi2| = %.3g rad, |psi1| = %.3g rad, |Y| = %.3g m (tol %g)\n",
+        last.header.stamp.toSec(), std::fabs(last.psi2), std::fabs(last.psi1), std::fabs(last.Y),
+        tol);
     EXPECT_FALSE(rec_.jackknifed);
     EXPECT_GE(last.header.stamp.toSec(), end - 1e-9);
     EXPECT_LT(std::fabs(last.psi2), tol);
