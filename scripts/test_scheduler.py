@@ -18,8 +18,8 @@ the one place that says, for every test, its tier and class:
 A registered test missing from the list, or a row naming no registered test, is an error: a new
 test joins a tier when it is added. Each test's output goes to LOG_DIR/<test>.log; a test that
 outlives its timeout is killed (its process group) and counted as a failure through a JUnit file
-of its own. Writes TIMING (test, wall seconds, tier, class, stated cost, exit code) and prints
-the ten slowest tests.
+of its own. Writes RESULTS/timing.tsv (test, wall seconds, tier, class, stated cost, exit code, CPU seconds
+of the test and the processes it waited for) and prints the ten slowest tests.
 """
 import argparse
 import json
@@ -66,12 +66,21 @@ def read_classes(path):
     return rows
 
 
-def registered_tests(build, results):
+def catkin_results_dir(build):
+    """The build's CATKIN_TEST_RESULTS_DIR (CMakeCache.txt), where catkin's tests write."""
+    with open(os.path.join(build, "CMakeCache.txt")) as f:
+        for line in f:
+            if line.startswith("CATKIN_TEST_RESULTS_DIR:"):
+                return line.split("=", 1)[1].strip()
+    fail("%s/CMakeCache.txt has no CATKIN_TEST_RESULTS_DIR: not a catkin build folder" % build)
+
+
+def registered_tests(build):
     """ctest's tests of the build tree: name -> (argv, cwd, timeout). The name is ctest's
     without `_ctest_`, and with the results folder that rostest writes into the names of tests
     given `results_dir:=` (its '/' made '_') as `_RESULTS`, so that names do not depend on
     where the workspace lies."""
-    mangled = os.path.abspath(results).replace("/", "_")
+    mangled = catkin_results_dir(build).replace("/", "_")
     r = subprocess.run(["ctest", "--show-only=json-v1"], cwd=build, capture_output=True,
                        text=True)
     if r.returncode != 0:
@@ -131,16 +140,19 @@ def timeout_result(job, results):
 
 
 def reap(job, results, now):
-    """True when the job has ended (or was killed at its timeout)."""
-    rc = job["proc"].poll()
-    if rc is None and now - job["t0"] > job["timeout"]:
+    """True when the job has ended (or was killed at its timeout). os.wait4 gives the CPU time
+    of the test and of the processes it waited for (its master, nodes, tools)."""
+    pid, status, usage = os.wait4(job["proc"].pid, os.WNOHANG)
+    if pid == 0 and now - job["t0"] > job["timeout"]:
         os.killpg(job["proc"].pid, signal.SIGKILL)
-        rc = job["proc"].wait()
+        pid, status, usage = os.wait4(job["proc"].pid, 0)
         timeout_result(job, results)
         job["timed_out"] = True
-    if rc is None:
+    if pid == 0:
         return False
-    job["rc"], job["wall"] = rc, now - job["t0"]
+    job["rc"] = os.waitstatus_to_exitcode(status)
+    job["proc"].returncode = job["rc"]  # reaped here, not by Popen
+    job["wall"], job["cpu"] = now - job["t0"], usage.ru_utime + usage.ru_stime
     job["log"].close()
     return True
 
@@ -148,8 +160,8 @@ def reap(job, results, now):
 def report_end(job, done, total):
     state = "TIMEOUT" if job.get("timed_out") else ("ok" if job["rc"] == 0 else
                                                     "exit %d" % job["rc"])
-    sys.stderr.write("[%d/%d] %-60s %7.1f s  %s\n" % (done, total, job["name"], job["wall"],
-                                                      state))
+    sys.stderr.write("[%d/%d] %-60s %7.1f s (cpu %.1f s)  %s\n" % (
+        done, total, job["name"], job["wall"], job["cpu"], state))
     if job["rc"] != 0:
         with open(job["log"].name, errors="replace") as f:
             tail = f.read()[-3000:]
@@ -182,18 +194,19 @@ def run_all(jobs, n_jobs, log_dir, results, env):
 
 def write_timing(jobs, path):
     with open(path, "w") as f:
-        f.write("test\twall_s\ttier\tclass\tstated_cost_s\texit\n")
+        f.write("test\twall_s\ttier\tclass\tstated_cost_s\texit\tcpu_s\n")
         for j in sorted(jobs, key=lambda j: -j["wall"]):
-            f.write("%s\t%.1f\t%s\t%s\t%.0f\t%s\n" % (
+            f.write("%s\t%.1f\t%s\t%s\t%.0f\t%s\t%.1f\n" % (
                 j["name"], j["wall"], j["row"]["tier"], j["row"]["cls"], j["row"]["cost"],
-                "timeout" if j.get("timed_out") else j["rc"]))
+                "timeout" if j.get("timed_out") else j["rc"], j["cpu"]))
 
 
 def print_slowest(jobs, wall):
-    print("ten slowest tests (wall seconds; %d tests in %.0f s):" % (len(jobs), wall))
+    print("ten slowest tests (wall and CPU seconds; %d tests in %.0f s, %.0f s of CPU):" % (
+        len(jobs), wall, sum(j["cpu"] for j in jobs)))
     for j in sorted(jobs, key=lambda j: -j["wall"])[:10]:
-        print("  %7.1f  %-8s %-8s %s" % (j["wall"], j["row"]["tier"], j["row"]["cls"],
-                                         j["name"]))
+        print("  %7.1f %7.1f  %-6s %-9s %s" % (j["wall"], j["cpu"], j["row"]["tier"],
+                                               j["row"]["cls"], j["name"]))
 
 
 def main():
@@ -215,7 +228,7 @@ def main():
         fail("--jobs %d: allowed 1 to 256" % a.jobs)
     subst = dict(ws=a.ws, build=a.build, devel=a.devel, results=a.results,
                  run_home=a.run_home)
-    jobs = plan(read_classes(a.classes), registered_tests(a.build, a.results), a.tier, subst)
+    jobs = plan(read_classes(a.classes), registered_tests(a.build), a.tier, subst)
     if a.only:
         unknown = sorted(set(a.only) - {j["name"] for j in jobs})
         if unknown:
