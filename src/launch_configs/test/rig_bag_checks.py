@@ -5,7 +5,9 @@ output), the checks of a stable point, and keeps_bags (a failing test keeps its 
 import functools
 import json
 import os
+import shutil
 import subprocess
+import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -103,3 +105,12 @@ def keeps_bags(test):
             raise
 
     return run
+
+
+def keep_or_remove(cls, test_name):
+    """The tearDownClass of a class with keeps_bags: keeps its folder (and names it) when a test
+    failed or KEEP_RIG_BAGS is set, else removes it."""
+    if os.environ.get("KEEP_RIG_BAGS") or cls.failed:
+        sys.stderr.write("%s: %s kept in %s\n" % (test_name, cls.kept, cls.dir))
+        return
+    shutil.rmtree(cls.dir, ignore_errors=True)

@@ -25,13 +25,13 @@ import csv
 import glob
 import json
 import os
-import shutil
 import sys
 import tempfile
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rig_bag_checks import batch, check_stable, keeps_bags, rel, report, theory_rate, tool  # noqa
+from rig_bag_checks import (batch, check_stable, keep_or_remove, keeps_bags, rel,  # noqa
+                            report, theory_rate, tool)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(HERE, "data", "rig_bags")
@@ -75,10 +75,7 @@ class RigBags(unittest.TestCase):
 
     @classmethod
     def tearDownClass(cls):
-        if os.environ.get("KEEP_RIG_BAGS") or cls.failed:
-            sys.stderr.write("test_rig_bags: reports kept in %s\n" % cls.dir)
-            return
-        shutil.rmtree(cls.dir, ignore_errors=True)
+        keep_or_remove(cls, "test_rig_bags")
 
     @keeps_bags
     def test_stable_point_0(self):

@@ -22,14 +22,13 @@ stderr after the recording. A failing check keeps the bag, its launch log and th
 names their folder (KEEP_RIG_BAGS=1 keeps them always).
 """
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rig_bag_checks import check_stable, keeps_bags  # noqa: E402
+from rig_bag_checks import check_stable, keep_or_remove, keeps_bags  # noqa: E402
 
 from launch_configs import rig_recording  # noqa: E402
 
@@ -61,10 +60,7 @@ class RigLive(unittest.TestCase):
 
     @classmethod
     def tearDownClass(cls):
-        if os.environ.get("KEEP_RIG_BAGS") or cls.failed:
-            sys.stderr.write("test_rig_live: bag, launch log and report kept in %s\n" % cls.dir)
-            return
-        shutil.rmtree(cls.dir, ignore_errors=True)
+        keep_or_remove(cls, "test_rig_live")
 
     @classmethod
     def conditions(cls):
