@@ -60,8 +60,8 @@ t_built=$(date +%s)
 results="$BUILD_DIR/test_results"
 rm -rf "$results"
 mkdir -p "$results"
-# Every test of the tier: the parallel class on nproc workers, then the serial class one at a
-# time; the workspace checks and the install-space test are rows of the same list.
+# Every test of the tier: the serial class one at a time, beside it the parallel class on nproc
+# workers (niceness 5); the workspace checks and the install-space test are rows of the list.
 /usr/bin/python3 "$WS/scripts/test_scheduler.py" --ws "$WS" --build "$BUILD_DIR" \
   --devel "$DEVEL_DIR" --classes "$WS/scripts/test_tiers.tsv" --tier "$tier" \
   --results "$results" --run-home "$RUN_HOME" "${sched_args[@]}"

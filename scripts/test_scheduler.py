@@ -9,11 +9,14 @@ the one place that says, for every test, its tier and class:
 
 - tier `quick`: needs no Xvfb, no wall-clock timing and no heavy-test lock; `--tier quick` runs
   these alone, `--tier full` (the default) runs every tier;
-- class `parallel`: independent of the wall clock, run `--jobs` at a time (default: nproc),
-  longest stated cost first;
 - class `serial`: timed on the wall clock (or real time, or the heavy-test lock); run one at a
-  time after the parallel ones, with nothing else of this run beside it. The heavy ones take
-  the machine-wide lock themselves, so that two runs take turns.
+  time, from the start of the run, at the run's own priority. The heavy ones take the
+  machine-wide lock themselves, so that two runs take turns;
+- class `parallel`: independent of the wall clock, run beside them at niceness 5 (so that the
+  timing-sensitive tests, this run's and another run's, get the CPU first), `--jobs` at a time
+  (default: nproc) while no serial test runs and one fewer while one does, the longest stated
+  cost first. A serial test's wait for the heavy-test lock, or its idle time, does not hold up
+  the parallel ones.
 
 A registered test missing from the list, or a row naming no registered test, is an error: a new
 test joins a tier when it is added. Each test's output goes to LOG_DIR/<test>.log; a test that
@@ -33,6 +36,9 @@ from xml.sax.saxutils import escape
 TIERS = ("quick", "full")
 CLASSES = ("parallel", "serial")
 DEFAULT_TIMEOUT = 900.0  # [s] for a test without a ctest TIMEOUT
+# The parallel class runs at this niceness, so that a serial (wall-clock) test beside it, and
+# another run's, gets the CPU first; throughput work waits, timing work does not.
+PARALLEL_NICENESS = 5
 
 
 def fail(msg):
@@ -120,9 +126,11 @@ def plan(classes, tests, tier, subst):
 def start(job, log_dir, env):
     log = open(os.path.join(log_dir, job["name"] + ".log"), "w")
     cmd = job.get("argv") or ["bash", "-c", job["shell"]]
+    niceness = PARALLEL_NICENESS if job["row"]["cls"] == "parallel" else 0
     job["proc"] = subprocess.Popen(cmd, cwd=job["cwd"], env=env, stdout=log,
                                    stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                                   start_new_session=True)
+                                   start_new_session=True,
+                                   preexec_fn=(lambda: os.nice(niceness)) if niceness else None)
     job["log"], job["t0"] = log, time.monotonic()
 
 
@@ -170,24 +178,27 @@ def report_end(job, done, total):
 
 
 def run_all(jobs, n_jobs, log_dir, results, env):
-    """Parallel jobs n_jobs at a time, then the serial ones one at a time, each alone."""
-    queue = [j for j in jobs if j["row"]["cls"] == "parallel"]
-    queue += [j for j in jobs if j["row"]["cls"] == "serial"]
+    """The serial jobs one at a time, from the start; beside them the parallel jobs, n_jobs at a
+    time while no serial job runs and n_jobs - 1 (at least 1) while one does."""
+    queues = {c: [j for j in jobs if j["row"]["cls"] == c] for c in CLASSES}
     running, done = [], 0
-    while queue or running:
+    while queues["parallel"] or queues["serial"] or running:
         now = time.monotonic()
         for job in [j for j in running if reap(j, results, now)]:
             running.remove(job)
             done += 1
             report_end(job, done, len(jobs))
-        while queue and len(running) < n_jobs:
-            if queue[0]["row"]["cls"] == "serial" and running:
-                break  # a serial test waits until it is alone
-            job = queue.pop(0)
+        serial_running = any(j["row"]["cls"] == "serial" for j in running)
+        if queues["serial"] and not serial_running:
+            job = queues["serial"].pop(0)
             start(job, log_dir, env)
             running.append(job)
-            if job["row"]["cls"] == "serial":
-                break  # and nothing starts beside it
+            serial_running = True
+        slots = max(1, n_jobs - 1) if serial_running else n_jobs
+        while queues["parallel"] and sum(j["row"]["cls"] == "parallel" for j in running) < slots:
+            job = queues["parallel"].pop(0)
+            start(job, log_dir, env)
+            running.append(job)
         time.sleep(0.1)
     return jobs
 
