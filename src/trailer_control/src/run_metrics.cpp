@@ -138,7 +138,8 @@ RunMetrics runMetrics(ClosedLoop& loop, const EarlyStopOptions& o, double max_re
   double overshoot = 0.0;
   bool reached_lane = false;
   std::vector<FitSample> fit;
-  fit.reserve(static_cast<std::size_t>(cfg.plant.duration / h) + 2);
+  // the whole run's samples, at most 2^20 ahead of time (the vector grows past that)
+  fit.reserve(static_cast<std::size_t>(std::min(cfg.plant.duration / h + 2.0, 1048576.0)));
   auto record = [&](const State& x, double t) {
     fit.push_back({t, e, {x[kY] - Yt, x[kPsi1], x[kPsi2]}});
   };

@@ -154,6 +154,10 @@ Args parse(const std::vector<std::string>& argv) {
   return a;
 }
 
+// Longest run of --duration [s]: a day of simulated time (8.64e7 steps at 1 ms, about half a
+// minute per run); 1e12 s ran out of memory before the first step.
+constexpr double kMaxDuration = 86400.0;
+
 double toNumber(const std::string& flag, const std::string& s) {
   std::size_t pos = 0;
   double v = 0.0;
@@ -224,7 +228,9 @@ void baseDefinition(const Args& a, BatchDefinition& def) {
   }
   if (a.has("duration")) {
     const double d = toNumber("duration", a.get("duration"));
-    if (!(d > 0.0)) throw UsageError("flag --duration = '" + a.get("duration") + "' must be > 0");
+    if (!(d > 0.0 && d <= kMaxDuration))
+      throw UsageError("flag --duration = '" + a.get("duration") + "': allowed (0, " +
+                       std::to_string(static_cast<long long>(kMaxDuration)) + "] s");
     set(def.base.plant, "duration", d);
   } else if (!def.base.plant.has("duration") || !(def.base.plant.numbers.at("duration") > 0.0)) {
     set(def.base.plant, "duration", 40.0);

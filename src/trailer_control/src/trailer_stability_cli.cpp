@@ -20,6 +20,7 @@
 #include "delay_stability/parallel_for.h"
 #include "delay_stability/tool_process.h"
 #include "sim_core/param_file.h"
+#include "trailer_control/control_law.h"
 #include "trailer_control/trailer_boundary.h"
 #include "trailer_control/trailer_stability.h"
 #include "trailer_dynamics/car_trailer_params.h"
@@ -70,6 +71,26 @@ LoopOptions loopOptions(const Args& a) {
   return o;
 }
 
+// A gain flag's value in the controller's own gain range (ControlLimits::gain(): the range the
+// controller node accepts); far outside it the closed-loop matrices lose their meaning.
+double checkedGain(const Args& a, const std::string& flag, const std::string& name, double g) {
+  try {
+    return sim_core::checkValue(name, g, ControlLimits::gain());
+  } catch (const ParamError& e) {
+    throw UsageError("flag --" + flag + " = '" + a.get(flag) + "': " + e.what());
+  }
+}
+
+// --gains PY,Ppsi1,Ppsi2
+std::vector<double> gainsFlag(const Args& a) {
+  std::vector<double> g = a.list("gains", 3, "PY,Ppsi1,Ppsi2");
+  const char* names[] = {"PY", "Ppsi1", "Ppsi2"};
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = checkedGain(a, "gains", names[i], g[i]);
+  return g;
+}
+
+double ppsi2Flag(const Args& a) { return checkedGain(a, "ppsi2", "Ppsi2", a.number("ppsi2")); }
+
 TrailerStability model(const Args& a) {
   const std::string file = a.get("params");
   const double V = a.number("speed");
@@ -94,7 +115,7 @@ std::string loopJson(double V, const LoopOptions& o) {
 
 int cmdRoots(const Args& a, std::ostream& out) {
   const LoopOptions o = loopOptions(a);
-  const std::vector<double> g = a.list("gains", 3, "PY,Ppsi1,Ppsi2");
+  const std::vector<double> g = gainsFlag(a);
   const int count = a.integer("count", 1, 1000, 6);
   const TrailerStability m = model(a);
   const delay_stability::Spectrum s = m.spectrum({g[0], g[1], g[2]}, o, count);
@@ -139,7 +160,7 @@ void boxAxis(const Args& a, const std::string& flag, double& lo, double& hi, int
 
 int cmdOptimize(const Args& a, std::ostream& out, std::ostream& err) {
   const LoopOptions o = loopOptions(a);
-  const double P2 = a.number("ppsi2");
+  const double P2 = ppsi2Flag(a);
   delay_stability::Box2 box = defaultGainBox();
   delay_stability::OptimiseOptions opt;
   boxAxis(a, "py", box.x_lo, box.x_hi, opt.grid);
@@ -167,7 +188,7 @@ int cmdOptimize(const Args& a, std::ostream& out, std::ostream& err) {
 
 int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
   const LoopOptions o = loopOptions(a);
-  const double P2 = a.number("ppsi2");
+  const double P2 = ppsi2Flag(a);
   delay_stability::GridAxis py, p1;
   try {
     py = delay_stability::parseAxis(a.get("py"), "py");
@@ -263,7 +284,7 @@ void windowAxis(const Args& a, const std::string& flag, double& lo, double& hi) 
 
 int cmdBoundary(const Args& a, std::ostream& out, std::ostream& err) {
   const LoopOptions o = loopOptions(a);
-  const double P2 = a.number("ppsi2");
+  const double P2 = ppsi2Flag(a);
   delay_stability::GainWindow w;
   windowAxis(a, "py", w.x_lo, w.x_hi);
   windowAxis(a, "ppsi1", w.y_lo, w.y_hi);
@@ -300,7 +321,7 @@ int cmdBoundary(const Args& a, std::ostream& out, std::ostream& err) {
 
 int cmdDelayMargin(const Args& a, std::ostream& out) {
   const LoopOptions o = loopOptions(a);
-  const std::vector<double> g = a.list("gains", 3, "PY,Ppsi1,Ppsi2");
+  const std::vector<double> g = gainsFlag(a);
   const TrailerStability m = model(a);
   const delay_stability::DelayMarginResult r = trailerDelayMargin(m, {g[0], g[1], g[2]}, o);
   if (a.flag("json")) {
@@ -338,7 +359,7 @@ std::vector<double> levelList(const Args& a) {
 
 int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
   LoopOptions o = loopOptions(a);
-  const double P2 = a.number("ppsi2");
+  const double P2 = ppsi2Flag(a);
   const delay_stability::GridAxis py = a.axis("py"), p1 = a.axis("ppsi1");
   const std::vector<double> levels = levelList(a);
   const std::string outFile = a.get("out");

@@ -297,11 +297,12 @@ TEST_F(TempDir, BadInputExitsTwo) {
     return a;
   };
   auto base = sweepArgs(out);
-  auto replaceVary = [&](const std::string& v) {
+  auto replaceAt = [&](std::size_t i, const std::string& v) {
     auto a = base;
-    a[8] = v;
+    a[i] = v;
     return a;
   };
+  auto replaceVary = [&](const std::string& v) { return replaceAt(8, v); };
   std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {replaceVary("Ppsi3=0:1:3"), "unknown name 'Ppsi3'"},
       {replaceVary("PY=0:1:0"), "empty range"},
@@ -310,6 +311,9 @@ TEST_F(TempDir, BadInputExitsTwo) {
       {with(base, {"--bogus", "1"}), "unknown flag --bogus"},
       {with(base, {"--delay", "2"}), "tau"},
       {replaceVary("speed=-1:1:3"), "V"},
+      // 1e12 s ended in std::bad_alloc (exit 1)
+      {replaceAt(12, "1e12"), "--duration = '1e12': allowed (0, 86400] s"},
+      {replaceAt(12, "0"), "--duration = '0'"},
   };
   auto mc = mcArgs(out);
   mc[12] = "C_X=0.1";

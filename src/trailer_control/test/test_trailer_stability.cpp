@@ -312,6 +312,12 @@ TEST(Cli, BadArgumentsExitTwoNamingTheFlag) {
       {{"roots", "--params", kFull, "--speed", "abc", "--gains", g}, "--speed"},
       {{"roots", "--params", kFull, "--speed", "-1", "--gains", "1,2"}, "--gains"},
       {{"roots", "--params", kFull, "--speed", "-1", "--gains", "1,nan,3"}, "--gains"},
+      // far outside the controller's gain range [-1000, 1000] (it ended in "charPoly:
+      // eigenvalues failed", exit 1)
+      {{"delay-margin", "--params", kFull, "--speed", "-1", "--gains", "-0.6566,6.182,1e308"},
+       "Ppsi2"},
+      {{"roots", "--params", kFull, "--speed", "-1", "--gains", "-1001,6,10"}, "[-1000, 1000]"},
+      {{"optimize", "--params", kFull, "--speed", "-1", "--ppsi2", "-2e3"}, "--ppsi2"},
       {{"roots", "--params", kFull, "--speed", "-1", "--gains", g, "--delay", "-0.1"}, "delay"},
       {{"roots", "--params", kFull, "--speed", "-1", "--gains", g, "--delay", "inf"}, "--delay"},
       {{"roots", "--params", kFull, "--speed", "-1", "--gains", g, "--filter", "-1"}, "filter"},
