@@ -18,7 +18,8 @@ import rospy
 import rostest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rig_test_common import DRIVER, EMULATOR, Monitor, call_setbool, call_trigger  # noqa: E402
+from rig_test_common import (DRIVER, EMULATOR, Monitor, call_setbool, call_trigger,  # noqa: E402
+                             load_note)
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 from trailer_msgs.msg import SteeringCommand  # noqa: E402
 
@@ -66,8 +67,8 @@ class RigLinkDrop(unittest.TestCase):
         with self.m.lock:
             t_neutral = min(t for (t, v) in self.m.target_hist if t > t_last and v == 0.0)
         # command_timeout 0.1 s + measurement period 4 ms + loop and scheduling slack.
-        self.assertLess(t_neutral - t_last, 0.15)
-        self.assertGreater(t_neutral - t_last, 0.08)  # and not before the timeout
+        self.assertLess(t_neutral - t_last, 0.15, load_note())
+        self.assertGreater(t_neutral - t_last, 0.08, load_note())  # and not before the timeout
         self.assertEqual(self.m.diag_value("armed"), "True")  # stale is not a disarm
 
     def test_2_link_drop(self):
@@ -80,7 +81,7 @@ class RigLinkDrop(unittest.TestCase):
         with self.m.lock:
             t_neutral = min(t for (t, v) in self.m.target_hist if t > t_drop and v == 0.0)
         # The emulator's watchdog: 100 ms after the last command it got (which is before t_drop).
-        self.assertLess(t_neutral - t_drop, 0.1 + 0.03)
+        self.assertLess(t_neutral - t_drop, 0.1 + 0.03, load_note())
         self.m.wait(lambda m: m.diag is not None and m.diag.level == DiagnosticStatus.ERROR and
                     m.diag_value("link up") == "False", 3.0, "rig link ERROR")
         self.assertEqual(self.m.diag_value("armed"), "False")

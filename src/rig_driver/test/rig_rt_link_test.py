@@ -26,7 +26,7 @@ import rospy
 import rostest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rig_test_common import (DRIVER, EMULATOR, Monitor, call_trigger,  # noqa: E402
+from rig_test_common import (DRIVER, EMULATOR, Monitor, call_trigger, load_note,  # noqa: E402
                              own_rig_rt_pid, set_emulator_state, wait_param, window_max)
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 
@@ -89,7 +89,8 @@ class RigRtLink(unittest.TestCase):
         for raw in after:
             self.assertEqual(raw.servo_pulse, 15000)
             self.assertTrue(raw.status & 1, "e-stop bit")
-        self.assertLess(after[0].controller_time_us * 1e-6 - t_return, MEAS_PERIOD + 0.002)
+        self.assertLess(after[0].controller_time_us * 1e-6 - t_return, MEAS_PERIOD + 0.002,
+                        load_note())
 
     def ready_to_arm(self):
         """Each test starts from a known driver state, not from what the previous one left."""
@@ -131,8 +132,8 @@ class RigRtLink(unittest.TestCase):
         # The driver's last command left at most one measurement period before the kill; the
         # rig's watchdog trips command_timeout after it, at its next period; the telemetry
         # (control socket, ROS topic) adds a few ms.
-        self.assertGreater(t_neutral - t_kill, COMMAND_TIMEOUT - MEAS_PERIOD - 0.002)
-        self.assertLess(t_neutral - t_kill, COMMAND_TIMEOUT + PERIOD + 0.010)
+        self.assertGreater(t_neutral - t_kill, COMMAND_TIMEOUT - MEAS_PERIOD - 0.002, load_note())
+        self.assertLess(t_neutral - t_kill, COMMAND_TIMEOUT + PERIOD + 0.010, load_note())
 
 
 if __name__ == "__main__":

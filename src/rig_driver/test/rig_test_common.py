@@ -116,6 +116,13 @@ def set_emulator_state(Y=0.0, psi1=0.0, psi2=0.0):
     return rospy.ServiceProxy(EMULATOR + "/reset", SetState)(s)
 
 
+def load_note():
+    """The load a wall-clock figure was measured under, for its failure message: the load
+    average and nproc (rig_rt prints its own missed ticks and jitter at exit, in the log)."""
+    return "measured under load average %s on %d cores (rig_rt's loop statistics: its exit " \
+        "line in the log)" % ("/".join("%.2f" % x for x in os.getloadavg()), os.cpu_count())
+
+
 def window_max(hist, t0, t1, f):
     vals = [f(m) for (t, m) in hist if t0 <= t <= t1]
     return max(vals) if vals else float("nan")
