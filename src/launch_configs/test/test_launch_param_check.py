@@ -32,7 +32,7 @@ BAD_LAUNCH = """<?xml version="1.0"?>
 """
 BAD_TEST = """<launch>
   <test test-name="t" pkg="p" type="t.py">
-    <param name="port" value="9870"/>
+    <param name="count" value="12"/>
     <param name="host" type="str" value="127.0.0.1"/>
   </test>
 </launch>
