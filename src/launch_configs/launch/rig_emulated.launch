@@ -26,6 +26,7 @@
   <arg name="port_file" default="$(optenv ROS_HOME /tmp)/rig_rt_$(anon rig_emulated).port"/>
   <arg name="loss" default="0.0" doc="emulated packet loss probability, both directions"/>
   <arg name="seed" default="1" doc="the emulator's random seed (noise, loss)"/>
+  <arg name="rt_priority" default="0" doc="rig_rt's SCHED_FIFO priority 1..99, 0 = normal scheduling"/>
   <arg name="perturb" default="0" doc="push amplitude A [rad] of psi2 (rig_perturb), 0 = no pushes"/>
   <arg name="perturb_every" default="10" doc="seconds between pushes"/>
   <arg name="perturb_first" default="$(arg perturb_every)" doc="seconds to the first push"/>
@@ -38,6 +39,7 @@
     <arg name="port_file" value="$(arg port_file)"/>
     <arg name="loss" value="$(arg loss)"/>
     <arg name="seed" value="$(arg seed)"/>
+    <arg name="rt_priority" value="$(arg rt_priority)"/>
   </include>
   <node if="$(arg _perturb_node)" pkg="launch_configs" type="rig_perturb" name="rig_perturb"
         output="screen" required="$(eval float(duration) > 0)">

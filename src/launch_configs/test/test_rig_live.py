@@ -33,7 +33,9 @@ from rig_bag_checks import check_stable, keep_or_remove, keeps_bags  # noqa: E40
 from launch_configs import rig_recording  # noqa: E402
 
 PUSHES = [a for a in rig_recording.PUSHES if not a.startswith(("perturb_count:=", "duration:="))]
-LIVE = PUSHES + ["perturb_count:=2", "duration:=27"] + rig_recording.STABLE_GAINS[0]
+# rig_rt at SCHED_FIFO 80, as on the cRIO: the decay and latency are judged on the wall clock
+LIVE = (PUSHES + ["perturb_count:=2", "duration:=27", "rt_priority:=80"] +
+        rig_recording.STABLE_GAINS[0])
 
 
 class RigLive(unittest.TestCase):

@@ -26,6 +26,8 @@
   <arg name="key_file" default="$(arg port_file).key"
        doc="the link key, generated fresh (0600) at every launch; give it to the driver"/>
   <arg name="rt_args" default="" doc="more rig_rt arguments, e.g. --set servo_max_rate=4000"/>
+  <arg name="rt_priority" default="0"
+       doc="rig_rt's SCHED_FIFO priority 1..99 (as on the cRIO, 80), 0 = normal scheduling; rig_rt warns and runs normally when refused"/>
   <arg name="respawn" default="false" doc="restart rig_rt when it dies"/>
   <arg name="respawn_delay" default="0.0" doc="with respawn: wait this long before the restart [s]"/>
   <arg name="output" default="screen"/>
@@ -37,7 +39,7 @@
               --set driver_host=127.0.0.1 --set driver_port=$(arg driver_port)
               --set V=$(arg V) --set seed=$(arg seed) --set control_socket=$(arg port_file).ctl
               --set key_file=$(arg key_file)
-              --port-file $(arg port_file) $(arg rt_args)">
+              --port-file $(arg port_file) --rt-priority $(arg rt_priority) $(arg rt_args)">
     <!-- runs when the launch is read, before any node starts: the key id (never the key), as
          rig_keygen prints it (8 hex digits and a newline). type="str": untyped, roslaunch read
          an all-digit id such as 01234567 as the int 1234567 (test/test_key_id_param.py). -->

@@ -112,10 +112,11 @@ void applyRealtime(const ProgramOptions& o) {
   }
   if (o.rt_priority <= 0) {
     std::fprintf(stderr,
-                 "rig_rt: normal scheduling (no --rt-priority): period jitter is not bounded\n");
+                 "rig_rt: normal scheduling (--rt-priority 0): period jitter is not bounded\n");
     return;
   }
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+  const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+  if (!locked)
     std::fprintf(stderr,
                  "rig_rt: WARNING: mlockall failed (%s): pages may be swapped out; raise "
                  "RLIMIT_MEMLOCK (ulimit -l) or run with CAP_IPC_LOCK\n",
@@ -129,7 +130,8 @@ void applyRealtime(const ProgramOptions& o) {
                  "rtprio limit (ulimit -r)\n",
                  o.rt_priority, std::strerror(errno));
   else
-    std::fprintf(stderr, "rig_rt: SCHED_FIFO priority %d, memory locked\n", o.rt_priority);
+    std::fprintf(stderr, "rig_rt: SCHED_FIFO priority %d, memory %s\n", o.rt_priority,
+                 locked ? "locked" : "not locked");
 }
 
 struct Counters {
@@ -190,7 +192,8 @@ const char* usage() {
          "                     NiFpga.h)\n"
          "  --config FILE      flat 'key: value' file; several are merged, later ones win\n"
          "  --set KEY=VALUE    override one key (after the files)\n"
-         "  --rt-priority P    SCHED_FIFO priority 1..99 and mlockall (warns when refused)\n"
+         "  --rt-priority P    SCHED_FIFO priority 1..99 and mlockall (warns when refused);\n"
+         "                     0 = normal scheduling (the default)\n"
          "  --cpu N            pin the process to CPU N\n"
          "  --port-file PATH   write the bound UDP port to PATH (with rig_port: 0)\n"
          "  --duration S       stop after S seconds (tests, benchmarks)\n"
@@ -221,7 +224,7 @@ ProgramOptions parseOptions(int argc, char** argv) {
     } else if (a == "--set") {
       o.sets.push_back(value("--set"));
     } else if (a == "--rt-priority") {
-      o.rt_priority = parseInt("--rt-priority", value("--rt-priority"), 1, 99);
+      o.rt_priority = parseInt("--rt-priority", value("--rt-priority"), 0, 99);
     } else if (a == "--cpu") {
       o.cpu = parseInt("--cpu", value("--cpu"), 0, CPU_SETSIZE - 1);
     } else if (a == "--port-file") {

@@ -67,6 +67,10 @@ TEST(Program, BadOptionsExitTwo) {
   EXPECT_EQ(exitCode(r.status), 2);
   EXPECT_NE(r.err.find("--hal 'gpu': allowed sim, nifpga"), std::string::npos) << r.err;
   EXPECT_EQ(exitCode(run("--hal sim --config x --rt-priority 100").status), 2);
+  const Result p = run("--hal sim --config x --rt-priority -1");
+  EXPECT_EQ(exitCode(p.status), 2);
+  EXPECT_NE(p.err.find("--rt-priority '-1': allowed an integer in [0, 99]"), std::string::npos)
+      << p.err;
   EXPECT_EQ(exitCode(run("--hal sim --config x --frobnicate").status), 2);
 }
 
