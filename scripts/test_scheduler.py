@@ -127,9 +127,13 @@ def start(job, log_dir, env):
     log = open(os.path.join(log_dir, job["name"] + ".log"), "w")
     cmd = job.get("argv") or ["bash", "-c", job["shell"]]
     niceness = PARALLEL_NICENESS if job["row"]["cls"] == "parallel" else 0
+    # Its own process group (killed whole at a timeout), but the run's session: with the
+    # kernel's autogroup scheduling (sched_autogroup_enabled, on by default), niceness only
+    # orders tasks of one session, and a test in a session of its own got an equal share of the
+    # CPU whatever its niceness.
     job["proc"] = subprocess.Popen(cmd, cwd=job["cwd"], env=env, stdout=log,
                                    stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                                   start_new_session=True,
+                                   process_group=0,
                                    preexec_fn=(lambda: os.nice(niceness)) if niceness else None)
     job["log"], job["t0"] = log, time.monotonic()
 
