@@ -26,6 +26,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <vector>
@@ -38,6 +39,11 @@
 
 namespace launch_configs {
 namespace {
+// The 1-minute load average, for the messages of wall-clock failures (-1 if unknown).
+double loadAverage() {
+  double l[1] = {-1.0};
+  return getloadavg(l, 1) == 1 ? l[0] : -1.0;
+}
 
 struct Recorder {
   std::mutex m;
@@ -122,17 +128,23 @@ class ClosedLoop : public ::testing::Test {
     ros::WallDuration(0.5).sleep();  // the controller's own connections
   }
 
-  // Runs the loop until plant time `end` (or a jackknife, or wall timeout).
-  void runUntil(double end, double wall_timeout = 50.0) {
+  // Runs the simulation to sim time end [s] (or a jackknife), for at most wall_timeout [s] of
+  // wall time (below the .test files' time-limit of 150 s; the lockstep answer does not depend on
+  // the wall clock, a loaded machine only makes it slower). A run that did not get there fails
+  // here, naming how far it got: the checks after it judge the state at end.
+  void runUntil(double end, double wall_timeout = 130.0) {
     ASSERT_TRUE(setPaused(false));
-    sim_testing::waitUntil(
-        [this, end] {
-          std::lock_guard<std::mutex> l(rec_.m);
-          return rec_.newest >= end - 1e-9 || rec_.jackknifed;
-        },
-        wall_timeout);
+    const auto there = [this, end] {
+      std::lock_guard<std::mutex> l(rec_.m);
+      return rec_.newest >= end - 1e-9 || rec_.jackknifed;
+    };
+    sim_testing::waitUntil(there, wall_timeout);
     ASSERT_TRUE(setPaused(true));
     ros::WallDuration(0.3).sleep();  // the last commands arrive
+    std::lock_guard<std::mutex> l(rec_.m);
+    ASSERT_TRUE(rec_.newest >= end - 1e-9 || rec_.jackknifed)
+        << "the simulation reached only t = " << rec_.newest << " s of " << end << " s in "
+        << wall_timeout << " s of wall time (1-min load average " << loadAverage() << ")";
   }
 
   // Every state answered exactly once; with tau = T_f = T_s = 0 the answer is eq. (15).
