@@ -66,7 +66,12 @@ class VizMarkersTest(unittest.TestCase):
         self.assertAlmostEqual(path.poses[-1].pose.position.y, 0.3, places=9)
         self.assertAlmostEqual(path.poses[0].pose.position.x, 0.0, places=9)
 
-        self.assertTrue(self.wait_for(lambda: len(self.arrays) >= 21))
+        # The node publishes with queue_size 1 (rviz wants the newest): under load, arrays of
+        # intermediate states may be replaced before they are sent, so wait for the last state's.
+        last_text = "hitch %+.1f deg" % math.degrees(0.2)
+        self.assertTrue(self.wait_for(lambda: self.arrays and any(
+            m.ns == "hitch_angle" and m.text == last_text for m in self.arrays[-1].markers)),
+            "no marker array of the last state (%d arrays)" % len(self.arrays))
         markers = {(m.ns, m.id): m for m in self.arrays[-1].markers}
         self.assertEqual(set(markers), {("lane", 0), ("lane", 1), ("lane", 2),
                                         ("hitch_angle", 0)})
