@@ -13,6 +13,9 @@
 - launch_param_types: every <param> with value= or command= in a .launch or .test file under
   src/ has a type= (without one roslaunch guesses: an all-digit key id "01234567" becomes the
   int 1234567).
+- core_ros_free (with --build): no `*_core` library and no library of sim_core, delay_stability
+  or trailer_model links ${catkin_LIBRARIES} or a ROS library or includes ros/...; each
+  violation names the target (scripts/check_core_ros_free.py; the rule: doc/architecture.md).
 """
 import argparse
 import os
@@ -271,11 +274,28 @@ def check_warnings(logs):
              if found else None)]
 
 
+def check_core_ros_free(ws, build):
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import check_core_ros_free as c
+    if not build:
+        return [("core_libraries_ros_free", "no --build given: the check reads the build tree")]
+    try:
+        bad = c.check(os.path.join(ws, "src"), build)
+    except ValueError as e:
+        return [("core_libraries_ros_free", str(e))]
+    msg = None
+    if bad:
+        msg = ("%d violations of 'core means ROS-free' (doc/architecture.md):\n" % len(bad) +
+               "\n".join("%s: %s" % v for v in bad))
+    return [("core_libraries_ros_free", msg)]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--ws", required=True)
     ap.add_argument("--out", required=True)
     ap.add_argument("--build-log", action="append", default=[])
+    ap.add_argument("--build", help="the configured build space (for core_ros_free)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     failed = 0
@@ -283,6 +303,7 @@ def main():
                       ("rosinstall", check_rosinstall), ("package_graph", check_package_graph),
                       ("outside_references", check_no_outside_references),
                       ("launch_param_types", check_launch_param_types),
+                      ("core_ros_free", lambda ws: check_core_ros_free(ws, a.build)),
                       ("compiler_warnings", lambda ws: check_warnings(a.build_log))):
         cases = fn(a.ws)
         for name, msg in cases:

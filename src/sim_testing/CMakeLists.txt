@@ -12,3 +12,9 @@ catkin_package(
 )
 
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # scripts/check_core_ros_free.py on the fixture packages of test/core_ros_free (built in
+  # temporary workspaces; CATKIN_IGNORE keeps them out of this one).
+  catkin_add_nosetests(test/test_core_ros_free.py TIMEOUT 600)
+endif()

@@ -9,4 +9,5 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>roscpp</depend>
+  <test_depend>python3-nose</test_depend>
 </package>

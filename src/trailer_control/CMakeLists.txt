@@ -39,7 +39,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 # No ROS includes: Eigen, std, sim_core and trailer_dynamics' model.
 add_library(${PROJECT_NAME}_core src/control_law.cpp src/controller_params.cpp)
 add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
-target_link_libraries(${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_core ${sim_core_LIBRARIES})
 
 # ROS side: the controller (node and nodelet share ControllerNode).
 add_library(${PROJECT_NAME}_ros src/controller_node.cpp)

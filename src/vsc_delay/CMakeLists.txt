@@ -48,7 +48,8 @@ add_library(${PROJECT_NAME}_core
   src/vsc_plant.cpp
   src/yaw_moment_controller.cpp
 )
-target_link_libraries(${PROJECT_NAME}_core ${catkin_LIBRARIES} Threads::Threads)
+target_link_libraries(${PROJECT_NAME}_core ${delay_stability_LIBRARIES} ${sim_core_LIBRARIES}
+  Threads::Threads)
 
 # The vsc_stability tool as a library function (tested in-process) and its executable.
 add_library(${PROJECT_NAME}_cli src/vsc_stability_cli.cpp)

@@ -1,0 +1,10 @@
+cmake_minimum_required(VERSION 3.10)
+project(fixture_good)
+# The good case: a ROS-free core beside a ROS library that is exempt by its name (_ros).
+find_package(catkin REQUIRED COMPONENTS roscpp)
+catkin_package()
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
+add_library(${PROJECT_NAME}_core src/gain.cpp)
+target_link_libraries(${PROJECT_NAME}_core m)
+add_library(${PROJECT_NAME}_ros src/stamp.cpp)
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
