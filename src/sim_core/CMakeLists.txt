@@ -12,6 +12,7 @@ pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}
+  CFG_EXTRAS ${PROJECT_NAME}-extras.cmake
 )
 
 include_directories(include)

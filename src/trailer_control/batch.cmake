@@ -46,6 +46,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_batch test/test_batch.cpp)
   target_compile_definitions(test_batch PRIVATE
     VEHICLE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config")
+  target_include_directories(test_batch SYSTEM PRIVATE ${sim_testing_INCLUDE_DIRS})
   target_link_libraries(test_batch ${PROJECT_NAME}_batch_cli gtest_main)
   # A real one-node Slurm cluster (root only; skipped with the reason otherwise): submit
   # --shards 4 --wait, merged result byte-identical to the unsharded sweep.

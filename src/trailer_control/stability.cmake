@@ -44,6 +44,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_trailer_stability test/test_trailer_stability.cpp)
   target_compile_definitions(test_trailer_stability PRIVATE
     VEHICLE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config")
+  target_include_directories(test_trailer_stability SYSTEM PRIVATE ${sim_testing_INCLUDE_DIRS})
   target_link_libraries(test_trailer_stability ${PROJECT_NAME}_stability_cli gtest_main)
 endif()
 
@@ -51,5 +52,6 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_d_boundary test/test_d_boundary.cpp)
   target_compile_definitions(test_d_boundary PRIVATE
     VEHICLE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config")
+  target_include_directories(test_d_boundary SYSTEM PRIVATE ${sim_testing_INCLUDE_DIRS})
   target_link_libraries(test_d_boundary ${PROJECT_NAME}_stability_cli gtest_main)
 endif()

@@ -17,6 +17,7 @@
 #include <mutex>
 #include <vector>
 
+#include "sim_testing/ros_test_main.h"
 #include "trailer_control/batch.h"
 #include "trailer_control/closed_loop.h"
 
@@ -112,10 +113,5 @@ TEST(BatchLockstep, EveryStateBitIdentical) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "batch_lockstep");
-  ros::NodeHandle nh;
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  return RUN_ALL_TESTS();
+  return sim_testing::RosTestMain(argc, argv, "batch_lockstep").run(1);
 }

@@ -32,6 +32,7 @@
 
 #include "delay_stability/dde_roots.h"
 #include "sim_ros/ros_params.h"
+#include "sim_testing/ros_test_main.h"
 #include "sim_testing/wall_wait.h"
 #include "trailer_control/decay_fit.h"
 #include "trailer_dynamics/car_trailer_model.h"
@@ -353,11 +354,5 @@ TEST_F(ClosedLoop, Contract) {
 }  // namespace launch_configs
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_closed_loop_node");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int r = RUN_ALL_TESTS();
-  spinner.stop();
-  return r;
+  return sim_testing::RosTestMain(argc, argv, "test_closed_loop_node").run(2);
 }

@@ -4,22 +4,13 @@
 # corpus. Skipped with a warning when
 # clang or its fuzzer runtime is missing (scripts/deb-packages.txt lists clang and
 # libclang-rt-14-dev).
-find_program(RIG_CLANGXX NAMES clang++ clang++-14)
+sim_core_find_libfuzzer(RIG)  # sim_core's cmake/sim_core-extras.cmake (through catkin)
 set(${PROJECT_NAME}_FUZZ_RUNS 2400000 CACHE STRING
   "inputs the decoder fuzzer runs in the tests (about 20 s alone on the 2-core machine)")
-if(RIG_CLANGXX)
-  execute_process(COMMAND ${RIG_CLANGXX} --print-file-name=libclang_rt.fuzzer-x86_64.a
-    OUTPUT_VARIABLE RIG_FUZZ_RT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(NOT EXISTS "${RIG_FUZZ_RT}")
-    execute_process(COMMAND ${RIG_CLANGXX} -print-resource-dir
-      OUTPUT_VARIABLE RIG_CLANG_RES OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-    set(RIG_FUZZ_RT "${RIG_CLANG_RES}/lib/linux/libclang_rt.fuzzer-x86_64.a")
-  endif()
-endif()
 
 # sim_core's param_map.cpp and rig_rt's codec are compiled in from their source trees (same
 # workspace).
-if(RIG_CLANGXX AND EXISTS "${RIG_FUZZ_RT}" AND EXISTS "${sim_core_SOURCE_PREFIX}/src/param_map.cpp"
+if(RIG_FUZZ_FOUND AND EXISTS "${sim_core_SOURCE_PREFIX}/src/param_map.cpp"
    AND EXISTS "${rig_rt_SOURCE_PREFIX}/src/protocol.cpp")
   set(RIG_FUZZ_BIN ${CMAKE_CURRENT_BINARY_DIR}/fuzz_decoder)
   set(RIG_FUZZ_SOURCES

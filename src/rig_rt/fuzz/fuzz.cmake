@@ -3,20 +3,16 @@
 # fixed number of inputs from seed 1 (cache variable rig_rt_FUZZ_RUNS) on a copy of the seed
 # corpus: the same work under any load, so no heavy-test lock. Skipped with a warning when clang or its fuzzer runtime is missing
 # (scripts/deb-packages.txt lists clang and libclang-rt-14-dev).
-find_program(RIG_RT_CLANGXX NAMES clang++ clang++-14)
+# sim_core_find_libfuzzer (sim_core's cmake/sim_core-extras.cmake, plain CMake): through catkin
+# here, by path where sim_core is not a catkin package of the build.
+if(NOT COMMAND sim_core_find_libfuzzer)
+  include(${RIG_RT_SIM_CORE_DIR}/cmake/sim_core-extras.cmake)
+endif()
+sim_core_find_libfuzzer(RIG_RT)
 set(${PROJECT_NAME}_FUZZ_RUNS 150000 CACHE STRING
   "inputs the RigController fuzzer runs in the tests (about 20 s alone on the 2-core machine)")
-if(RIG_RT_CLANGXX)
-  execute_process(COMMAND ${RIG_RT_CLANGXX} --print-file-name=libclang_rt.fuzzer-x86_64.a
-    OUTPUT_VARIABLE RIG_RT_FUZZ_RT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(NOT EXISTS "${RIG_RT_FUZZ_RT}")
-    execute_process(COMMAND ${RIG_RT_CLANGXX} -print-resource-dir
-      OUTPUT_VARIABLE RIG_RT_CLANG_RES OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-    set(RIG_RT_FUZZ_RT "${RIG_RT_CLANG_RES}/lib/linux/libclang_rt.fuzzer-x86_64.a")
-  endif()
-endif()
 
-if(RIG_RT_CLANGXX AND EXISTS "${RIG_RT_FUZZ_RT}")
+if(RIG_RT_FUZZ_FOUND)
   set(RIG_RT_FUZZ_BIN ${CMAKE_CURRENT_BINARY_DIR}/fuzz_rig_controller)
   set(RIG_RT_FUZZ_SOURCES
     ${PROJECT_SOURCE_DIR}/fuzz/fuzz_rig_controller.cpp

@@ -8,7 +8,11 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "sim_testing/cli_run.h"
 #include "trailer_control/batch.h"
 #include "trailer_control/trailer_batch_cli.h"
 
@@ -17,21 +21,9 @@ namespace {
 
 const std::string kVehicle = std::string(VEHICLE_CONFIG_DIR) + "/car_trailer_full.yaml";
 
-struct Tool {
-  int rc = 0;
-  std::string out, err;
-};
-
+using Tool = sim_testing::CliRun;
 Tool tool(std::vector<std::string> args) {
-  args.insert(args.begin(), "trailer_batch");
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  std::ostringstream out, err;
-  Tool t;
-  t.rc = runTrailerBatch(static_cast<int>(argv.size()), argv.data(), out, err);
-  t.out = out.str();
-  t.err = err.str();
-  return t;
+  return sim_testing::runCli(runTrailerBatch, "trailer_batch", std::move(args));
 }
 
 class TempDir : public ::testing::Test {

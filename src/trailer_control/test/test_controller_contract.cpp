@@ -18,6 +18,7 @@
 #include <mutex>
 #include <vector>
 
+#include "sim_testing/ros_test_main.h"
 #include "sim_testing/wall_wait.h"
 
 namespace {
@@ -297,11 +298,5 @@ TEST_F(Contract, TimerMode) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_controller_contract");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int r = RUN_ALL_TESTS();
-  spinner.stop();
-  return r;
+  return sim_testing::RosTestMain(argc, argv, "test_controller_contract").run(2);
 }

@@ -10,8 +10,10 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "sim_testing/cli_run.h"
 #include "trailer_control/trailer_stability.h"
 #include "trailer_control/trailer_stability_cli.h"
 
@@ -24,21 +26,9 @@ namespace {
 const std::string kFull = std::string(VEHICLE_CONFIG_DIR) + "/car_trailer_full.yaml";
 const std::string kRig = std::string(VEHICLE_CONFIG_DIR) + "/rig_1to10.yaml";
 
-struct CliRun {
-  int rc;
-  std::string out, err;
-};
-
+using sim_testing::CliRun;
 CliRun cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "trailer_stability");
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(&a[0]);
-  std::ostringstream out, err;
-  CliRun r;
-  r.rc = runTrailerStability(static_cast<int>(argv.size()), argv.data(), out, err);
-  r.out = out.str();
-  r.err = err.str();
-  return r;
+  return sim_testing::runCli(runTrailerStability, "trailer_stability", std::move(args));
 }
 
 // Number after "key": in a flat JSON text.

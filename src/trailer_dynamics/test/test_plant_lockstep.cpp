@@ -11,6 +11,7 @@
 #include <mutex>
 #include <vector>
 
+#include "sim_testing/ros_test_main.h"
 #include "sim_testing/wall_wait.h"
 
 namespace {
@@ -121,11 +122,8 @@ TEST_F(PlantLockstep, WithoutAnAnswerThePlantStepsOnAfterTheTimeout) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_plant_lockstep");
-  ros::NodeHandle nh;
-  ros::Subscriber sub = nh.subscribe("state", 100, &onState, ros::TransportHints().tcpNoDelay());
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  return RUN_ALL_TESTS();
+  sim_testing::RosTestMain m(argc, argv, "test_plant_lockstep");
+  ros::Subscriber sub =
+      m.nh().subscribe("state", 100, &onState, ros::TransportHints().tcpNoDelay());
+  return m.run(1);
 }

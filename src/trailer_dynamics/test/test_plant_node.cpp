@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "sim_testing/ros_test_main.h"
 #include "sim_testing/wall_wait.h"
 
 namespace {
@@ -224,13 +225,8 @@ TEST(PlantContract, WhatARunningPlantLeftInItsNamespaceIsKnown) {
 }
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_plant_node");
-  ros::NodeHandle nh;
-  ros::Subscriber s1 = nh.subscribe("state", 1000, onState);
-  ros::Subscriber s2 = nh.subscribe("/clock", 1000, onClock);
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  ros::WallDuration(0.5).sleep();
-  return RUN_ALL_TESTS();
+  sim_testing::RosTestMain m(argc, argv, "test_plant_node");
+  ros::Subscriber s1 = m.nh().subscribe("state", 1000, onState);
+  ros::Subscriber s2 = m.nh().subscribe("/clock", 1000, onClock);
+  return m.run(1, 0.5);
 }

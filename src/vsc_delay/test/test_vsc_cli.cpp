@@ -8,22 +8,16 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "sim_testing/cli_run.h"
 #include "vsc_delay/vsc_stability_cli.h"
 
 namespace {
-struct CliRun {
-  int rc;
-  std::string out, err;
-};
+using sim_testing::CliRun;
 CliRun run(std::vector<std::string> args) {
-  args.insert(args.begin(), "vsc_stability");
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(&a[0]);
-  std::ostringstream o, e;
-  const int rc = vsc_delay::runVscStability(static_cast<int>(argv.size()), argv.data(), o, e);
-  return {rc, o.str(), e.str()};
+  return sim_testing::runCli(vsc_delay::runVscStability, "vsc_stability", std::move(args));
 }
 const std::string kUs = std::string(CONFIG_DIR) + "/vsc_understeer.yaml";
 const std::string kOs = std::string(CONFIG_DIR) + "/vsc_oversteer.yaml";

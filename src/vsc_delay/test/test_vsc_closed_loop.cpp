@@ -11,6 +11,7 @@
 
 #include "delay_stability/dde_roots.h"
 #include "sim_core/param_file.h"
+#include "sim_testing/ros_test_main.h"
 #include "vsc_delay/delayed_simulation.h"
 #include "vsc_delay/linear_analysis.h"
 #include "vsc_delay/vsc_plant.h"
@@ -78,7 +79,6 @@ TEST(ClosedLoop, PerturbationDecaysAtTheRightmostRoot) {
 }
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_vsc_closed_loop");
-  return RUN_ALL_TESTS();
+  // The test starts its own spinner once it has subscribed.
+  return sim_testing::RosTestMain(argc, argv, "test_vsc_closed_loop").run(0);
 }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "sim_core/param_file.h"
+#include "sim_testing/ros_test_main.h"
 #include "sim_testing/wall_wait.h"
 
 namespace {
@@ -190,17 +191,13 @@ TEST_F(VscControllerContract, NonFiniteStateAndDisabledControllerGiveZero) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_vsc_controller_node");
+  sim_testing::RosTestMain m(argc, argv, "test_vsc_controller_node");
   std::string file;
   if (!ros::NodeHandle("~").getParam("vehicle", file)) {
     std::fprintf(stderr, "test_vsc_controller_node: ~vehicle (the vehicle file) is not set\n");
     return 2;
   }
   g_Iz = sim_core::loadParamFile(file).numbers.at("I_z");
-  ros::NodeHandle nh;
-  ros::Subscriber sub = nh.subscribe("vsc/yaw_moment", 1000, &onAnswer);
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  return RUN_ALL_TESTS();
+  ros::Subscriber sub = m.nh().subscribe("vsc/yaw_moment", 1000, &onAnswer);
+  return m.run(1);
 }

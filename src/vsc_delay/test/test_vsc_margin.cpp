@@ -9,9 +9,11 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim_core/param_file.h"
+#include "sim_testing/cli_run.h"
 #include "vsc_delay/bicycle_model.h"
 #include "vsc_delay/gain_chart.h"
 #include "vsc_delay/linear_analysis.h"
@@ -85,17 +87,9 @@ double bisection(const PlantMatrix& M, double kv, double kr, double tau_max, dou
   return std::numeric_limits<double>::infinity();
 }
 
-struct CliRun {
-  int rc;
-  std::string out, err;
-};
+using sim_testing::CliRun;
 CliRun run(std::vector<std::string> args) {
-  args.insert(args.begin(), "vsc_stability");
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(&a[0]);
-  std::ostringstream o, e;
-  const int rc = runVscStability(static_cast<int>(argv.size()), argv.data(), o, e);
-  return {rc, o.str(), e.str()};
+  return sim_testing::runCli(runVscStability, "vsc_stability", std::move(args));
 }
 
 }  // namespace

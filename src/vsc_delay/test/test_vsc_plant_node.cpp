@@ -17,6 +17,7 @@
 #include <mutex>
 #include <vector>
 
+#include "sim_testing/ros_test_main.h"
 #include "sim_testing/wall_wait.h"
 
 namespace {
@@ -176,11 +177,7 @@ TEST_F(VscPlantContract, ReconfiguredSpeedTakesEffect) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_vsc_plant_node");
-  ros::NodeHandle nh;
-  ros::Subscriber sub = nh.subscribe("vsc/state", 1000, &onState);
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  return RUN_ALL_TESTS();
+  sim_testing::RosTestMain m(argc, argv, "test_vsc_plant_node");
+  ros::Subscriber sub = m.nh().subscribe("vsc/state", 1000, &onState);
+  return m.run(1);
 }
