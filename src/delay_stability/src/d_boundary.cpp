@@ -108,20 +108,13 @@ void validateWindow(const GainWindow& w) {
   }
 }
 
-// ---------------------------------------------------------------------------------------------
-// Tracing
-// ---------------------------------------------------------------------------------------------
-
-namespace {
-
-// Liang-Barsky clip of p + t (q - p), t in [0, 1], to the box [lo, hi]^2.
-bool clipBox(const Eigen::Vector2d& p, const Eigen::Vector2d& q, double lo, double hi, double& t0,
-             double& t1) {
+bool clipSegmentToBox(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& lo,
+                      const Eigen::Vector2d& hi, double& t0, double& t1) {
   t0 = 0.0;
   t1 = 1.0;
   const Eigen::Vector2d d = q - p;
   const double P[4] = {-d[0], d[0], -d[1], d[1]};
-  const double Q[4] = {p[0] - lo, hi - p[0], p[1] - lo, hi - p[1]};
+  const double Q[4] = {p[0] - lo[0], hi[0] - p[0], p[1] - lo[1], hi[1] - p[1]};
   for (int i = 0; i < 4; ++i) {
     if (P[i] == 0.0) {
       if (Q[i] < 0.0) return false;
@@ -135,6 +128,18 @@ bool clipBox(const Eigen::Vector2d& p, const Eigen::Vector2d& q, double lo, doub
     }
   }
   return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tracing
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+// The clip to the square box [lo, hi]^2.
+bool clipBox(const Eigen::Vector2d& p, const Eigen::Vector2d& q, double lo, double hi, double& t0,
+             double& t1) {
+  return clipSegmentToBox(p, q, Eigen::Vector2d(lo, lo), Eigen::Vector2d(hi, hi), t0, t1);
 }
 
 bool clipUnit(const Eigen::Vector2d& p, const Eigen::Vector2d& q, double& t0, double& t1) {
@@ -742,11 +747,9 @@ bool interiorPoint(const std::vector<Eigen::Vector2d>& outer,
   return best > 0.0;
 }
 
-}  // namespace
-
-std::vector<Region> assembleRegions(const std::vector<BoundaryCurve>& curves, const GainWindow& w,
-                                    const std::function<int(double, double)>& count) {
-  validateWindow(w);
+// The window frame and the curves' segments in normalised coordinates (window = [0, 1]^2).
+std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> arrangementSegments(
+    const std::vector<BoundaryCurve>& curves, const GainWindow& w) {
   const double W = w.x_hi - w.x_lo, H = w.y_hi - w.y_lo;
   auto nrm = [&](double x, double y) {
     return Eigen::Vector2d((x - w.x_lo) / W, (y - w.y_lo) / H);
@@ -774,23 +777,38 @@ std::vector<Region> assembleRegions(const std::vector<BoundaryCurve>& curves, co
     for (std::size_t i = 1; i < pl.size(); ++i)
       if (!onFrame(pl[i - 1], pl[i])) segs.emplace_back(pl[i - 1], pl[i]);
   }
-  const Arrangement A = arrange(segs);
+  return segs;
+}
+
+// The faces of an arrangement: its half-edge cycles, the positive ones (faces) and the holes
+// placed in them.
+struct Faces {
+  std::vector<int> cyc;                           // cycle of each half-edge
+  std::vector<std::vector<int>> cycles;           // half-edges of each cycle
+  std::vector<double> area;                       // signed area of each cycle
+  std::vector<std::vector<Eigen::Vector2d>> pts;  // vertices of each cycle
+  std::vector<int> faces;                         // the positive cycles
+  std::vector<int> faceOfCycle;                   // face of a cycle (outer or hole), -1: none
+  std::vector<std::vector<int>> holesOf;          // hole cycles of each face
+};
+
+Faces findFaces(const Arrangement& A) {
+  Faces F;
   const int nh = static_cast<int>(A.org.size());
   // Faces: cycles of half-edges.
-  std::vector<int> cyc(nh, -1);
-  std::vector<std::vector<int>> cycles;
+  F.cyc.assign(nh, -1);
   for (int h = 0; h < nh; ++h) {
-    if (cyc[h] >= 0) continue;
+    if (F.cyc[h] >= 0) continue;
     const std::vector<int> c = cycleOf(A, h);
-    for (int g : c) cyc[g] = static_cast<int>(cycles.size());
-    cycles.push_back(c);
+    for (int g : c) F.cyc[g] = static_cast<int>(F.cycles.size());
+    F.cycles.push_back(c);
   }
-  const int nc = static_cast<int>(cycles.size());
-  std::vector<double> area(nc);
-  std::vector<std::vector<Eigen::Vector2d>> pts(nc);
+  const int nc = static_cast<int>(F.cycles.size());
+  F.area.resize(nc);
+  F.pts.resize(nc);
   for (int i = 0; i < nc; ++i) {
-    pts[i] = cyclePoints(A, cycles[i]);
-    area[i] = polygonArea(pts[i]);
+    F.pts[i] = cyclePoints(A, F.cycles[i]);
+    F.area[i] = polygonArea(F.pts[i]);
   }
   // Connected components (union-find over vertices), to place holes.
   std::vector<int> comp(A.V.size());
@@ -799,48 +817,65 @@ std::vector<Region> assembleRegions(const std::vector<BoundaryCurve>& curves, co
   for (int h = 0; h < nh; h += 2) comp[find(A.org[h])] = find(A.org[h + 1]);
   // Each positive cycle is a face; each negative cycle other than the frame's outer one is a
   // hole in the smallest positive cycle of another component that contains it.
-  std::vector<int> faceOfCycle(nc, -1);
-  std::vector<int> faces;
+  F.faceOfCycle.assign(nc, -1);
   for (int i = 0; i < nc; ++i)
-    if (area[i] > 1e-15) {
-      faceOfCycle[i] = static_cast<int>(faces.size());
-      faces.push_back(i);
+    if (F.area[i] > 1e-15) {
+      F.faceOfCycle[i] = static_cast<int>(F.faces.size());
+      F.faces.push_back(i);
     }
-  std::vector<std::vector<int>> holesOf(faces.size());
+  F.holesOf.resize(F.faces.size());
   const int frame = find(A.org[0]);
   for (int i = 0; i < nc; ++i) {
-    if (area[i] > 1e-15) continue;
-    const int ci = find(A.org[cycles[i][0]]);
-    if (ci == frame && area[i] < -0.999) continue;  // the outside of the frame
+    if (F.area[i] > 1e-15) continue;
+    const int ci = find(A.org[F.cycles[i][0]]);
+    if (ci == frame && F.area[i] < -0.999) continue;  // the outside of the frame
     int best = -1;
     double ba = std::numeric_limits<double>::infinity();
-    for (std::size_t f = 0; f < faces.size(); ++f) {
-      const int fc = faces[f];
-      if (find(A.org[cycles[fc][0]]) == ci) continue;
-      if (area[fc] < ba && insidePolygon(pts[fc], pts[i][0])) {
-        ba = area[fc];
+    for (std::size_t f = 0; f < F.faces.size(); ++f) {
+      const int fc = F.faces[f];
+      if (find(A.org[F.cycles[fc][0]]) == ci) continue;
+      if (F.area[fc] < ba && insidePolygon(F.pts[fc], F.pts[i][0])) {
+        ba = F.area[fc];
         best = static_cast<int>(f);
       }
     }
     if (best >= 0) {
-      holesOf[best].push_back(i);
-      faceOfCycle[i] = best;
+      F.holesOf[best].push_back(i);
+      F.faceOfCycle[i] = best;
     }
   }
-  // Count per face.
-  std::vector<int> cnt(faces.size(), -1);
-  for (std::size_t f = 0; f < faces.size(); ++f) {
+  return F;
+}
+
+// The count of each face at a point inside it (-1: no interior point found).
+std::vector<int> countFaces(const Faces& F, const GainWindow& w,
+                            const std::function<int(double, double)>& count) {
+  const double W = w.x_hi - w.x_lo, H = w.y_hi - w.y_lo;
+  std::vector<int> cnt(F.faces.size(), -1);
+  for (std::size_t f = 0; f < F.faces.size(); ++f) {
     std::vector<std::vector<Eigen::Vector2d>> hs;
-    for (int h : holesOf[f]) hs.push_back(pts[h]);
+    for (int h : F.holesOf[f]) hs.push_back(F.pts[h]);
     Eigen::Vector2d q;
-    if (!interiorPoint(pts[faces[f]], hs, q)) continue;
+    if (!interiorPoint(F.pts[F.faces[f]], hs, q)) continue;
     cnt[f] = count(w.x_lo + q[0] * W, w.y_lo + q[1] * H);
   }
-  // Merge neighbouring faces with equal counts.
-  std::vector<int> reg(faces.size());
+  return cnt;
+}
+
+struct Ring {
+  int region;
+  std::vector<Eigen::Vector2d> p;  // normalised
+  double area;
+};
+
+// Merges neighbouring faces with equal counts and walks the boundary cycles of each merged
+// region (Ring::region: the region's representative face, an index into `cnt`).
+std::vector<Ring> mergedRings(const Arrangement& A, const Faces& F, const std::vector<int>& cnt) {
+  const int nh = static_cast<int>(A.org.size());
+  std::vector<int> reg(F.faces.size());
   std::iota(reg.begin(), reg.end(), 0);
   std::function<int(int)> rfind = [&](int f) { return reg[f] == f ? f : reg[f] = rfind(reg[f]); };
-  auto faceOfHe = [&](int h) { return faceOfCycle[cyc[h]]; };
+  auto faceOfHe = [&](int h) { return F.faceOfCycle[F.cyc[h]]; };
   for (int h = 0; h < nh; h += 2) {
     const int f1 = faceOfHe(h), f2 = faceOfHe(h + 1);
     if (f1 >= 0 && f2 >= 0 && cnt[f1] >= 0 && cnt[f1] == cnt[f2]) reg[rfind(f1)] = rfind(f2);
@@ -851,11 +886,6 @@ std::vector<Region> assembleRegions(const std::vector<BoundaryCurve>& curves, co
     return f < 0 ? -1 : rfind(f);
   };
   std::vector<char> used(nh, 0);
-  struct Ring {
-    int region;
-    std::vector<Eigen::Vector2d> p;  // normalised
-    double area;
-  };
   std::vector<Ring> rings;
   for (int h0 = 0; h0 < nh; ++h0) {
     const int r = regionOfHe(h0);
@@ -873,13 +903,20 @@ std::vector<Region> assembleRegions(const std::vector<BoundaryCurve>& curves, co
     ring.area = polygonArea(ring.p);
     rings.push_back(ring);
   }
+  return rings;
+}
+
+// Each positive ring is a region's outer boundary; negative rings of the same merged region
+// are holes of the smallest positive ring containing them. Regions in window coordinates,
+// largest first.
+std::vector<Region> regionsOfRings(const std::vector<Ring>& rings, const std::vector<int>& cnt,
+                                   const GainWindow& w) {
+  const double W = w.x_hi - w.x_lo, H = w.y_hi - w.y_lo;
   auto denorm = [&](const std::vector<Eigen::Vector2d>& p) {
     std::vector<Eigen::Vector2d> o;
     for (const auto& q : p) o.emplace_back(w.x_lo + q[0] * W, w.y_lo + q[1] * H);
     return o;
   };
-  // Each positive ring is a region's outer boundary; negative rings of the same merged region
-  // are holes of the smallest positive ring containing them.
   std::vector<Region> res;
   std::vector<int> outerOf;
   for (std::size_t i = 0; i < rings.size(); ++i) {
@@ -926,6 +963,17 @@ std::vector<Region> assembleRegions(const std::vector<BoundaryCurve>& curves, co
   std::sort(res.begin(), res.end(),
             [](const Region& a, const Region& b) { return a.area > b.area; });
   return res;
+}
+
+}  // namespace
+
+std::vector<Region> assembleRegions(const std::vector<BoundaryCurve>& curves, const GainWindow& w,
+                                    const std::function<int(double, double)>& count) {
+  validateWindow(w);
+  const Arrangement A = arrange(arrangementSegments(curves, w));
+  const Faces F = findFaces(A);
+  const std::vector<int> cnt = countFaces(F, w, count);
+  return regionsOfRings(mergedRings(A, F, cnt), cnt, w);
 }
 
 }  // namespace delay_stability

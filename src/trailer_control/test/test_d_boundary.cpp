@@ -1,5 +1,6 @@
-// Tests of the exact stability boundaries (d_boundary.h, trailer_boundary.h) and the delay
-// margins (delay_margin.h) of the car-trailer loop, and of the boundary, delay-margin and
+// Tests of the exact stability boundaries (trailer_boundary.h on d_boundary.h) and the delay
+// margins (delay_margin.h) of the car-trailer loop (the generic D-subdivision on closed-form
+// loops: delay_stability's test_d_subdivision.cpp), and of the boundary, delay-margin and
 // margin-chart commands. Expectations come from elsewhere: the root engine's own characteristic
 // determinant and spectra (closedLoop, sampledMap, rightmostRoots), grid charts, bisection on
 // the spectral abscissa, the optimum documented in doc/stability.md.
@@ -11,10 +12,12 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "delay_stability/delay_margin.h"
 #include "sim_core/param_file.h"
+#include "sim_testing/cli_run.h"
 #include "trailer_control/trailer_boundary.h"
 #include "trailer_control/trailer_stability_cli.h"
 #include "trailer_dynamics/car_trailer_params.h"
@@ -47,27 +50,10 @@ double mapResidual(const Eigen::MatrixXd& F, cd z) {
 bool segmentMeetsBox(double px, double py, double qx, double qy, double x0, double x1, double y0,
                      double y1) {
   const double gx = 1e-9 * (x1 - x0), gy = 1e-9 * (y1 - y0);
-  x0 -= gx;
-  x1 += gx;
-  y0 -= gy;
-  y1 += gy;
-  double t0 = 0.0, t1 = 1.0;
-  const double dx = qx - px, dy = qy - py;
-  const double P[4] = {-dx, dx, -dy, dy};
-  const double Q[4] = {px - x0, x1 - px, py - y0, y1 - py};
-  for (int i = 0; i < 4; ++i) {
-    if (P[i] == 0.0) {
-      if (Q[i] < 0.0) return false;
-    } else {
-      const double r = Q[i] / P[i];
-      if (P[i] < 0.0)
-        t0 = std::max(t0, r);
-      else
-        t1 = std::min(t1, r);
-      if (t0 > t1) return false;
-    }
-  }
-  return true;
+  double t0, t1;
+  return delay_stability::clipSegmentToBox(Eigen::Vector2d(px, py), Eigen::Vector2d(qx, qy),
+                                           Eigen::Vector2d(x0 - gx, y0 - gy),
+                                           Eigen::Vector2d(x1 + gx, y1 + gy), t0, t1);
 }
 
 double stableArea(const TrailerBoundary& b) {
@@ -77,21 +63,9 @@ double stableArea(const TrailerBoundary& b) {
   return a;
 }
 
-struct CliRun {
-  int rc;
-  std::string out, err;
-};
-
+using sim_testing::CliRun;
 CliRun cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "trailer_stability");
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(&a[0]);
-  std::ostringstream out, err;
-  CliRun r;
-  r.rc = runTrailerStability(static_cast<int>(argv.size()), argv.data(), out, err);
-  r.out = out.str();
-  r.err = err.str();
-  return r;
+  return sim_testing::runCli(runTrailerStability, "trailer_stability", std::move(args));
 }
 
 // Smallest tau with a root in Re >= 0: scan in steps, then bisection (independent of the
@@ -335,22 +309,12 @@ TEST(DBoundary, DocumentedOptimaLieInside) {
   }
 }
 
-TEST(DBoundary, EmptyWindowAndSingularConfigurationAreErrors) {
+// The singular configurations of the generic tracer are tested in delay_stability
+// (test_d_subdivision.cpp); here the car-trailer entry point passes a bad window on as an error.
+TEST(DBoundary, EmptyWindowIsAnError) {
   const TrailerStability m = vehicle(kFull, -1.0);
   EXPECT_THROW(trailerBoundary(m, 10.0, {}, {0.0, 0.0, -5.0, 30.0}), std::invalid_argument);
   EXPECT_THROW(trailerBoundary(m, 10.0, {}, {0.0, 1.0, 3.0, std::nan("")}), std::invalid_argument);
-  delay_stability::AffineLoop L = trailerAffineLoop(m, 10.0, {});
-  L.k2 = 2.0 * L.k1;  // the two gains in a fixed combination
-  try {
-    traceBoundary(L, kFullWindow);
-    FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("singular configuration"), std::string::npos);
-  }
-  L = trailerAffineLoop(m, 10.0, {});
-  L.k1.setZero();
-  L.k2.setZero();
-  EXPECT_THROW(traceBoundary(L, kFullWindow), std::invalid_argument);
 }
 
 // The actuator lag is one exact extra state: a root of the lagged loop makes the plain 6-state

@@ -105,6 +105,11 @@ struct Region {
 std::vector<Region> assembleRegions(const std::vector<BoundaryCurve>& curves, const GainWindow& w,
                                     const std::function<int(double, double)>& count);
 
+// Liang-Barsky clip of the segment p + t (q - p), t in [0, 1], to the closed box [lo, hi]
+// (per coordinate): false when they do not meet, else [t0, t1] is the part inside.
+bool clipSegmentToBox(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& lo,
+                      const Eigen::Vector2d& hi, double& t0, double& t1);
+
 // Signed area of a closed polygon (shoelace).
 double polygonArea(const std::vector<Eigen::Vector2d>& p);
 // Point in polygon (even-odd rule).
