@@ -34,7 +34,7 @@ add_library(${PROJECT_NAME}
   src/tool_process.cpp
 )
 add_dependencies(${PROJECT_NAME} ${catkin_EXPORTED_TARGETS})
-target_link_libraries(${PROJECT_NAME} ${catkin_LIBRARIES} Threads::Threads)
+target_link_libraries(${PROJECT_NAME} ${sim_core_LIBRARIES} Threads::Threads)
 
 install(TARGETS ${PROJECT_NAME}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -51,4 +51,6 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_dde_roots ${PROJECT_NAME} gtest_main)
   catkin_add_gtest(test_stability_kit test/test_stability_kit.cpp)
   target_link_libraries(test_stability_kit ${PROJECT_NAME} gtest_main)
+  catkin_add_gtest(test_d_subdivision test/test_d_subdivision.cpp)
+  target_link_libraries(test_d_subdivision ${PROJECT_NAME} gtest_main)
 endif()

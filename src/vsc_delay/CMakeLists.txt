@@ -48,7 +48,8 @@ add_library(${PROJECT_NAME}_core
   src/vsc_plant.cpp
   src/yaw_moment_controller.cpp
 )
-target_link_libraries(${PROJECT_NAME}_core ${catkin_LIBRARIES} Threads::Threads)
+target_link_libraries(${PROJECT_NAME}_core ${delay_stability_LIBRARIES} ${sim_core_LIBRARIES}
+  Threads::Threads)
 
 # The vsc_stability tool as a library function (tested in-process) and its executable.
 add_library(${PROJECT_NAME}_cli src/vsc_stability_cli.cpp)
@@ -107,7 +108,9 @@ if(CATKIN_ENABLE_TESTING)
 
   find_package(rostest REQUIRED)
   find_package(sim_testing REQUIRED)
+  target_include_directories(test_vsc_cli SYSTEM PRIVATE ${sim_testing_INCLUDE_DIRS})
   add_rostest_gtest(test_vsc_closed_loop test/vsc_closed_loop_decay.test test/test_vsc_closed_loop.cpp)
+  target_include_directories(test_vsc_closed_loop SYSTEM PRIVATE ${sim_testing_INCLUDE_DIRS})
   target_link_libraries(test_vsc_closed_loop ${PROJECT_NAME}_core ${catkin_LIBRARIES})
   add_dependencies(test_vsc_closed_loop vsc_plant vsc_controller)
   add_rostest_gtest(test_vsc_plant_node test/vsc_plant_contract.test test/test_vsc_plant_node.cpp)
@@ -124,5 +127,6 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_vsc_margin test/test_vsc_margin.cpp)
   target_compile_definitions(test_vsc_margin PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  target_include_directories(test_vsc_margin SYSTEM PRIVATE ${sim_testing_INCLUDE_DIRS})
   target_link_libraries(test_vsc_margin ${PROJECT_NAME}_cli gtest_main)
 endif()
