@@ -88,14 +88,15 @@ double Config::number(const std::string& key, double def, double lo, double hi) 
   return v;
 }
 
-long Config::integer(const std::string& key, long def, long lo, long hi) {
+std::int64_t Config::integer(const std::string& key, std::int64_t def, std::int64_t lo,
+                             std::int64_t hi) {
   const double v =
       number(key, static_cast<double>(def), static_cast<double>(lo), static_cast<double>(hi));
   if (v != std::floor(v))
     throw ConfigError(key, "config key '" + key + "' = '" + values_.at(key) +
                                "': must be an integer in [" + std::to_string(lo) + ", " +
                                std::to_string(hi) + "]");
-  return static_cast<long>(v);
+  return static_cast<std::int64_t>(v);
 }
 
 bool Config::flag(const std::string& key, bool def) {

@@ -171,7 +171,7 @@ RigController::Tick RigController::tick(double t, const HalReadings& in, bool ok
 
   Tick out;
   out.servo_pulse = out_pulse_;
-  if (++ticks_ % c_.measurement_every == 0 && meas_out != nullptr) {
+  if (++ticks_ % static_cast<std::uint64_t>(c_.measurement_every) == 0 && meas_out != nullptr) {
     MeasurementPacket p;
     p.status = status_;
     p.controller_time_us = static_cast<std::uint64_t>(std::llround(std::max(0.0, t) * 1e6));

@@ -111,7 +111,9 @@ SimulatedRigConfig simulatedRigConfigFrom(Config& m) {
   c.servo_deadband = m.number("servo_deadband", c.servo_deadband, 0.0, 0.1);
   c.measurement_faults = faultConfigFrom(m, "fault/");
   c.command_faults = faultConfigFrom(m, "command_fault/");
-  c.seed = static_cast<std::uint64_t>(m.integer("seed", 1, 0, 9007199254740991L));
+  // [0, 2^53 - 1]: every seed a double (the config's number) holds exactly. Not a long: it has
+  // 32 bits on the ARM cRIO's ABI, where 2^53 - 1 became -1 ("allowed [0, -1]").
+  c.seed = static_cast<std::uint64_t>(m.integer("seed", 1, 0, (std::int64_t{1} << 53) - 1));
   c.control_socket = m.text("control_socket", "");
   validate(c);
   return c;

@@ -5,6 +5,7 @@
 // Errors name the key and what is allowed (ConfigError::key()). std only.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -37,8 +38,9 @@ class Config {
   bool has(const std::string& key) const { return values_.count(key) != 0; }
   // A finite number in [lo, hi] (or the default when missing). Throws ConfigError naming the key.
   double number(const std::string& key, double def, double lo, double hi);
-  // An integer in [lo, hi].
-  long integer(const std::string& key, long def, long lo, long hi);
+  // An integer in [lo, hi]; 64 bits on every ABI (long has 32 on the ARM cRIO's), exact up to
+  // 2^53 (the value is read as a double).
+  std::int64_t integer(const std::string& key, std::int64_t def, std::int64_t lo, std::int64_t hi);
   // 0/1, true/false.
   bool flag(const std::string& key, bool def);
   // +1 or -1.

@@ -113,7 +113,7 @@ class RigController {
   std::uint16_t out_pulse_ = 0;
   bool have_tick_ = false;
   double last_tick_t_ = 0.0;
-  long ticks_ = 0;
+  std::uint64_t ticks_ = 0;  // not long: 32 bits on the cRIO's ABI, past 2^31 after 24.9 days
   // Filter state (unwrapped counts).
   bool filt_init_ = false;
   double f_enc_ = 0.0, f_psi1_ = 0.0, f_psi2_ = 0.0;
