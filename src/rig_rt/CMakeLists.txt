@@ -114,21 +114,7 @@ if(RIG_RT_HAVE_SIM)
 endif()
 
 set(RIG_RT_PROGRAM_SOURCES src/main.cpp src/rt_program.cpp)
-if(NIFPGA_DIR AND NIFPGA_BITFILE_HEADER)
-  #catkin_lint: skip
-  get_filename_component(RIG_RT_NIFPGA_HDR_NAME ${NIFPGA_BITFILE_HEADER} NAME)
-  get_filename_component(RIG_RT_NIFPGA_HDR_DIR ${NIFPGA_BITFILE_HEADER} DIRECTORY)
-  get_filename_component(RIG_RT_NIFPGA_PREFIX ${NIFPGA_BITFILE_HEADER} NAME_WE)
-  add_library(${PROJECT_NAME}_nifpga src/ni_fpga_hal.cpp ${NIFPGA_DIR}/NiFpga.c)
-  target_include_directories(${PROJECT_NAME}_nifpga PRIVATE ${NIFPGA_DIR} ${RIG_RT_NIFPGA_HDR_DIR})
-  target_compile_definitions(${PROJECT_NAME}_nifpga PRIVATE
-    RIG_RT_NIFPGA_HEADER="${RIG_RT_NIFPGA_HDR_NAME}" RIG_RT_NIFPGA_PREFIX=${RIG_RT_NIFPGA_PREFIX})
-  target_link_libraries(${PROJECT_NAME}_nifpga ${PROJECT_NAME}_core ${CMAKE_DL_LIBS})
-  list(APPEND RIG_RT_PROGRAM_LIBS ${PROJECT_NAME}_nifpga)
-  list(APPEND RIG_RT_DEFS RIG_RT_HAVE_NIFPGA)
-  install(TARGETS ${PROJECT_NAME}_nifpga ARCHIVE DESTINATION lib LIBRARY DESTINATION lib)
-  message(STATUS "${PROJECT_NAME}: NiFpgaHal with ${NIFPGA_BITFILE_HEADER}")
-endif()
+include(${PROJECT_SOURCE_DIR}/cmake/nifpga.cmake)
 
 add_executable(${PROJECT_NAME}_program ${RIG_RT_PROGRAM_SOURCES})
 set_target_properties(${PROJECT_NAME}_program PROPERTIES OUTPUT_NAME ${PROJECT_NAME})

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace rig_rt {
@@ -90,8 +91,12 @@ double Config::number(const std::string& key, double def, double lo, double hi) 
 
 std::int64_t Config::integer(const std::string& key, std::int64_t def, std::int64_t lo,
                              std::int64_t hi) {
-  const double v =
-      number(key, static_cast<double>(def), static_cast<double>(lo), static_cast<double>(hi));
+  const double v = number(key, static_cast<double>(def), -std::numeric_limits<double>::max(),
+                          std::numeric_limits<double>::max());
+  // The range in integers: "allowed [0, 9007199254740991]", not the double's 9.0072e+15.
+  if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
+    throw ConfigError(key, "config key '" + key + "' = '" + values_.at(key) + "': allowed [" +
+                               std::to_string(lo) + ", " + std::to_string(hi) + "]");
   if (v != std::floor(v))
     throw ConfigError(key, "config key '" + key + "' = '" + values_.at(key) +
                                "': must be an integer in [" + std::to_string(lo) + ", " +

@@ -16,5 +16,12 @@ int main(int argc, char** argv) {
     std::fputs(rig_rt::usage(), stdout);
     return 0;
   }
-  return rig_rt::runProgram(o);
+  try {
+    return rig_rt::runProgram(o);
+  } catch (const std::exception& e) {
+    // Caught so that the stack unwinds: the HAL's destructor leaves the servo at neutral and
+    // (NiFpgaHal) limp. An uncaught exception may end the program without unwinding.
+    std::fprintf(stderr, "rig_rt: runtime failure: %s\n", e.what());
+    return 1;
+  }
 }

@@ -16,6 +16,9 @@
 //   control   Bool ServoEnable     false: no pulses (servo limp)
 //   control   U32  RtHeartbeat     +1 per RT period: the FPGA must fall back to the neutral
 //                                  pulse by itself when it has not changed for 20 ms
+// Every build with tests compiles this file a second time against the fake FPGA
+// (test/fake_nifpga: NiFpga.h, NiFpga.c and NiFpga_RigIo.h of the same names and signatures),
+// which is what the NiFpgaHal tests and rig_rt_fake_fpga run.
 #include "rig_rt/ni_fpga_hal.h"
 
 #include <cmath>
@@ -31,11 +34,49 @@
 
 namespace rig_rt {
 
+std::string niFpgaStatusText(std::int32_t s) {
+  struct Known {
+    NiFpga_Status status;
+    const char* name;
+    const char* hint;
+  };
+  static const Known known[] = {
+      {NiFpga_Status_SignatureMismatch, "NiFpga_Status_SignatureMismatch",
+       "the bitfile's signature is not the one this rig_rt was built with: deploy the .lvbitx "
+       "that goes with the generated header, or rebuild rig_rt with the header generated for "
+       "this bitfile (-DNIFPGA_BITFILE_HEADER)"},
+      {NiFpga_Status_BitfileReadError, "NiFpga_Status_BitfileReadError",
+       "the bitfile cannot be read: check config key fpga_bitfile (an absolute path to the "
+       ".lvbitx)"},
+      {NiFpga_Status_CorruptBitfile, "NiFpga_Status_CorruptBitfile", "the bitfile is corrupt"},
+      {NiFpga_Status_InvalidResourceName, "NiFpga_Status_InvalidResourceName",
+       "no FPGA of that resource name: check config key fpga_resource (NI MAX shows it, "
+       "usually RIO0)"},
+      {NiFpga_Status_ResourceNotFound, "NiFpga_Status_ResourceNotFound",
+       "NI's FPGA driver library (NI-RIO) or the resource is missing"},
+      {NiFpga_Status_ResourceNotInitialized, "NiFpga_Status_ResourceNotInitialized",
+       "NiFpga_Initialize was not called or failed"},
+      {NiFpga_Status_InvalidSession, "NiFpga_Status_InvalidSession",
+       "the FPGA session is invalid or closed"},
+      {NiFpga_Status_CommunicationTimeout, "NiFpga_Status_CommunicationTimeout",
+       "no answer from the FPGA"},
+      {NiFpga_Status_HardwareFault, "NiFpga_Status_HardwareFault", "a hardware failure"},
+      {NiFpga_Status_InvalidParameter, "NiFpga_Status_InvalidParameter",
+       "a bad parameter, e.g. a register of another type than the VI's"},
+  };
+  for (const Known& k : known)
+    if (k.status == s) return std::string(k.name) + " (" + std::to_string(s) + "): " + k.hint;
+  return "status " + std::to_string(s) + (s < 0 ? " (an error)" : " (a warning)");
+}
+
 namespace {
-void check(NiFpga_Status s, const char* what) {
+void check(NiFpga_Status s, const std::string& what) {
   if (NiFpga_IsError(s))
-    throw std::runtime_error(std::string("NiFpga ") + what + " failed, status " +
-                             std::to_string(static_cast<int>(s)));
+    throw std::runtime_error("NiFpga " + what + " failed: " + niFpgaStatusText(s));
+}
+
+std::uint16_t neutralPulse(const NiFpgaConfig& c) {
+  return static_cast<std::uint16_t>(std::lround(c.servo_center * 10.0));  // [0.1 us]
 }
 }  // namespace
 
@@ -51,25 +92,39 @@ NiFpgaConfig niFpgaConfigFrom(Config& m) {
 }
 
 NiFpgaHal::NiFpgaHal(const NiFpgaConfig& c) : c_(c) {
-  check(NiFpga_Initialize(), "Initialize");
-  NiFpga_Session s;
-  check(NiFpga_Open(c_.bitfile.c_str(), RIG_RT_REG(_Signature), c_.resource.c_str(), 0, &s),
-        "Open");
-  session_ = s;
-  open_ = true;
-  const std::uint16_t neutral = static_cast<std::uint16_t>(std::lround(c_.servo_center * 10.0));
-  check(NiFpga_WriteU16(s, RIG_RT_REG(_ControlU16_ServoPulse), neutral), "write ServoPulse");
-  check(NiFpga_WriteBool(s, RIG_RT_REG(_ControlBool_ServoEnable), NiFpga_True),
-        "write ServoEnable");
+  try {
+    check(NiFpga_Initialize(), "Initialize");
+    initialized_ = true;
+    NiFpga_Session s;
+    check(NiFpga_Open(c_.bitfile.c_str(), RIG_RT_REG(_Signature), c_.resource.c_str(), 0, &s),
+          "Open('" + c_.bitfile + "', resource '" + c_.resource + "')");
+    session_ = s;
+    open_ = true;
+    check(NiFpga_WriteU16(s, RIG_RT_REG(_ControlU16_ServoPulse), neutralPulse(c_)),
+          "write ServoPulse");
+    check(NiFpga_WriteBool(s, RIG_RT_REG(_ControlBool_ServoEnable),
+                           c_.servo_enable ? NiFpga_True : NiFpga_False),
+          "write ServoEnable");
+  } catch (...) {
+    shutdown();  // the destructor does not run for a constructor that throws
+    throw;
+  }
 }
 
-NiFpgaHal::~NiFpgaHal() {
-  if (!open_) return;
-  const std::uint16_t neutral = static_cast<std::uint16_t>(std::lround(c_.servo_center * 10.0));
-  NiFpga_WriteU16(session_, RIG_RT_REG(_ControlU16_ServoPulse), neutral);
-  NiFpga_WriteBool(session_, RIG_RT_REG(_ControlBool_ServoEnable), NiFpga_False);
-  NiFpga_Close(session_, 0);
-  NiFpga_Finalize();
+NiFpgaHal::~NiFpgaHal() { shutdown(); }
+
+void NiFpgaHal::shutdown() {
+  // Each step whatever the one before returned: the servo must end limp at neutral.
+  if (open_) {
+    NiFpga_WriteU16(session_, RIG_RT_REG(_ControlU16_ServoPulse), neutralPulse(c_));
+    NiFpga_WriteBool(session_, RIG_RT_REG(_ControlBool_ServoEnable), NiFpga_False);
+    NiFpga_Close(session_, 0);
+    open_ = false;
+  }
+  if (initialized_) {
+    NiFpga_Finalize();
+    initialized_ = false;
+  }
 }
 
 bool NiFpgaHal::read(double, HalReadings& out) {
@@ -91,8 +146,10 @@ bool NiFpgaHal::read(double, HalReadings& out) {
   NiFpga_MergeStatus(&st,
                      NiFpga_ReadBool(session_, RIG_RT_REG(_IndicatorBool_AngleFault), &afault));
   NiFpga_MergeStatus(&st, NiFpga_ReadU32(session_, RIG_RT_REG(_IndicatorU32_FpgaTick), &tick));
+  last_status_ = st;
   if (NiFpga_IsError(st)) return false;
-  same_tick_ = tick == last_tick_ ? same_tick_ + 1 : 0;
+  same_tick_ = have_tick_ && tick == last_tick_ ? same_tick_ + 1 : 0;
+  have_tick_ = true;
   last_tick_ = tick;
   if (same_tick_ >= c_.stale_reads) return false;  // the FPGA loop has stopped
   out.encoder_counts = enc;

@@ -20,6 +20,7 @@
 #include "rig_rt/config.h"
 #include "rig_rt/loop_stats.h"
 #include "rig_rt/rig_runtime.h"
+#include "rig_rt/self_test.h"
 #include "rig_rt/udp_socket.h"
 #ifdef RIG_RT_HAVE_SIM
 #include "rig_rt/simulated_rig.h"
@@ -180,6 +181,7 @@ std::string availableHals() {
 const char* usage() {
   return "usage: rig_rt --hal sim|nifpga --config FILE [--config FILE ...] [--set KEY=VALUE ...]\n"
          "              [--rt-priority P] [--cpu N] [--port-file PATH] [--duration S]\n"
+         "       rig_rt --selftest --hal sim|nifpga --config FILE ... [--duration S]\n"
          "\n"
          "The rig's real-time controller: a 1 kHz loop (config key period) that reads the rig's\n"
          "sensors through a HAL, talks protocol v2 (HMAC-SHA-256 with the key of config key\n"
@@ -197,11 +199,17 @@ const char* usage() {
          "  --cpu N            pin the process to CPU N\n"
          "  --port-file PATH   write the bound UDP port to PATH (with rig_port: 0)\n"
          "  --duration S       stop after S seconds (tests, benchmarks)\n"
+         "  --selftest         bring-up check, no network: read the inputs for 3 s (or\n"
+         "                     --duration S) with the servo limp (ServoEnable false) and\n"
+         "                     print whether each is alive and plausible (FPGA tick increasing,\n"
+         "                     angles in range, encoder moving with the belt, no fault bits,\n"
+         "                     e-stop released); exit 0 when all pass, 1 otherwise\n"
          "  -h, --help         this help\n"
          "\n"
          "Statistics (loop jitter p50/p99/max, overruns, round trip, clamps) go to stderr every\n"
          "report_period seconds and at SIGINT/SIGTERM. Exit status: 0 after a signal or\n"
-         "--duration, 1 on a runtime failure, 2 on bad options or configuration.\n"
+         "--duration, 1 on a runtime failure (or a failed --selftest), 2 on bad options or\n"
+         "configuration.\n"
          "Keys and safety rules: doc/rig_rt.md of the rig_rt package.\n";
 }
 
@@ -236,6 +244,8 @@ ProgramOptions parseOptions(int argc, char** argv) {
       o.duration = std::strtod(v, &end);
       if (end == v || *end != '\0' || !(o.duration > 0.0 && o.duration <= 1e6))
         throw std::invalid_argument(std::string("--duration '") + v + "': allowed (0, 1e6] s");
+    } else if (a == "--selftest") {
+      o.selftest = true;
     } else if (a.find(":=") != std::string::npos) {
       // roslaunch's __name:= and __log:= arguments.
     } else {
@@ -269,7 +279,9 @@ int runProgram(const ProgramOptions& o) {
 #endif
     } else {
 #ifdef RIG_RT_HAVE_NIFPGA
-      hal = std::make_unique<NiFpgaHal>(niFpgaConfigFrom(cfg));
+      NiFpgaConfig fc = niFpgaConfigFrom(cfg);
+      fc.servo_enable = !o.selftest;  // the self-test keeps the servo limp
+      hal = std::make_unique<NiFpgaHal>(fc);
 #else
       std::fprintf(stderr,
                    "rig_rt: --hal nifpga is not in this build (HALs built: %s); build with "
@@ -286,6 +298,10 @@ int runProgram(const ProgramOptions& o) {
     std::fprintf(stderr, "rig_rt: cannot start the %s HAL: %s\n", o.hal.c_str(), e.what());
     return 1;
   }
+  if (o.selftest)
+    return runSelfTestProgram(*hal, cc.period, cc.angle_counts_per_rev,
+                              static_cast<std::uint16_t>(std::lround(cc.servo_center * 10.0)),
+                              o.duration);
 
   const bool sim = o.hal == "sim";
   std::unique_ptr<UdpSocket> sock;

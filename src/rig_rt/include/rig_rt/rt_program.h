@@ -17,6 +17,7 @@ struct ProgramOptions {
   std::string port_file;             // write the bound UDP port here
   double duration = 0.0;             // stop after this many seconds, 0 = run until a signal
   bool help = false;
+  bool selftest = false;  // --selftest: read the inputs with the servo limp, report
 };
 
 // Parses argv (arguments of the form name:=value, as roslaunch appends, are ignored). Throws
