@@ -11,10 +11,10 @@
 # The bring-up self-test (rig_rt --selftest, src/self_test.cpp) is part of every program.
 list(APPEND RIG_RT_PROGRAM_SOURCES src/self_test.cpp)
 
-# rig_rt_nifpga_hal(TARGET NIFPGA_DIR BITFILE_HEADER): ni_fpga_hal.cpp and NIFPGA_DIR/NiFpga.c
+# add_nifpga_hal(TARGET NIFPGA_DIR BITFILE_HEADER): ni_fpga_hal.cpp and NIFPGA_DIR/NiFpga.c
 # as a static library for the generated header BITFILE_HEADER (its base name is the registers'
 # prefix).
-function(rig_rt_nifpga_hal target dir header)
+function(add_nifpga_hal target dir header)
   get_filename_component(hdr_name ${header} NAME)
   get_filename_component(hdr_dir ${header} DIRECTORY)
   get_filename_component(prefix ${header} NAME_WE)
@@ -28,7 +28,7 @@ endfunction()
 
 if(NIFPGA_DIR AND NIFPGA_BITFILE_HEADER)
   #catkin_lint: skip
-  rig_rt_nifpga_hal(${PROJECT_NAME}_nifpga ${NIFPGA_DIR} ${NIFPGA_BITFILE_HEADER})
+  add_nifpga_hal(${PROJECT_NAME}_nifpga ${NIFPGA_DIR} ${NIFPGA_BITFILE_HEADER})
   list(APPEND RIG_RT_PROGRAM_LIBS ${PROJECT_NAME}_nifpga)
   list(APPEND RIG_RT_DEFS RIG_RT_HAVE_NIFPGA)
   install(TARGETS ${PROJECT_NAME}_nifpga ARCHIVE DESTINATION lib LIBRARY DESTINATION lib)
@@ -49,11 +49,11 @@ if(RIG_RT_FAKE_FPGA)
   target_include_directories(${PROJECT_NAME}_fake_fpga PUBLIC ${RIG_RT_FAKE_DIR})
   target_link_libraries(${PROJECT_NAME}_fake_fpga ${PROJECT_NAME}_sim ${PROJECT_NAME}_core
     Threads::Threads)
-  rig_rt_nifpga_hal(${PROJECT_NAME}_nifpga_fake ${RIG_RT_FAKE_DIR} ${RIG_RT_FAKE_DIR}/NiFpga_RigIo.h)
+  add_nifpga_hal(${PROJECT_NAME}_nifpga_fake ${RIG_RT_FAKE_DIR} ${RIG_RT_FAKE_DIR}/NiFpga_RigIo.h)
   target_link_libraries(${PROJECT_NAME}_nifpga_fake ${PROJECT_NAME}_fake_fpga)
   # rig_rt itself (--hal sim and --hal nifpga), its FPGA the fake.
   add_executable(${PROJECT_NAME}_fake_fpga_program ${RIG_RT_PROGRAM_SOURCES})
-  set_target_properties(${PROJECT_NAME}_fake_fpga_program PROPERTIES OUTPUT_NAME rig_rt_fake_fpga)
+  set_target_properties(${PROJECT_NAME}_fake_fpga_program PROPERTIES OUTPUT_NAME ${PROJECT_NAME}_fake_fpga)
   target_compile_definitions(${PROJECT_NAME}_fake_fpga_program PRIVATE ${RIG_RT_DEFS}
     RIG_RT_HAVE_NIFPGA)
   target_link_libraries(${PROJECT_NAME}_fake_fpga_program ${RIG_RT_PROGRAM_LIBS}
