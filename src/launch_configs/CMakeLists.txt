@@ -88,7 +88,7 @@ if(CATKIN_ENABLE_TESTING)
   # rightmost root and the jackknife event), one .test file per case.
   find_package(Eigen3 REQUIRED)
   foreach(_dep delay_stability dynamic_reconfigure nav_msgs rosgraph_msgs sim_core sim_ros
-          sim_testing std_srvs trailer_control trailer_dynamics trailer_msgs)
+          sim_testing std_srvs trailer_control trailer_dynamics trailer_model trailer_msgs)
     find_package(${_dep} REQUIRED)
     list(APPEND _closed_loop_includes ${${_dep}_INCLUDE_DIRS})
     list(APPEND _closed_loop_libs ${${_dep}_LIBRARIES})

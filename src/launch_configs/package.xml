@@ -51,5 +51,6 @@
   <test_depend>std_srvs</test_depend>
   <test_depend>trailer_control</test_depend>
   <test_depend>trailer_dynamics</test_depend>
+  <test_depend>trailer_model</test_depend>
   <test_depend>trailer_msgs</test_depend>
 </package>

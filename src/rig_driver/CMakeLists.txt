@@ -19,6 +19,7 @@ find_package(catkin REQUIRED COMPONENTS
   std_srvs
   tf2_ros
   trailer_dynamics
+  trailer_model
   trailer_msgs
 )
 find_package(Eigen3 REQUIRED)
@@ -30,7 +31,7 @@ catkin_package(
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure geometry_msgs nav_msgs
     rig_rt roscpp sensor_msgs sim_core sim_ros std_msgs std_srvs tf2_ros trailer_dynamics
-    trailer_msgs
+    trailer_model trailer_msgs
   DEPENDS EIGEN3
 )
 

@@ -26,6 +26,7 @@
   <depend>std_srvs</depend>
   <depend>tf2_ros</depend>
   <depend>trailer_dynamics</depend>
+  <depend>trailer_model</depend>
   <depend>trailer_msgs</depend>
   <exec_depend>rospy</exec_depend>
   <test_depend>roslaunch</test_depend>

@@ -3,16 +3,18 @@ project(rig_rt)
 # The option names are the documented interface of the standalone build (RIG_RT_*, NIFPGA_*).
 #catkin_lint: ignore global_var_collision
 
-# Two builds of one source tree:
+# Two builds of one source tree, neither with ROS:
 # - in the catkin workspace (default): a normal package; the simulated rig is built against
-#   trailer_dynamics' model core (and sim_core's parameters);
+#   trailer_model (the car-trailer model) and sim_core's parameters, ROS-free packages both;
 # - standalone, for the rig's computer (cRIO) or any Linux box, with ROS not sourced:
 #     cmake -S src/rig_rt -B build_rt -DRIG_RT_STANDALONE=ON && cmake --build build_rt
 #     (cd build_rt && ctest)
-#   The portable core needs C++17 and POSIX only. The simulated rig is added when
-#   trailer_dynamics' model sources (RIG_RT_TRAILER_DYNAMICS_DIR), sim_core's parameter sources
-#   (RIG_RT_SIM_CORE_DIR) and Eigen are found; a cRIO cross build (cmake/nilrt-*.cmake) normally
-#   leaves it out.
+#   The portable core needs C++17 and POSIX only. The simulated rig is added when the source
+#   trees of sim_core and trailer_model (RIG_RT_SIM_CORE_DIR, RIG_RT_TRAILER_MODEL_DIR; default:
+#   beside this one) and Eigen are found; they are added as CMake subprojects (their own
+#   CMakeLists.txt, targets sim_core::sim_core and trailer_model::trailer_model), without
+#   sim_core's YAML part (so no yaml-cpp). A cRIO cross build (cmake/nilrt-*.cmake) normally
+#   leaves the simulated rig out.
 # NiFpgaHal is built when NIFPGA_DIR (holding NiFpga.h and NiFpga.c) and NIFPGA_BITFILE_HEADER
 # (the header the FPGA Interface C API Generator wrote for the VI) are given.
 option(RIG_RT_STANDALONE "build without catkin (rig computer, cross builds)" OFF)
@@ -25,45 +27,40 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 set(RIG_RT_HAVE_SIM OFF)
 if(NOT RIG_RT_STANDALONE)
-  find_package(catkin REQUIRED COMPONENTS sim_core trailer_dynamics)
+  find_package(catkin REQUIRED COMPONENTS sim_core trailer_model)
   find_package(Eigen3 REQUIRED)
   catkin_package(
     INCLUDE_DIRS include
     LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_sim
-    CATKIN_DEPENDS sim_core trailer_dynamics
+    CATKIN_DEPENDS sim_core trailer_model
     DEPENDS EIGEN3
   )
   include_directories(include)
   include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
-  set(RIG_RT_TD_CORE ${catkin_LIBRARIES})
+  set(RIG_RT_MODEL_LIBS ${catkin_LIBRARIES})
   set(RIG_RT_HAVE_SIM ON)
 else()
   #catkin_lint: skip
   include_directories(include)
-  set(RIG_RT_TRAILER_DYNAMICS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../trailer_dynamics" CACHE PATH
-    "trailer_dynamics sources, for the simulated rig")
   set(RIG_RT_SIM_CORE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../sim_core" CACHE PATH
-    "sim_core sources (parameters, rk4), for the simulated rig")
+    "sim_core source tree (parameters, rk4), for the simulated rig")
+  set(RIG_RT_TRAILER_MODEL_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../trailer_model" CACHE PATH
+    "trailer_model source tree (the car-trailer model), for the simulated rig")
+  set(SIM_CORE_YAML OFF)  # the YAML parameter files are no part of the rig's program
   find_package(Eigen3 QUIET NO_MODULE)
-  set(RIG_RT_TD_SOURCES ${RIG_RT_SIM_CORE_DIR}/src/param_map.cpp)
-  foreach(f car_trailer_model car_trailer_params car_trailer_simulator)
-    list(APPEND RIG_RT_TD_SOURCES ${RIG_RT_TRAILER_DYNAMICS_DIR}/src/${f}.cpp)
-  endforeach()
-  set(RIG_RT_TD_FOUND ON)
-  foreach(f ${RIG_RT_TD_SOURCES})
-    if(NOT EXISTS ${f})
-      set(RIG_RT_TD_FOUND OFF)
-    endif()
-  endforeach()
-  if(RIG_RT_TD_FOUND AND Eigen3_FOUND)
-    add_library(rig_rt_model STATIC ${RIG_RT_TD_SOURCES})
-    target_include_directories(rig_rt_model PUBLIC ${RIG_RT_TRAILER_DYNAMICS_DIR}/include
-      ${RIG_RT_SIM_CORE_DIR}/include)
-    target_link_libraries(rig_rt_model PUBLIC Eigen3::Eigen)
-    set(RIG_RT_TD_CORE rig_rt_model)
+  if(EXISTS ${RIG_RT_SIM_CORE_DIR}/CMakeLists.txt AND NOT TARGET sim_core::sim_core)
+    add_subdirectory(${RIG_RT_SIM_CORE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sim_core EXCLUDE_FROM_ALL)
+  endif()
+  if(EXISTS ${RIG_RT_TRAILER_MODEL_DIR}/CMakeLists.txt AND TARGET sim_core::sim_core
+     AND Eigen3_FOUND AND NOT TARGET trailer_model::trailer_model)
+    add_subdirectory(${RIG_RT_TRAILER_MODEL_DIR} ${CMAKE_CURRENT_BINARY_DIR}/trailer_model
+      EXCLUDE_FROM_ALL)
+  endif()
+  if(TARGET sim_core::sim_core AND TARGET trailer_model::trailer_model AND Eigen3_FOUND)
+    set(RIG_RT_MODEL_LIBS trailer_model::trailer_model sim_core::sim_core)
     set(RIG_RT_HAVE_SIM ON)
   else()
-    message(STATUS "rig_rt: trailer_dynamics or sim_core sources or Eigen not found: no simulated rig "
+    message(STATUS "rig_rt: sim_core, trailer_model or Eigen not found: no simulated rig "
                    "(--hal sim) in this build")
   endif()
 endif()
@@ -108,7 +105,7 @@ set(RIG_RT_PROGRAM_LIBS ${PROJECT_NAME}_core)
 set(RIG_RT_DEFS)
 if(RIG_RT_HAVE_SIM)
   add_library(${PROJECT_NAME}_sim src/simulated_rig.cpp)
-  target_link_libraries(${PROJECT_NAME}_sim ${PROJECT_NAME}_core ${RIG_RT_TD_CORE})
+  target_link_libraries(${PROJECT_NAME}_sim ${PROJECT_NAME}_core ${RIG_RT_MODEL_LIBS})
   list(APPEND RIG_RT_PROGRAM_LIBS ${PROJECT_NAME}_sim)
   list(APPEND RIG_RT_DEFS RIG_RT_HAVE_SIM)
 endif()

@@ -16,6 +16,5 @@
   <build_export_depend>eigen</build_export_depend>
   <depend>libsodium-dev</depend>
   <depend>sim_core</depend>
-  <depend>trailer_dynamics</depend>
-  <test_depend>rosunit</test_depend>
+  <depend>trailer_model</depend>
 </package>

@@ -18,6 +18,7 @@ find_package(catkin REQUIRED COMPONENTS
   sim_core
   sim_ros
   trailer_dynamics
+  trailer_model
   trailer_msgs
 )
 find_package(Eigen3 REQUIRED)
@@ -28,7 +29,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_stability ${PROJECT_NAME}_batch
   CATKIN_DEPENDS delay_stability diagnostic_msgs diagnostic_updater dynamic_reconfigure nav_msgs
-                 nodelet roscpp sim_core sim_ros trailer_dynamics trailer_msgs
+                 nodelet roscpp sim_core sim_ros trailer_dynamics trailer_model trailer_msgs
   DEPENDS EIGEN3
 )
 

@@ -23,6 +23,7 @@
   <depend>sim_core</depend>
   <depend>sim_ros</depend>
   <depend>trailer_dynamics</depend>
+  <depend>trailer_model</depend>
   <depend>trailer_msgs</depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

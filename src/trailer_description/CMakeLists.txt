@@ -10,6 +10,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   find_package(sim_core REQUIRED)
   find_package(trailer_dynamics REQUIRED)
+  find_package(trailer_model REQUIRED)
   find_package(urdfdom REQUIRED)
 endif()
 
@@ -54,9 +55,9 @@ if(CATKIN_ENABLE_TESTING)
     URDF_DIR="${PROJECT_SOURCE_DIR}/urdf"
     DYNAMICS_CONFIG_DIR="${trailer_dynamics_SOURCE_PREFIX}/config")
   target_include_directories(test_urdf_model SYSTEM PRIVATE ${sim_core_INCLUDE_DIRS}
-    ${trailer_dynamics_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
+    ${trailer_dynamics_INCLUDE_DIRS} ${trailer_model_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
   target_link_libraries(test_urdf_model ${sim_core_LIBRARIES} ${trailer_dynamics_LIBRARIES}
-    ${urdfdom_LIBRARIES} gtest_main)
+    ${trailer_model_LIBRARIES} ${urdfdom_LIBRARIES} gtest_main)
 
   # rviz under Xvfb with rviz/<vehicle>.rviz draws the model to scale at the held hitch angle;
   # the PNG stays in the test results (test_results/trailer_description/screenshot_*.png).

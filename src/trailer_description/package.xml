@@ -39,6 +39,7 @@
   <test_depend>std_srvs</test_depend>
   <test_depend>tf2_msgs</test_depend>
   <test_depend>trailer_dynamics</test_depend>
+  <test_depend>trailer_model</test_depend>
   <test_depend>urdfdom</test_depend>
   <test_depend>xvfb</test_depend>
 </package>

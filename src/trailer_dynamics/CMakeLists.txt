@@ -17,6 +17,7 @@ find_package(catkin REQUIRED COMPONENTS
   sim_ros
   std_srvs
   tf2_ros
+  trailer_model
   trailer_msgs
 )
 find_package(Eigen3 REQUIRED)
@@ -32,22 +33,17 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_urdf
   CATKIN_DEPENDS dynamic_reconfigure geometry_msgs nav_msgs nodelet roscpp rosgraph_msgs sensor_msgs
-                 sim_core sim_ros std_srvs tf2_ros trailer_msgs
+                 sim_core sim_ros std_srvs tf2_ros trailer_model trailer_msgs
   DEPENDS EIGEN3 urdfdom
 )
 
 include_directories(include ${EIGEN3_INCLUDE_DIRS})
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 
-# Core: the model, its linearisation, the simulator, the plant's parameter structs. Eigen, std
-# and sim_core (parameters) only.
-add_library(${PROJECT_NAME}_core
-  src/car_trailer_model.cpp
-  src/car_trailer_params.cpp
-  src/car_trailer_simulator.cpp
-  src/plant_config.cpp
-)
-target_link_libraries(${PROJECT_NAME}_core ${sim_core_LIBRARIES})
+# Core: the plant's configuration (PlantConfig) on trailer_model's model and simulator. Eigen,
+# std, sim_core (parameters) and trailer_model only.
+add_library(${PROJECT_NAME}_core src/plant_config.cpp)
+target_link_libraries(${PROJECT_NAME}_core ${trailer_model_LIBRARIES} ${sim_core_LIBRARIES})
 
 # URDF geometry (urdfdom, no ROS).
 add_library(${PROJECT_NAME}_urdf src/urdf_geometry.cpp)
@@ -80,13 +76,8 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
-# Benchmarks (Google Benchmark), run by scripts/run_benchmarks.sh; installed with the package.
-find_package(benchmark QUIET)
-if(benchmark_FOUND)
-  add_executable(bench_car_trailer_model benchmark/bench_car_trailer_model.cpp)
-  target_link_libraries(bench_car_trailer_model ${PROJECT_NAME}_core benchmark::benchmark)
-  install(TARGETS bench_car_trailer_model RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endif()
+# Benchmark of the node (the model's own is trailer_model's), run by scripts/run_benchmarks.sh;
+# installed with the package.
 install(PROGRAMS benchmark/bench_plant_rtf.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 file(COPY benchmark/bench_plant_rtf.sh
   DESTINATION ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -96,8 +87,6 @@ if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   find_package(rostest REQUIRED)
   find_package(sim_testing REQUIRED)
-  catkin_add_gtest(test_car_trailer_model test/test_car_trailer_model.cpp)
-  target_link_libraries(test_car_trailer_model ${PROJECT_NAME}_core gtest_main)
   catkin_add_gtest(test_param_file test/test_param_file.cpp)
   target_compile_definitions(test_param_file PRIVATE CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   target_link_libraries(test_param_file ${PROJECT_NAME}_core gtest_main)

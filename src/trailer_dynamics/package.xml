@@ -2,8 +2,10 @@
 <package format="2">
   <name>trailer_dynamics</name>
   <version>0.1.0</version>
-  <description>Nonlinear single-track car-trailer model of Mihalyi and Takacs (paper 000, eqs. 1-14),
-    forward and reverse; its linearisation; an RK4 simulator; and the plant-simulation node.</description>
+  <description>The plant-simulation node and nodelet of the car-trailer model of paper 000
+    (trailer_model) on sim_ros' SimLoop; the plant's configuration, the car-trailer state outputs
+    (topics, TF), the geometry read from the URDF, the vehicle files of Tables 1 and 2 and the
+    Python kinematics.</description>
   <maintainer email="maintainers@trailer-suite.org">Trailer suite maintainers</maintainer>
   <license>BSD-3-Clause</license>
 
@@ -23,6 +25,7 @@
   <depend>sim_ros</depend>
   <depend>std_srvs</depend>
   <depend>tf2_ros</depend>
+  <depend>trailer_model</depend>
   <depend>trailer_msgs</depend>
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>python3-nose</test_depend>

@@ -34,7 +34,7 @@
 #include "sim_ros/ros_params.h"
 #include "sim_testing/wall_wait.h"
 #include "trailer_control/decay_fit.h"
-#include "trailer_dynamics/car_trailer_model.h"
+#include "trailer_model/car_trailer_model.h"
 
 namespace launch_configs {
 namespace {
@@ -221,16 +221,16 @@ void checkReferencePath(Recorder& rec, bool straight) {
 // Rightmost root of the linearised closed loop, from the parameters the nodes run with.
 double expectedRightmost() {
   const sim_core::ParamMap plant = sim_ros::loadParamMap(ros::NodeHandle("trailer_plant"));
-  const trailer_dynamics::CarTrailerModel model(trailer_dynamics::carTrailerParamsFromMap(plant));
+  const trailer_model::CarTrailerModel model(trailer_model::carTrailerParamsFromMap(plant));
   const double V = param("trailer_plant/V", -1.0);
   const double PY = param("trailer_controller/P_Y", NAN),
                P1 = param("trailer_controller/P_psi1", NAN),
                P2 = param("trailer_controller/P_psi2", NAN),
                tau = param("trailer_controller/tau", 0.0);
   const auto lin = model.linearise(V, PY, P1, P2);
-  const auto k = trailer_dynamics::feedbackRow(PY, P1, P2);
+  const auto k = trailer_model::feedbackRow(PY, P1, P2);
   if (tau == 0.0) {
-    Eigen::EigenSolver<trailer_dynamics::LinearMatrix> es(lin.A + lin.b * k.transpose());
+    Eigen::EigenSolver<trailer_model::LinearMatrix> es(lin.A + lin.b * k.transpose());
     double re = -1e300;
     for (int i = 0; i < 6; ++i) re = std::max(re, es.eigenvalues()[i].real());
     return re;

@@ -11,7 +11,6 @@
 #include "rig_rt/simulated_rig.h"
 
 using namespace rig_driver;
-namespace td = trailer_dynamics;
 
 namespace {
 constexpr double kPY = -10.0, kP1 = 8.0, kP2 = 10.0;  // config/rig_gains.yaml
@@ -25,8 +24,8 @@ struct Outcome {
 
 Outcome run(double loss, bool arm, double seconds) {
   rig_rt::SimulatedRigConfig ec;
-  ec.initial[td::kPsi2] = 0.1;
-  ec.initial[td::kY] = 0.02;
+  ec.initial[trailer_model::kPsi2] = 0.1;
+  ec.initial[trailer_model::kY] = 0.02;
   ec.psi1_offset = 12000;
   ec.psi2_offset = 50;
   ec.y_offset = -3000;
@@ -60,12 +59,12 @@ Outcome run(double loss, bool arm, double seconds) {
       drv.makeCommand(t, cmd);
       emu.onDatagram(t, cmd, drv.commandSize());
     }
-    const td::State& x = hal.state();
-    r.peak_psi2 = std::max(r.peak_psi2, std::abs(x[td::kPsi2]));
+    const trailer_model::State& x = hal.state();
+    r.peak_psi2 = std::max(r.peak_psi2, std::abs(x[trailer_model::kPsi2]));
     if (t > seconds - 3.0) {
-      r.final_abs_psi2_max = std::max(r.final_abs_psi2_max, std::abs(x[td::kPsi2]));
-      r.final_abs_psi1_max = std::max(r.final_abs_psi1_max, std::abs(x[td::kPsi1]));
-      r.final_abs_Y_max = std::max(r.final_abs_Y_max, std::abs(x[td::kY]));
+      r.final_abs_psi2_max = std::max(r.final_abs_psi2_max, std::abs(x[trailer_model::kPsi2]));
+      r.final_abs_psi1_max = std::max(r.final_abs_psi1_max, std::abs(x[trailer_model::kPsi1]));
+      r.final_abs_Y_max = std::max(r.final_abs_Y_max, std::abs(x[trailer_model::kY]));
     }
   }
   r.jackknifed = drv.jackknifed();

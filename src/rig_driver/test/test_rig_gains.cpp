@@ -6,7 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "sim_core/param_file.h"
-#include "trailer_dynamics/car_trailer_model.h"
+#include "trailer_model/car_trailer_model.h"
 
 using namespace trailer_dynamics;
 

@@ -11,14 +11,12 @@
 
 namespace rig_rt {
 
-namespace td = trailer_dynamics;
-
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-td::SimulatorSettings simSettings(const SimulatedRigConfig& c) {
-  td::SimulatorSettings s;
+trailer_model::SimulatorSettings simSettings(const SimulatedRigConfig& c) {
+  trailer_model::SimulatorSettings s;
   s.V = c.V;
   s.dt = c.dt;
   s.steering_limit = c.steering_limit;
@@ -45,15 +43,15 @@ void checkSign(const std::string& key, double v) {
 
 void validate(const SimulatedRigConfig& c) {
   try {
-    td::validate(c.vehicle);
-    td::checkSpeed(c.V, "V");
+    trailer_model::validate(c.vehicle);
+    trailer_model::checkSpeed(c.V, "V");
   } catch (const sim_core::ParamError& e) {
     throw ConfigError(e.key(), e.what());
   }
   check("period", c.dt, 1e-5, 0.01);
   check("steering_limit", c.steering_limit, 1e-6, kPi / 2 - 1e-6);
   check("jackknife_limit", c.jackknife_limit, 1e-6, kPi);
-  for (int i = 0; i < td::kStateSize; ++i) check("initial", c.initial[i], -1e3, 1e3);
+  for (int i = 0; i < trailer_model::kStateSize; ++i) check("initial", c.initial[i], -1e3, 1e3);
   check("counts_per_metre", c.counts_per_metre, 1e-9, 1e12);
   check("y_offset", c.y_offset, -2147483648.0, 2147483647.0);
   checkSign("y_sign", c.y_sign);
@@ -76,12 +74,12 @@ void validate(const SimulatedRigConfig& c) {
 
 SimulatedRigConfig simulatedRigConfigFrom(Config& m) {
   SimulatedRigConfig c;
-  sim_core::ParamMap vehicle = td::toParamMap(c.vehicle);
-  const char* const* keys = td::carTrailerParamKeys();
+  sim_core::ParamMap vehicle = trailer_model::toParamMap(c.vehicle);
+  const char* const* keys = trailer_model::carTrailerParamKeys();
   for (int i = 0; keys[i] != nullptr; ++i)
     vehicle.numbers[keys[i]] = m.number(keys[i], vehicle.numbers[keys[i]], -kInf, kInf);
   try {
-    c.vehicle = td::carTrailerParamsFromMap(vehicle);
+    c.vehicle = trailer_model::carTrailerParamsFromMap(vehicle);
   } catch (const sim_core::ParamError& e) {
     throw ConfigError(e.key(), e.what());
   }
@@ -89,10 +87,11 @@ SimulatedRigConfig simulatedRigConfigFrom(Config& m) {
   c.dt = m.number("period", c.dt, 1e-4, 0.01);
   c.steering_limit = m.number("steering_limit", c.steering_limit, 1e-6, kPi / 2 - 1e-6);
   c.jackknife_limit = m.number("jackknife_limit", c.jackknife_limit, 1e-6, kPi);
-  const char* init[td::kStateSize] = {"initial/X",     "initial/Y",      "initial/psi1",
-                                      "initial/psi2",  "initial/sigma1", "initial/sigma2",
-                                      "initial/sigma3"};
-  for (int i = 0; i < td::kStateSize; ++i) c.initial[i] = m.number(init[i], 0.0, -1e3, 1e3);
+  const char* init[trailer_model::kStateSize] = {
+      "initial/X",      "initial/Y",      "initial/psi1",  "initial/psi2",
+      "initial/sigma1", "initial/sigma2", "initial/sigma3"};
+  for (int i = 0; i < trailer_model::kStateSize; ++i)
+    c.initial[i] = m.number(init[i], 0.0, -1e3, 1e3);
   c.counts_per_metre = m.number("counts_per_metre", c.counts_per_metre, 1e-9, 1e12);
   c.y_offset = m.number("y_offset", c.y_offset, -2147483648.0, 2147483647.0);
   c.y_sign = m.sign("y_sign", c.y_sign);
@@ -130,7 +129,7 @@ SimulatedRig::SimulatedRig(const SimulatedRigConfig& c)
 
 SimulatedRig::~SimulatedRig() { delete control_; }
 
-void SimulatedRig::reset(const td::State& x, double servo_position) {
+void SimulatedRig::reset(const trailer_model::State& x, double servo_position) {
   sim_.reset(x, sim_.time());
   servo_pos_ = servo_target_ = std::clamp(servo_position, -c_.steering_limit, c_.steering_limit);
   sampleSensors();
@@ -148,7 +147,9 @@ void SimulatedRig::setLinkDrop(bool drop) {
   setFaults(m, k);
 }
 
-bool SimulatedRig::jackknifed() const { return td::isJackknifed(sim_.state(), c_.jackknife_limit); }
+bool SimulatedRig::jackknifed() const {
+  return trailer_model::isJackknifed(sim_.state(), c_.jackknife_limit);
+}
 
 bool SimulatedRig::read(double, HalReadings& out) {
   out = sample_;
@@ -194,16 +195,17 @@ void SimulatedRig::step() {
 }
 
 void SimulatedRig::sampleSensors() {
-  const td::State& x = sim_.state();
+  const trailer_model::State& x = sim_.state();
   std::normal_distribution<double> n01(0.0, 1.0);
   const double k = c_.angle_counts_per_rev / (2.0 * kPi);
   const double cpr = c_.angle_counts_per_rev;
   // Sensors quantise (round) what they see plus noise; the rotary ones wrap at a revolution.
-  const double enc = std::round(c_.y_offset + c_.y_sign * x[td::kY] * c_.counts_per_metre +
-                                c_.encoder_noise * n01(noise_rng_));
-  const double a1 = std::round(c_.psi1_offset + c_.psi1_sign * x[td::kPsi1] * k +
+  const double enc =
+      std::round(c_.y_offset + c_.y_sign * x[trailer_model::kY] * c_.counts_per_metre +
+                 c_.encoder_noise * n01(noise_rng_));
+  const double a1 = std::round(c_.psi1_offset + c_.psi1_sign * x[trailer_model::kPsi1] * k +
                                c_.angle_noise * n01(noise_rng_));
-  const double a2 = std::round(c_.psi2_offset + c_.psi2_sign * x[td::kPsi2] * k +
+  const double a2 = std::round(c_.psi2_offset + c_.psi2_sign * x[trailer_model::kPsi2] * k +
                                c_.angle_noise * n01(noise_rng_));
   sample_.encoder_counts = static_cast<std::int32_t>(std::clamp(enc, -2147483648.0, 2147483647.0));
   sample_.psi1_raw = static_cast<std::uint16_t>(wrapCounts(a1, cpr));
@@ -239,8 +241,8 @@ std::string SimulatedRig::handleControl(const std::string& line) {
       if (end == w[1 + i].c_str() || *end != '\0' || !std::isfinite(v[i]) || std::abs(v[i]) > 1e3)
         return "error reset: '" + w[1 + i] + "' is not a finite number in [-1000, 1000]";
     }
-    td::State x;
-    for (int i = 0; i < td::kStateSize; ++i) x[i] = v[i];
+    trailer_model::State x;
+    for (int i = 0; i < trailer_model::kStateSize; ++i) x[i] = v[i];
     reset(x, v[7]);
     return "ok reset";
   }
@@ -269,11 +271,12 @@ void SimulatedRig::afterTick(double, std::uint16_t status, bool armed, bool meas
   status_ = status;
   armed_ = armed;
   if (!control_ || !measurement) return;  // telemetry at the measurement rate
-  const td::State& x = sim_.state();
+  const trailer_model::State& x = sim_.state();
   char b[512];
   std::snprintf(b, sizeof b, "truth %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %d %d %u",
-                sim_.time(), x[td::kX], x[td::kY], x[td::kPsi1], x[td::kPsi2], x[td::kSigma1],
-                x[td::kSigma2], x[td::kSigma3], servo_pos_, servo_target_, armed ? 1 : 0,
+                sim_.time(), x[trailer_model::kX], x[trailer_model::kY], x[trailer_model::kPsi1],
+                x[trailer_model::kPsi2], x[trailer_model::kSigma1], x[trailer_model::kSigma2],
+                x[trailer_model::kSigma3], servo_pos_, servo_target_, armed ? 1 : 0,
                 jackknifed() ? 1 : 0, static_cast<unsigned>(status));
   control_->telemetry(b);
 }

@@ -1,11 +1,13 @@
 # Catkin-only tests of rig_rt (included from CMakeLists.txt with CATKIN_ENABLE_TESTING):
 # - the RigController fuzzer (fuzz/fuzz.cmake);
-# - the standalone build and its ctest (one command string: catkin runs each list item alone), with ROS not sourced (env -i), as a JUnit result;
+# - the standalone build and its ctest from copies of the source trees of rig_rt, trailer_model
+#   and sim_core alone (one command string: catkin runs each list item alone), with ROS not
+#   sourced (env -i), as a JUnit result;
 # - the load test: the loop keeps the servo safe under a CPU hog on every core (stress-ng).
 include(${PROJECT_SOURCE_DIR}/fuzz/fuzz.cmake)
 
 catkin_run_tests_target(standalone ctest standalone_ctest.xml
-  COMMAND "bash ${PROJECT_SOURCE_DIR}/test/standalone_ctest.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/standalone ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/standalone_ctest.xml")
+  COMMAND "bash ${PROJECT_SOURCE_DIR}/test/standalone_ctest.sh ${CMAKE_CURRENT_BINARY_DIR}/standalone ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/standalone_ctest.xml ${PROJECT_SOURCE_DIR} ${trailer_model_SOURCE_PREFIX} ${sim_core_SOURCE_PREFIX}")
 
 find_program(RIG_RT_STRESS_NG stress-ng)
 if(RIG_RT_STRESS_NG)

@@ -12,7 +12,6 @@
 #include "rig_rt/simulated_rig.h"
 
 using namespace rig_rt;
-namespace td = trailer_dynamics;
 
 namespace {
 SimulatedRigConfig quiet() {
@@ -74,14 +73,14 @@ struct Emu {
 
 TEST(SimulatedRig, UncontrolledReversingIsUnstableForwardIsNot) {
   SimulatedRigConfig c = quiet();
-  c.initial[td::kPsi2] = 0.01;
+  c.initial[trailer_model::kPsi2] = 0.01;
   Emu rev(c);
   rev.step(10000);
-  EXPECT_GT(std::abs(rev.hal.state()[td::kPsi2]), 0.2);
+  EXPECT_GT(std::abs(rev.hal.state()[trailer_model::kPsi2]), 0.2);
   c.V = 0.3;
   Emu fwd(c);
   fwd.step(10000);
-  EXPECT_LT(std::abs(fwd.hal.state()[td::kPsi2]), 0.005);
+  EXPECT_LT(std::abs(fwd.hal.state()[trailer_model::kPsi2]), 0.005);
   EXPECT_NEAR(fwd.hal.time(), 10.0, 1e-9);
 }
 
@@ -90,7 +89,7 @@ TEST(SimulatedRig, UncontrolledReversingIsUnstableForwardIsNot) {
 // the trailer pushed off straight, the servo neutral (no command): the same steps either way.
 TEST(SimulatedRig, LateTicksKeepThePhysicsOnTheWallClock) {
   SimulatedRigConfig c = quiet();
-  c.initial[td::kPsi2] = 0.01;
+  c.initial[trailer_model::kPsi2] = 0.01;
   Emu every(c), late(c);
   every.step(3001);  // t = 1 ms ... 3.001 s
   late.step();       // t = 1 ms (the first tick steps once), then 3 ms apart to 3.001 s
@@ -100,7 +99,8 @@ TEST(SimulatedRig, LateTicksKeepThePhysicsOnTheWallClock) {
   }
   EXPECT_NEAR(every.hal.time(), 3.001, 1e-9);
   EXPECT_NEAR(late.hal.time(), 3.001, 1e-9);
-  EXPECT_GT(std::abs(every.hal.state()[td::kPsi2]), 0.02);  // it moved: the check has teeth
+  EXPECT_GT(std::abs(every.hal.state()[trailer_model::kPsi2]),
+            0.02);  // it moved: the check has teeth
   EXPECT_LT((late.hal.state() - every.hal.state()).norm(), 1e-12);
   EXPECT_NEAR(late.hal.servoPosition(), 0.0, 1e-12);
 }
@@ -216,16 +216,16 @@ TEST(SimulatedRig, DisarmedOrEstopHoldsNeutral) {
 
 TEST(SimulatedRig, SensorsReadTheTruthAsMounted) {
   SimulatedRigConfig c = quiet();
-  c.initial[td::kY] = 0.0123;
-  c.initial[td::kPsi1] = -0.05;
-  c.initial[td::kPsi2] = 0.2;
+  c.initial[trailer_model::kY] = 0.0123;
+  c.initial[trailer_model::kPsi1] = -0.05;
+  c.initial[trailer_model::kPsi2] = 0.2;
   c.y_offset = 5000;
   c.psi1_offset = 16380;  // wraps
   c.psi2_offset = 8000;
   c.psi2_sign = -1;
   c.V = 0.3;
   Emu e(c, ctrl(1));
-  const td::State x0 = e.hal.state();
+  const trailer_model::State x0 = e.hal.state();
   e.step();  // the first tick reads the sensors before the model moves
   MeasurementPacket p;
   ASSERT_TRUE(e.lastMeasurement(p));
@@ -236,7 +236,7 @@ TEST(SimulatedRig, SensorsReadTheTruthAsMounted) {
   EXPECT_EQ(p.belt_speed_um_s, -300000);
   EXPECT_EQ(p.controller_time_us, 1000u);
   EXPECT_EQ(p.sequence, 1u);
-  EXPECT_EQ(x0[td::kY], 0.0123);
+  EXPECT_EQ(x0[trailer_model::kY], 0.0123);
 }
 
 TEST(SimulatedRig, ControllerFilterLagsAStepByItsTimeConstant) {
@@ -246,8 +246,8 @@ TEST(SimulatedRig, ControllerFilterLagsAStepByItsTimeConstant) {
   c.y_offset = 0;
   Emu e(c, ctrl(1, 0.02));
   e.step();
-  td::State x = td::State::Zero();
-  x[td::kY] = 0.01;  // 1000 counts
+  trailer_model::State x = trailer_model::State::Zero();
+  x[trailer_model::kY] = 0.01;  // 1000 counts
   e.hal.reset(x);
   MeasurementPacket p;
   e.step(20);
@@ -292,7 +292,7 @@ TEST(SimulatedRig, ControlSocketCommands) {
   };
   EXPECT_EQ(call("hello").substr(0, 8), "ok hello");
   EXPECT_EQ(call("reset 0 0.01 0 0.1 0 0 0 0"), "ok reset");
-  EXPECT_NEAR(e.hal.state()[td::kPsi2], 0.1, 1e-3);
+  EXPECT_NEAR(e.hal.state()[trailer_model::kPsi2], 0.1, 1e-3);
   EXPECT_EQ(call("estop_button 1"), "ok estop_button");
   EXPECT_TRUE(e.rt.controller().status() & kStatusEstop);
   EXPECT_EQ(call("reset 0 nan 0 0 0 0 0 0").substr(0, 5), "error");

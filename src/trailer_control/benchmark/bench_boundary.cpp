@@ -14,7 +14,7 @@ namespace {
 const delay_stability::GainWindow kWindow{-3.0, 0.5, -5.0, 30.0};
 
 void boundary(benchmark::State& st, LoopOptions o, bool regions) {
-  const TrailerStability m(trailer_dynamics::CarTrailerParams::table1(), -1.0);
+  const TrailerStability m(trailer_model::CarTrailerParams::table1(), -1.0);
   long points = 0, evals = 0;
   for (auto _ : st) {
     const TrailerBoundary b = trailerBoundary(m, 10.0, o, kWindow, regions);
@@ -39,7 +39,7 @@ void BM_Boundary_Sampled0_05_Delay0_08(benchmark::State& st) {
 }
 
 void BM_MarginMap400(benchmark::State& st) {
-  const TrailerStability m(trailer_dynamics::CarTrailerParams::table1(), -1.0);
+  const TrailerStability m(trailer_model::CarTrailerParams::table1(), -1.0);
   const delay_stability::MarginMap map(trailerAffineLoop(m, 10.0, {}));
   std::vector<double> xs, ys;
   for (int i = 0; i < 400; ++i) {

@@ -14,7 +14,7 @@ using namespace trailer_control;
 namespace {
 
 delay_stability::RankOneDde trailer(double tau, double dPY = 0.0) {
-  const TrailerStability m(trailer_dynamics::CarTrailerParams::table1(), -1.0);
+  const TrailerStability m(trailer_model::CarTrailerParams::table1(), -1.0);
   LoopOptions o;
   o.tau = tau;
   return m.closedLoop({-0.6566 + dPY, 6.182, 10.0}, o);

@@ -11,7 +11,7 @@ using namespace trailer_control;
 namespace {
 
 void chart(benchmark::State& st, double tau, double T_f, int n) {
-  const TrailerStability m(trailer_dynamics::CarTrailerParams::table1(), -1.0);
+  const TrailerStability m(trailer_model::CarTrailerParams::table1(), -1.0);
   LoopOptions o;
   o.tau = tau;
   o.T_f = T_f;

@@ -18,7 +18,7 @@
 #include "delay_stability/json_writer.h"
 #include "delay_stability/parallel_for.h"
 #include "trailer_control/git_revision.h"
-#include "trailer_dynamics/car_trailer_params.h"
+#include "trailer_model/car_trailer_params.h"
 
 namespace trailer_control {
 
@@ -95,7 +95,7 @@ RowRange shardRange(long rows, int K, int N) {
 const char* toString(Distribution d) { return d == Distribution::kUniform ? "uniform" : "normal"; }
 
 bool isVehicleKey(const std::string& key) {
-  for (const char* const* k = trailer_dynamics::carTrailerParamKeys(); *k; ++k)
+  for (const char* const* k = trailer_model::carTrailerParamKeys(); *k; ++k)
     if (key == *k) return true;
   return false;
 }

@@ -9,7 +9,7 @@ namespace trailer_control {
 
 using sim_core::ParamError;
 using sim_core::ParamMap;
-using trailer_dynamics::State;
+using trailer_model::State;
 
 double rosStampSeconds(double t) {
   // ros::TimeBase::fromSec: sec = floor(t), nsec = round((t - sec) 1e9), carry; toSec().
@@ -122,8 +122,8 @@ bool ClosedLoop::finished() const {
 bool ClosedLoop::advance() {
   if (cfg_.plant.publish_every == 1 || k_ % cfg_.plant.publish_every == 0) {  // (no division)
     const State& x = sim_.state();
-    const double Y = x[trailer_dynamics::kY], psi1 = x[trailer_dynamics::kPsi1],
-                 psi2 = x[trailer_dynamics::kPsi2];
+    const double Y = x[trailer_model::kY], psi1 = x[trailer_model::kPsi1],
+                 psi2 = x[trailer_model::kPsi2];
     if (std::isfinite(Y) && std::isfinite(psi1) && std::isfinite(psi2)) {
       // Controller time: (stamp - origin).toSec(), the origin being the first stamp, t_0 = 0.
       if (law_.addMeasurement(t_, {Y, psi1, psi2})) {

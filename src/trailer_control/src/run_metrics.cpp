@@ -9,7 +9,7 @@
 
 namespace trailer_control {
 
-using trailer_dynamics::State;
+using trailer_model::State;
 
 const char* toString(StopReason r) {
   switch (r) {

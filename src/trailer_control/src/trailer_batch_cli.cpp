@@ -18,7 +18,7 @@
 #include "delay_stability/json_writer.h"
 #include "delay_stability/parallel_for.h"
 #include "delay_stability/tool_process.h"
-#include "trailer_dynamics/car_trailer_params.h"
+#include "trailer_model/car_trailer_params.h"
 
 namespace trailer_control {
 
@@ -204,7 +204,7 @@ void baseDefinition(const Args& a, BatchDefinition& def) {
   }
   const double V = toNumber("speed", a.get("speed"));
   try {
-    trailer_dynamics::checkSpeed(V, "speed");
+    trailer_model::checkSpeed(V, "speed");
   } catch (const ParamError& e) {
     throw UsageError(std::string("flag --speed: ") + e.what());
   }
@@ -322,7 +322,7 @@ BatchRunOptions runOptions(const Args& a) {
       p.key = item.substr(0, eq);
       if (!isVehicleKey(p.key)) {
         std::string list;
-        for (const char* const* k = trailer_dynamics::carTrailerParamKeys(); *k; ++k)
+        for (const char* const* k = trailer_model::carTrailerParamKeys(); *k; ++k)
           list += std::string(list.empty() ? "" : ", ") + *k;
         throw UsageError("flag --perturb: unknown key '" + p.key +
                          "' (not a vehicle key); allowed: " + list);

@@ -7,7 +7,7 @@ namespace trailer_control {
 
 namespace {
 
-using trailer_dynamics::feedbackRow;
+using trailer_model::feedbackRow;
 
 Eigen::VectorXd pad(const Eigen::VectorXd& k, Eigen::Index n) {
   Eigen::VectorXd r = Eigen::VectorXd::Zero(n);
@@ -41,13 +41,13 @@ delay_stability::AffineLoop trailerAffineLoop(const TrailerStability& model, dou
     return L;
   }
   // Sampled: continuous part [x; filtered Y, psi1, psi2; lag], the gains on the sampled signal.
-  const int n = trailer_dynamics::kLinearSize;
+  const int n = trailer_model::kLinearSize;
   const int nf = o.T_f > 0.0 ? 3 : 0;
   delay_stability::RankOneDde c;
   c.A = Eigen::MatrixXd::Zero(n + nf, n + nf);
   c.A.topLeftCorner(n, n) = lin.A;
   for (int i = 0; i < nf; ++i) {
-    c.A(n + i, trailer_dynamics::kLY + i) = 1.0 / o.T_f;
+    c.A(n + i, trailer_model::kLY + i) = 1.0 / o.T_f;
     c.A(n + i, n + i) = -1.0 / o.T_f;
   }
   c.b = Eigen::VectorXd::Zero(n + nf);
@@ -59,7 +59,7 @@ delay_stability::AffineLoop trailerAffineLoop(const TrailerStability& model, dou
     if (nf == 0) {
       r.head(n) = k;
     } else {
-      for (int i = 0; i < 3; ++i) r[n + i] = k[trailer_dynamics::kLY + i];
+      for (int i = 0; i < 3; ++i) r[n + i] = k[trailer_model::kLY + i];
     }
     return r;
   };

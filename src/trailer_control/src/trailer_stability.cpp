@@ -47,17 +47,17 @@ void validate(const TrailerGains& g) {
   checkFinite("P_psi2", g.P_psi2);
 }
 
-TrailerStability::TrailerStability(const trailer_dynamics::CarTrailerParams& p, double V)
-    : V_(V), lin_(trailer_dynamics::CarTrailerModel(p).linearise(V)) {}
+TrailerStability::TrailerStability(const trailer_model::CarTrailerParams& p, double V)
+    : V_(V), lin_(trailer_model::CarTrailerModel(p).linearise(V)) {}
 
 delay_stability::RankOneDde TrailerStability::closedLoop(const TrailerGains& g,
                                                          const LoopOptions& o) const {
   validate(g);
   validate(o);
-  const Eigen::VectorXd k = trailer_dynamics::feedbackRow(g.P_Y, g.P_psi1, g.P_psi2);
+  const Eigen::VectorXd k = trailer_model::feedbackRow(g.P_Y, g.P_psi1, g.P_psi2);
   delay_stability::RankOneDde s;
   s.tau = o.tau;
-  const int n = trailer_dynamics::kLinearSize;
+  const int n = trailer_model::kLinearSize;
   if (o.T_f > 0.0) {
     s.A = Eigen::MatrixXd::Zero(n + 1, n + 1);
     s.A.topLeftCorner(n, n) = lin_.A;

@@ -23,7 +23,7 @@
 #include "trailer_control/control_law.h"
 #include "trailer_control/trailer_boundary.h"
 #include "trailer_control/trailer_stability.h"
-#include "trailer_dynamics/car_trailer_params.h"
+#include "trailer_model/car_trailer_params.h"
 
 namespace trailer_control {
 
@@ -95,12 +95,12 @@ TrailerStability model(const Args& a) {
   const std::string file = a.get("params");
   const double V = a.number("speed");
   try {
-    trailer_dynamics::checkSpeed(V, "speed");
+    trailer_model::checkSpeed(V, "speed");
   } catch (const ParamError& e) {
     throw UsageError(std::string("flag --speed: ") + e.what());
   }
   const sim_core::ParamMap map = sim_core::loadParamFile(file);
-  const trailer_dynamics::CarTrailerParams p = trailer_dynamics::carTrailerParamsFromMap(map);
+  const trailer_model::CarTrailerParams p = trailer_model::carTrailerParamsFromMap(map);
   sim_core::rejectUnknownKeys(map);  // the vehicle keys only
   return TrailerStability(p, V);
 }

@@ -12,15 +12,15 @@
 #include "delay_stability/dde_roots.h"
 #include "trailer_control/control_law.h"
 #include "trailer_control/decay_fit.h"
-#include "trailer_dynamics/car_trailer_simulator.h"
+#include "trailer_model/car_trailer_simulator.h"
 
 namespace trailer_control {
 namespace {
 
-using trailer_dynamics::CarTrailerParams;
-using trailer_dynamics::CarTrailerSimulator;
-using trailer_dynamics::SimulatorSettings;
-using trailer_dynamics::State;
+using trailer_model::CarTrailerParams;
+using trailer_model::CarTrailerSimulator;
+using trailer_model::SimulatorSettings;
+using trailer_model::State;
 
 struct SimRun {
   std::vector<double> t, psi2, Y, psi1;
@@ -36,19 +36,19 @@ SimRun simulate(const CarTrailerParams& p, double V, const ControlSettings& cs, 
   ss.steering_limit = 1.2;
   CarTrailerSimulator sim(p, ss);
   State x0 = State::Zero();
-  x0[trailer_dynamics::kPsi2] = psi2_0;
+  x0[trailer_model::kPsi2] = psi2_0;
   sim.reset(x0, 0.0);
   ControlLaw law(cs, 1.0, dt);
   SimRun r;
   while (sim.time() < duration - 0.5 * dt) {
     const State& x = sim.state();
-    law.addMeasurement(sim.time(), {x[trailer_dynamics::kY], x[trailer_dynamics::kPsi1],
-                                    x[trailer_dynamics::kPsi2]});
+    law.addMeasurement(sim.time(),
+                       {x[trailer_model::kY], x[trailer_model::kPsi1], x[trailer_model::kPsi2]});
     const double delta = law.compute(sim.time()).delta;
     r.t.push_back(sim.time());
-    r.psi2.push_back(x[trailer_dynamics::kPsi2]);
-    r.Y.push_back(x[trailer_dynamics::kY]);
-    r.psi1.push_back(x[trailer_dynamics::kPsi1]);
+    r.psi2.push_back(x[trailer_model::kPsi2]);
+    r.Y.push_back(x[trailer_model::kY]);
+    r.psi1.push_back(x[trailer_model::kPsi1]);
     if (sim.step(delta)) {
       r.jackknifed = true;
       break;
@@ -59,10 +59,10 @@ SimRun simulate(const CarTrailerParams& p, double V, const ControlSettings& cs, 
 }
 
 double rightmostNoDelay(const CarTrailerParams& p, double V, double PY, double P1, double P2) {
-  trailer_dynamics::CarTrailerModel m(p);
+  trailer_model::CarTrailerModel m(p);
   const auto lin = m.linearise(V, PY, P1, P2);
-  const auto k = trailer_dynamics::feedbackRow(PY, P1, P2);
-  Eigen::EigenSolver<trailer_dynamics::LinearMatrix> es(lin.A + lin.b * k.transpose());
+  const auto k = trailer_model::feedbackRow(PY, P1, P2);
+  Eigen::EigenSolver<trailer_model::LinearMatrix> es(lin.A + lin.b * k.transpose());
   double re = -1e300;
   for (int i = 0; i < 6; ++i) re = std::max(re, es.eigenvalues()[i].real());
   return re;
@@ -94,12 +94,12 @@ TEST(ClosedLoop, DecayRateWithoutDelayMatchesEigenvalues) {
 TEST(ClosedLoop, DecayRateWithDelayMatchesRightmostRoot) {
   const CarTrailerParams p = CarTrailerParams::table1();
   const double PY = -0.6566, P1 = 6.182, P2 = 10.0, tau = 0.1;
-  trailer_dynamics::CarTrailerModel m(p);
+  trailer_model::CarTrailerModel m(p);
   const auto lin = m.linearise(-1.0, PY, P1, P2);
   delay_stability::RankOneDde dde;
   dde.A = lin.A;
   dde.b = lin.b;
-  dde.k = trailer_dynamics::feedbackRow(PY, P1, P2);
+  dde.k = trailer_model::feedbackRow(PY, P1, P2);
   dde.tau = tau;
   const delay_stability::RootResult roots = rightmostRoots(dde);
   ASSERT_TRUE(roots.converged);
@@ -120,7 +120,7 @@ TEST(ClosedLoop, StableGainsConvergeUnstableJackknife) {
   ASSERT_LT(rightmostNoDelay(p, -1.0, -0.6566, 6.182, 10.0), 0.0);
   const SimRun good = simulate(p, -1.0, gains(-0.6566, 6.182, 10.0), 0.05, 40.0, 1e-3);
   EXPECT_FALSE(good.jackknifed);
-  EXPECT_LT(std::fabs(good.final_state[trailer_dynamics::kPsi2]), 1e-3);
+  EXPECT_LT(std::fabs(good.final_state[trailer_model::kPsi2]), 1e-3);
   ASSERT_GT(rightmostNoDelay(p, -1.0, -0.6566, 20.0, 10.0), 0.0);
   const SimRun bad = simulate(p, -1.0, gains(-0.6566, 20.0, 10.0), 0.05, 40.0, 1e-3);
   EXPECT_TRUE(bad.jackknifed);
@@ -149,8 +149,8 @@ TEST(ClosedLoop, RigGainsConverge) {
   ASSERT_LT(rightmostNoDelay(p, -0.3, -10.0, 8.0, 10.0), 0.0);
   const SimRun r = simulate(p, -0.3, gains(-10.0, 8.0, 10.0), 0.05, 20.0, 1e-3);
   EXPECT_FALSE(r.jackknifed);
-  EXPECT_LT(std::fabs(r.final_state[trailer_dynamics::kPsi2]), 1e-3);
-  EXPECT_LT(std::fabs(r.final_state[trailer_dynamics::kY]), 1e-3);
+  EXPECT_LT(std::fabs(r.final_state[trailer_model::kPsi2]), 1e-3);
+  EXPECT_LT(std::fabs(r.final_state[trailer_model::kY]), 1e-3);
 }
 
 }  // namespace

@@ -14,7 +14,7 @@
 namespace trailer_control {
 namespace {
 
-using trailer_dynamics::State;
+using trailer_model::State;
 
 const std::string kVehicle = std::string(VEHICLE_CONFIG_DIR) + "/car_trailer_full.yaml";
 
@@ -71,7 +71,7 @@ TEST(ClosedLoop, StepOrderOfTheNodes) {
     m.plant.numbers["command_timeout"] = 0.0015;
     const ClosedLoopConfig c = closedLoopConfig(m);
     ClosedLoop loop(c);
-    trailer_dynamics::CarTrailerSimulator sim(c.plant.vehicle, c.plant.sim);
+    trailer_model::CarTrailerSimulator sim(c.plant.vehicle, c.plant.sim);
     sim.reset(c.plant.initial, 0.0);
     ControlLaw law(c.controller.settings, c.controller.tau_max, c.controller.min_state_period,
                    c.controller.reference);
@@ -83,7 +83,7 @@ TEST(ClosedLoop, StepOrderOfTheNodes) {
       if (k % every == 0) {
         const State& x = sim.state();
         law.addMeasurement(
-            t, {x[trailer_dynamics::kY], x[trailer_dynamics::kPsi1], x[trailer_dynamics::kPsi2]});
+            t, {x[trailer_model::kY], x[trailer_model::kPsi1], x[trailer_model::kPsi2]});
         cmd = law.compute(t).delta;
         cmd_t = t;
       }
@@ -91,7 +91,7 @@ TEST(ClosedLoop, StepOrderOfTheNodes) {
       sim.step(cmd);
       loop.advance();
       ++k;
-      for (int i = 0; i < trailer_dynamics::kStateSize; ++i)
+      for (int i = 0; i < trailer_model::kStateSize; ++i)
         ASSERT_EQ(loop.state()[i], sim.state()[i]) << "k " << k << " i " << i;
       ASSERT_EQ(loop.sample().delta, sim.appliedSteering());
     }

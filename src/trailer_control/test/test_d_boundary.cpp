@@ -17,7 +17,7 @@
 #include "sim_core/param_file.h"
 #include "trailer_control/trailer_boundary.h"
 #include "trailer_control/trailer_stability_cli.h"
-#include "trailer_dynamics/car_trailer_params.h"
+#include "trailer_model/car_trailer_params.h"
 
 using namespace trailer_control;
 using cd = std::complex<double>;
@@ -30,8 +30,7 @@ const delay_stability::GainWindow kFullWindow{-3.0, 0.5, -5.0, 30.0};
 const delay_stability::GainWindow kRigWindow{-15.0, 1.0, -3.0, 25.0};
 
 TrailerStability vehicle(const std::string& file, double V) {
-  return TrailerStability(trailer_dynamics::carTrailerParamsFromMap(sim_core::loadParamFile(file)),
-                          V);
+  return TrailerStability(trailer_model::carTrailerParamsFromMap(sim_core::loadParamFile(file)), V);
 }
 
 // Scaled residual of det(z I - F) (the engine's map, no feedback term).
@@ -363,7 +362,7 @@ TEST(ActuatorLag, RootsSolveTheLaggedCharacteristicEquation) {
   const TrailerGains g{-0.6, 6.0, 10.0};
   const delay_stability::Spectrum s = m.spectrum(g, o, 6);
   ASSERT_EQ(s.roots.size(), 6u);
-  const Eigen::VectorXd k = trailer_dynamics::feedbackRow(g.P_Y, g.P_psi1, g.P_psi2);
+  const Eigen::VectorXd k = trailer_model::feedbackRow(g.P_Y, g.P_psi1, g.P_psi2);
   const auto& lin = m.linearisation();
   for (const cd& l : s.roots) {
     Eigen::MatrixXcd M = -lin.A.cast<cd>();

@@ -12,7 +12,7 @@
 
 #include "delay_stability/dde_checks.h"
 #include "delay_stability/dde_roots.h"
-#include "trailer_dynamics/car_trailer_model.h"
+#include "trailer_model/car_trailer_model.h"
 
 using namespace delay_stability;
 using namespace delay_stability::checks;
@@ -21,12 +21,12 @@ namespace {
 
 delay_stability::RankOneDde trailerLoop(
     double V, double PY, double P1, double P2, double tau,
-    const trailer_dynamics::CarTrailerParams& p = trailer_dynamics::CarTrailerParams::table1()) {
-  const auto lin = trailer_dynamics::CarTrailerModel(p).linearise(V);
+    const trailer_model::CarTrailerParams& p = trailer_model::CarTrailerParams::table1()) {
+  const auto lin = trailer_model::CarTrailerModel(p).linearise(V);
   delay_stability::RankOneDde s;
   s.A = lin.A;
   s.b = lin.b;
-  s.k = trailer_dynamics::feedbackRow(PY, P1, P2);
+  s.k = trailer_model::feedbackRow(PY, P1, P2);
   s.tau = tau;
   return s;
 }

@@ -17,7 +17,7 @@
 
 using namespace trailer_control;
 using cd = std::complex<double>;
-using trailer_dynamics::CarTrailerParams;
+using trailer_model::CarTrailerParams;
 
 namespace {
 
@@ -129,7 +129,7 @@ TEST(TrailerStability, FilteredRootsSatisfyFilteredCharacteristic) {
   const TrailerGains g{-0.7, 6.5, 10};
   const delay_stability::Spectrum s = m.spectrum(g, o, 6);
   ASSERT_TRUE(s.converged);
-  const Eigen::VectorXd k = trailer_dynamics::feedbackRow(g.P_Y, g.P_psi1, g.P_psi2);
+  const Eigen::VectorXd k = trailer_model::feedbackRow(g.P_Y, g.P_psi1, g.P_psi2);
   for (const cd& z : s.roots) {
     const cd gain = std::exp(-z * o.tau) / (1.0 + z * o.T_f);
     Eigen::MatrixXcd M = z * Eigen::MatrixXcd::Identity(6, 6) - lin.A.cast<cd>() -

@@ -12,12 +12,12 @@
 
 #include "sim_core/param_file.h"
 #include "sim_core/param_map.h"
-#include "trailer_dynamics/car_trailer_params.h"
 #include "trailer_dynamics/urdf_geometry.h"
+#include "trailer_model/car_trailer_params.h"
 
 namespace {
 
-using trailer_dynamics::CarTrailerParams;
+using trailer_model::CarTrailerParams;
 
 std::string readFile(const std::string& path) {
   std::ifstream f(path);
@@ -40,7 +40,7 @@ class UrdfModel : public ::testing::TestWithParam<Vehicle> {
     ASSERT_FALSE(xml_.empty()) << GetParam().urdf;
     model_ = urdf::parseURDF(xml_);
     ASSERT_TRUE(model_) << GetParam().urdf << " does not parse";
-    yaml_ = trailer_dynamics::carTrailerParamsFromMap(
+    yaml_ = trailer_model::carTrailerParamsFromMap(
         sim_core::loadParamFile(std::string(DYNAMICS_CONFIG_DIR) + "/" + GetParam().yaml));
   }
 

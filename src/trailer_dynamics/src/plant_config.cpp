@@ -4,6 +4,8 @@
 
 namespace trailer_dynamics {
 
+using namespace trailer_model;  // the model's names (CarTrailerParams, State, kPsi2, ...)
+
 namespace {
 bool flag(const sim_core::ParamMap& m, const std::string& key, bool fallback) {
   return sim_core::checkedParam(m, key, sim_core::Range::closed(0.0, 1.0), fallback ? 1.0 : 0.0) !=

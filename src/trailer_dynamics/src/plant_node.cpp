@@ -9,6 +9,8 @@
 
 namespace trailer_dynamics {
 
+using namespace trailer_model;  // the model's names (CarTrailerSimulator, State, kPsi2, ...)
+
 PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   cfg_ = plantConfigFromMap(sim_ros::loadParamMap<PlantReconfigureConfig>(pnh_));
   if (cfg_.use_robot_description) {

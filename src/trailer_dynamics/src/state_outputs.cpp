@@ -4,6 +4,8 @@
 
 namespace trailer_dynamics {
 
+using namespace trailer_model;  // the model's names (State, kPsi2, ...)
+
 geometry_msgs::Quaternion yawQuaternion(double yaw) {
   geometry_msgs::Quaternion q;
   q.z = std::sin(0.5 * yaw);

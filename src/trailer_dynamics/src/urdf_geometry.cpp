@@ -4,6 +4,8 @@
 
 namespace trailer_dynamics {
 
+using trailer_model::CarTrailerParams;
+
 namespace {
 urdf::JointConstSharedPtr joint(const urdf::ModelInterfaceSharedPtr& m, const std::string& name) {
   urdf::JointConstSharedPtr j = m->getJoint(name);

@@ -4,9 +4,9 @@
 #include <string>
 
 #include "sim_core/param_file.h"
-#include "trailer_dynamics/car_trailer_params.h"
+#include "trailer_model/car_trailer_params.h"
 
-using namespace trailer_dynamics;
+using namespace trailer_model;
 using sim_core::loadParamFile;
 using sim_core::ParamMap;
 

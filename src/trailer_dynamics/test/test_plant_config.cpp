@@ -3,6 +3,7 @@
 #include "trailer_dynamics/plant_config.h"
 
 using namespace trailer_dynamics;
+using namespace trailer_model;
 
 TEST(PlantConfig, DefaultsAndVehicle) {
   sim_core::ParamMap m = toParamMap(CarTrailerParams::table2());

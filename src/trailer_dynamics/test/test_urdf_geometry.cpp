@@ -7,6 +7,7 @@
 #include "trailer_dynamics/urdf_geometry.h"
 
 using namespace trailer_dynamics;
+using namespace trailer_model;
 
 namespace {
 std::string urdfFor(const CarTrailerParams& p, bool with_hitch = true) {

@@ -15,17 +15,17 @@
 #include "rig_rt/config.h"
 #include "rig_rt/fault_injector.h"
 #include "rig_rt/hal.h"
-#include "trailer_dynamics/car_trailer_simulator.h"
+#include "trailer_model/car_trailer_simulator.h"
 
 namespace rig_rt {
 
 struct SimulatedRigConfig {
-  trailer_dynamics::CarTrailerParams vehicle = trailer_dynamics::CarTrailerParams::table2();
+  trailer_model::CarTrailerParams vehicle = trailer_model::CarTrailerParams::table2();
   double V = -0.3;               // signed speed, treadmill 0.3 m/s reversing [m/s]
   double dt = 0.001;             // model step = the loop period [s]
   double steering_limit = 0.5;   // mechanical steering stop [rad]
   double jackknife_limit = 1.4;  // hitch stop: the model is not trusted beyond [rad]
-  trailer_dynamics::State initial = trailer_dynamics::State::Zero();
+  trailer_model::State initial = trailer_model::State::Zero();
 
   // Sensors as mounted (the "hardware truth" the driver's calibration has to find).
   double counts_per_metre = 100000.0;  // encoder [counts/m]
@@ -78,7 +78,7 @@ class SimulatedRig : public Hal {
   FaultInjector* measurementLink() override { return &meas_faults_; }
   const char* name() const override { return "sim"; }
 
-  void reset(const trailer_dynamics::State& x, double servo_position = 0.0);
+  void reset(const trailer_model::State& x, double servo_position = 0.0);
   void setFaults(const FaultConfig& measurement, const FaultConfig& command);
   void setLinkDrop(bool drop);
   void setHardwareEstop(bool pressed) { hw_estop_ = pressed; }
@@ -86,7 +86,7 @@ class SimulatedRig : public Hal {
 
   double time() const { return sim_.time(); }  // model time [s]
   double behind() const { return behind_; }    // wall time the model has still to step [s]
-  const trailer_dynamics::State& state() const { return sim_.state(); }
+  const trailer_model::State& state() const { return sim_.state(); }
   double servoPosition() const { return servo_pos_; }   // steering applied [rad]
   double servoTarget() const { return servo_target_; }  // [rad]
   bool jackknifed() const;
@@ -104,7 +104,7 @@ class SimulatedRig : public Hal {
   static constexpr double kMaxBehind = 10.0;    // most wall time owed; more is dropped [s]
 
   SimulatedRigConfig c_;
-  trailer_dynamics::CarTrailerSimulator sim_;
+  trailer_model::CarTrailerSimulator sim_;
   FaultInjector meas_faults_, cmd_faults_;
   std::mt19937_64 noise_rng_;
   bool hw_estop_ = false, servo_fault_ = false;

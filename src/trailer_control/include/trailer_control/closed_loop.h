@@ -23,8 +23,8 @@
 #include "sim_core/param_map.h"
 #include "trailer_control/control_law.h"
 #include "trailer_control/controller_params.h"
-#include "trailer_dynamics/car_trailer_simulator.h"
 #include "trailer_dynamics/plant_config.h"
+#include "trailer_model/car_trailer_simulator.h"
 
 namespace trailer_control {
 
@@ -59,7 +59,7 @@ ClosedLoopConfig closedLoopConfig(const LoopParamMaps& maps);
 // One recorded state: what the plant publishes on `state` at t_k.
 struct LoopSample {
   double t = 0.0;  // stamp [s]
-  trailer_dynamics::State x;
+  trailer_model::State x;
   double delta = 0.0;  // steering applied over the previous step [rad]
   bool jackknifed = false;
 };
@@ -82,7 +82,7 @@ class ClosedLoop {
   LoopSample sample() const;
   double time() const { return t_; }  // t_k [s]
   long index() const { return k_; }
-  const trailer_dynamics::State& state() const { return sim_.state(); }
+  const trailer_model::State& state() const { return sim_.state(); }
   const ControlOutput& lastOutput() const { return out_; }
   double command() const { return command_; }  // newest command taken by the plant [rad]
   long droppedStates() const { return dropped_; }
@@ -91,7 +91,7 @@ class ClosedLoop {
 
  private:
   ClosedLoopConfig cfg_;
-  trailer_dynamics::CarTrailerSimulator sim_;
+  trailer_model::CarTrailerSimulator sim_;
   ControlLaw law_;
   ControlOutput out_;
   long k_ = 0;

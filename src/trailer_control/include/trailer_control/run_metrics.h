@@ -96,6 +96,6 @@ struct RunMetrics {
 RunMetrics runMetrics(ClosedLoop& loop, const EarlyStopOptions& options, double max_re);
 
 // The deviation e(t) of the state x for the target lane Y_target [m].
-double deviation(const trailer_dynamics::State& x, double Y_target);
+double deviation(const trailer_model::State& x, double Y_target);
 
 }  // namespace trailer_control

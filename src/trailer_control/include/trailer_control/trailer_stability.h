@@ -2,7 +2,7 @@
 // 15-19), extended by the feedback delay tau, a first-order measurement filter T_f and a
 // sample-and-hold controller of period T_s. No ROS: Eigen, std and trailer_dynamics' core.
 //
-// Closed loop: x' = A x + b delta(t), A = M^-1 D, b = M^-1 B (trailer_dynamics::linearise), and
+// Closed loop: x' = A x + b delta(t), A = M^-1 D, b = M^-1 B (trailer_model::linearise), and
 //   continuous:   delta(t) = u(t - tau), u = k^T x, k = -[0, 0, 0, P_Y, P_psi1, P_psi2]
 //   with filter:  T_f u_f' = k^T x - u_f,  delta(t) = u_f(t - tau)
 //                 (one filter state is exact: a common first-order filter on Y, psi1, psi2
@@ -24,7 +24,7 @@
 #include "delay_stability/grid_axis.h"
 #include "delay_stability/max_re_minimiser.h"
 #include "delay_stability/sampled_spectrum.h"
-#include "trailer_dynamics/car_trailer_model.h"
+#include "trailer_model/car_trailer_model.h"
 
 namespace trailer_control {
 
@@ -51,10 +51,10 @@ void validate(const TrailerGains& g);  // finite; ParamError "P_Y", "P_psi1", "P
 class TrailerStability {
  public:
   // Linearises once at speed V [m/s] (V < 0 reversing). Throws ParamError on bad p or V.
-  TrailerStability(const trailer_dynamics::CarTrailerParams& p, double V);
+  TrailerStability(const trailer_model::CarTrailerParams& p, double V);
 
   double speed() const { return V_; }
-  const trailer_dynamics::Linearisation& linearisation() const { return lin_; }
+  const trailer_model::Linearisation& linearisation() const { return lin_; }
 
   // The continuous rank-one loop (with the filter state when T_f > 0, the actuator state when
   // T_a > 0; the delay o.tau).
@@ -69,7 +69,7 @@ class TrailerStability {
 
  private:
   double V_;
-  trailer_dynamics::Linearisation lin_;
+  trailer_model::Linearisation lin_;
 };
 
 struct ChartPoint {

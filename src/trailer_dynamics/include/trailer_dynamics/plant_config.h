@@ -3,14 +3,15 @@
 #pragma once
 
 #include "sim_core/param_map.h"
-#include "trailer_dynamics/car_trailer_model.h"
-#include "trailer_dynamics/car_trailer_simulator.h"
+#include "trailer_model/car_trailer_model.h"
+#include "trailer_model/car_trailer_simulator.h"
 
 namespace trailer_dynamics {
 
 struct PlantConfig {
-  CarTrailerParams vehicle;       // geometry, inertia, tyres (keys of doc/interfaces.md)
-  SimulatorSettings sim;          // V [m/s], dt [s], jackknife_limit [rad], steering_limit [rad]
+  trailer_model::CarTrailerParams vehicle;  // geometry, inertia, tyres (keys of doc/interfaces.md)
+  trailer_model::SimulatorSettings
+      sim;                        // V [m/s], dt [s], jackknife_limit [rad], steering_limit [rad]
   int publish_every = 1;          // publish outputs every N steps [-]
   double real_time_factor = 0.0;  // 0: as fast as possible (sim time only) [-]
   bool lockstep = false;          // wait for the command computed from each published state
@@ -19,7 +20,8 @@ struct PlantConfig {
   double duration = 0.0;          // stop at this sim time, 0 = forever [s]
   bool start_paused = false;
   bool use_robot_description = false;  // geometry/inertia from the URDF
-  State initial = State::Zero();       // initial state (X, Y, psi1, psi2, sigma1..3)
+  trailer_model::State initial =
+      trailer_model::State::Zero();  // initial state (X, Y, psi1, psi2, sigma1..3)
 };
 
 // Reads every key (vehicle keys required unless use_robot_description, where the caller fills

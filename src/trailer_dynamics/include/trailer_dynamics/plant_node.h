@@ -16,9 +16,9 @@
 #include <optional>
 
 #include "sim_ros/sim_loop.h"
-#include "trailer_dynamics/car_trailer_simulator.h"
 #include "trailer_dynamics/plant_config.h"
 #include "trailer_dynamics/state_outputs.h"
+#include "trailer_model/car_trailer_simulator.h"
 
 namespace trailer_dynamics {
 
@@ -42,7 +42,7 @@ class PlantNode {
 
   ros::NodeHandle nh_, pnh_;
   PlantConfig cfg_;
-  std::unique_ptr<CarTrailerSimulator> sim_;
+  std::unique_ptr<trailer_model::CarTrailerSimulator> sim_;
   std::unique_ptr<sim_ros::SimLoop> loop_;
   std::unique_ptr<StateOutputs> outputs_;
   ros::Subscriber cmd_sub_;
@@ -55,7 +55,7 @@ class PlantNode {
   double command_time_ = -1e300;  // sim time the newest valid command arrived [s]
   long rejected_commands_ = 0;
   std::optional<PlantReconfigureConfig> pending_reconfigure_;
-  std::optional<State> pending_reset_;
+  std::optional<trailer_model::State> pending_reset_;
   double pending_reset_delta_ = 0.0;
   bool stale_reported_ = false;
   bool jackknife_reported_ = false;

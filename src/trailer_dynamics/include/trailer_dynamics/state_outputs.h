@@ -14,7 +14,7 @@
 #include <optional>
 #include <string>
 
-#include "trailer_dynamics/car_trailer_model.h"
+#include "trailer_model/car_trailer_model.h"
 
 namespace trailer_dynamics {
 
@@ -29,7 +29,7 @@ geometry_msgs::TransformStamped toTransform(const trailer_msgs::CarTrailerState&
                                             const std::string& child_frame = "base_link");
 // The model state (X, Y, psi1, psi2, sigma1..3) of a message, as a reset takes it; nullopt when
 // any of those or delta is not finite.
-std::optional<State> toModelState(const trailer_msgs::CarTrailerState& s);
+std::optional<trailer_model::State> toModelState(const trailer_msgs::CarTrailerState& s);
 
 class StateOutputs {
  public:

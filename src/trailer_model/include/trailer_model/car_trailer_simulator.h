@@ -2,9 +2,9 @@
 // (reset) and advanced by the caller's steps; nothing here reads a clock.
 #pragma once
 
-#include "trailer_dynamics/car_trailer_model.h"
+#include "trailer_model/car_trailer_model.h"
 
-namespace trailer_dynamics {
+namespace trailer_model {
 
 struct SimulatorSettings {
   double V = -1.0;               // signed longitudinal speed [m/s], V < 0 reversing
@@ -56,4 +56,4 @@ inline bool isJackknifed(const State& x, double limit) {
   return x[kPsi2] > limit || x[kPsi2] < -limit;
 }
 
-}  // namespace trailer_dynamics
+}  // namespace trailer_model

@@ -1,11 +1,11 @@
-#include "trailer_dynamics/car_trailer_simulator.h"
+#include "trailer_model/car_trailer_simulator.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "sim_core/rk4.h"
 
-namespace trailer_dynamics {
+namespace trailer_model {
 
 void SimulatorSettings::validate() const {
   checkSpeed(V, "V");
@@ -53,4 +53,4 @@ void CarTrailerSimulator::setSettings(const SimulatorSettings& s) {
 
 void CarTrailerSimulator::setParams(const CarTrailerParams& p) { model_ = CarTrailerModel(p); }
 
-}  // namespace trailer_dynamics
+}  // namespace trailer_model

@@ -1,9 +1,9 @@
-#include "trailer_dynamics/car_trailer_params.h"
+#include "trailer_model/car_trailer_params.h"
 
 #include <cmath>
 #include <sstream>
 
-namespace trailer_dynamics {
+namespace trailer_model {
 
 namespace {
 const char* const kKeys[] = {"m1",  "m2",  "J1",  "J2",  "e_f", "e_r",  "b",
@@ -65,4 +65,4 @@ double checkSpeed(double V, const std::string& key) {
   return V;
 }
 
-}  // namespace trailer_dynamics
+}  // namespace trailer_model

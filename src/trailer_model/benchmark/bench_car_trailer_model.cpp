@@ -1,9 +1,9 @@
 // RK4 steps per second of the car-trailer model, single core (target >= 2,000,000 steps/s).
 #include <benchmark/benchmark.h>
 
-#include "trailer_dynamics/car_trailer_simulator.h"
+#include "trailer_model/car_trailer_simulator.h"
 
-using namespace trailer_dynamics;
+using namespace trailer_model;
 
 static void BM_Rk4Step(benchmark::State& st) {
   SimulatorSettings s;

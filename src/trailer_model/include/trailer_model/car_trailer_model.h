@@ -8,9 +8,9 @@
 
 #include <Eigen/Core>
 
-#include "trailer_dynamics/car_trailer_params.h"
+#include "trailer_model/car_trailer_params.h"
 
-namespace trailer_dynamics {
+namespace trailer_model {
 
 // Full nonlinear state, the order of the plant's state message.
 enum StateIndex : int { kX = 0, kY, kPsi1, kPsi2, kSigma1, kSigma2, kSigma3, kStateSize };
@@ -75,4 +75,4 @@ class CarTrailerModel {
 // k = -[0, 0, 0, P_Y, P_psi1, P_psi2].
 LinearState feedbackRow(double P_Y, double P_psi1, double P_psi2);
 
-}  // namespace trailer_dynamics
+}  // namespace trailer_model

@@ -1,9 +1,9 @@
-#include "trailer_dynamics/car_trailer_model.h"
+#include "trailer_model/car_trailer_model.h"
 
 #include <Eigen/LU>
 #include <cmath>
 
-namespace trailer_dynamics {
+namespace trailer_model {
 
 double sgn(double v) { return (v > 0.0) - (v < 0.0); }
 
@@ -145,4 +145,4 @@ LinearState feedbackRow(double P_Y, double P_psi1, double P_psi2) {
   return k;
 }
 
-}  // namespace trailer_dynamics
+}  // namespace trailer_model

@@ -7,10 +7,10 @@
 #include <cmath>
 #include <complex>
 
-#include "trailer_dynamics/car_trailer_model.h"
-#include "trailer_dynamics/car_trailer_simulator.h"
+#include "trailer_model/car_trailer_model.h"
+#include "trailer_model/car_trailer_simulator.h"
 
-using namespace trailer_dynamics;
+using namespace trailer_model;
 
 namespace {
 

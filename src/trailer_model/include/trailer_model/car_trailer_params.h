@@ -5,7 +5,7 @@
 
 #include "sim_core/param_map.h"
 
-namespace trailer_dynamics {
+namespace trailer_model {
 
 struct CarTrailerParams {
   double m1 = 1300.0;   // mass of the car [kg]
@@ -42,4 +42,4 @@ sim_core::ParamMap toParamMap(const CarTrailerParams& p);
 // Throws ParamError for key `key`.
 double checkSpeed(double V, const std::string& key = "V");
 
-}  // namespace trailer_dynamics
+}  // namespace trailer_model
