@@ -8,7 +8,7 @@
 #include "sim_core/param_file.h"
 #include "trailer_model/car_trailer_model.h"
 
-using namespace trailer_dynamics;
+using namespace trailer_model;
 
 namespace {
 double maxRe(const CarTrailerModel& m, double V, double PY, double P1, double P2) {

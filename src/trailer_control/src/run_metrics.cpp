@@ -28,7 +28,7 @@ const char* toString(StopReason r) {
 }
 
 double deviation(const State& x, double Y_target) {
-  using namespace trailer_dynamics;
+  using namespace trailer_model;
   double e = std::fabs(x[kY] - Y_target);
   e = std::max(e, std::fabs(x[kPsi1]));
   e = std::max(e, std::fabs(x[kPsi2]));
@@ -106,7 +106,7 @@ double pronyRate(const std::vector<FitSample>& v, std::size_t from, std::size_t 
 }  // namespace
 
 RunMetrics runMetrics(ClosedLoop& loop, const EarlyStopOptions& o, double max_re) {
-  using namespace trailer_dynamics;
+  using namespace trailer_model;
   loop.reset();
   const ClosedLoopConfig& cfg = loop.config();
   const ReferencePath& ref = cfg.controller.reference;

@@ -1,11 +1,11 @@
 // The simulated rig: a Hal whose "hardware" is the car-trailer model of paper 000 (Table 2 by
-// default, trailer_dynamics' CarTrailerSimulator) stepped by the period in step with the wall
+// default, trailer_model's CarTrailerSimulator) stepped by the period in step with the wall
 // clock (a loop overrun does not slow its physics) at the treadmill speed,
 // the sensors as mounted (encoder and rotary sensor offsets, signs, quantisation, Gaussian
 // noise), the steering servo (first-order lag, rate limit, dead band, mechanical stop), the
 // hardware e-stop and servo-fault inputs, and fault injection on both directions of the link.
 // The controller logic (arming, watchdog, filter, clamps) is RigController's, as on the real
-// rig. Built wherever trailer_dynamics' model core is found (the workspace; not a cRIO build).
+// rig. Built wherever trailer_model is found (the workspace; not a cRIO build).
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,5 @@
 // The car-trailer closed loop without ROS, built from the very objects the nodes use: the plant's
-// CarTrailerSimulator (trailer_dynamics) and the controller's ControlLaw (filter, time-true delay
+// CarTrailerSimulator (trailer_model) and the controller's ControlLaw (filter, time-true delay
 // buffer, sample-and-hold, limits, reference path), stepped in exactly the order of the lockstep
 // ROS loop (trailer_dynamics SimLoop + PlantNode, trailer_control ControllerNode, event mode):
 //

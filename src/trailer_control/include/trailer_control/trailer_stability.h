@@ -1,6 +1,6 @@
 // Linear stability of the controlled straight reversing of the car-trailer (paper 000, eqs.
 // 15-19), extended by the feedback delay tau, a first-order measurement filter T_f and a
-// sample-and-hold controller of period T_s. No ROS: Eigen, std and trailer_dynamics' core.
+// sample-and-hold controller of period T_s. No ROS: Eigen, std and trailer_model.
 //
 // Closed loop: x' = A x + b delta(t), A = M^-1 D, b = M^-1 B (trailer_model::linearise), and
 //   continuous:   delta(t) = u(t - tau), u = k^T x, k = -[0, 0, 0, P_Y, P_psi1, P_psi2]
