@@ -16,7 +16,7 @@
 
 using namespace rig_rt;
 using namespace rig_rt::test;
-namespace td = trailer_dynamics;
+namespace td = trailer_model;
 using rig_rt::fake_nifpga::FakeFpga;
 using rig_rt::fake_nifpga::lastDevice;
 

@@ -13,7 +13,7 @@
 namespace rig_rt {
 namespace fake_nifpga {
 
-namespace td = trailer_dynamics;
+namespace td = trailer_model;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;

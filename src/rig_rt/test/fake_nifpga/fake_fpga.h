@@ -87,7 +87,7 @@ class FakeFpga {
 
   // Puts the physics at x with the servo at servo_position [rad], and samples the indicators at
   // once (as the VI's next loop would, without stepping the model).
-  void reset(const trailer_dynamics::State& x, double servo_position = 0.0);
+  void reset(const trailer_model::State& x, double servo_position = 0.0);
   // The physics (the simulated rig: state, servo). Not locked: for stepped tests.
   SimulatedRig& rig() { return rig_; }
   const FakeFpgaConfig& config() const { return c_; }
