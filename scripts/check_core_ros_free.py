@@ -28,7 +28,7 @@ import re
 import shlex
 import sys
 
-ROS_FREE_PACKAGES = ("sim_core", "delay_stability", "trailer_model")
+ROS_FREE_PACKAGES = ("sim_core", "delay_stability", "trailer_model", "rig_rt")
 EXEMPT_PACKAGES = ("sim_ros", "sim_testing")
 EXEMPT_SUFFIX = "_ros"
 COVERED_SUFFIX = "_core"

@@ -48,8 +48,7 @@ add_library(${PROJECT_NAME}_core
   src/state_estimator.cpp
 )
 add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
-# rig_rt_core (the codec and the link) alone: ${rig_rt_LIBRARIES} also holds the simulated rig.
-target_link_libraries(${PROJECT_NAME}_core rig_rt_core ${sim_core_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_core ${rig_rt_LIBRARIES} ${sim_core_LIBRARIES})
 
 # ROS side: the driver and emulator node classes (include/rig_driver/*_node.h).
 add_library(${PROJECT_NAME}_ros src/driver_node.cpp src/emulator_node.cpp)
