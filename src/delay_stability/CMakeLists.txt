@@ -22,12 +22,10 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 add_library(${PROJECT_NAME}
   src/boundary_io.cpp
-  src/cli.cpp
   src/d_boundary.cpp
   src/dde_roots.cpp
   src/delay_margin.cpp
   src/grid_axis.cpp
-  src/json_writer.cpp
   src/max_re_minimiser.cpp
   src/parallel_for.cpp
   src/sampled_spectrum.cpp

@@ -14,6 +14,10 @@
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>eigen</build_depend>
   <build_export_depend>eigen</build_export_depend>
+  <build_depend>libcli11-dev</build_depend>
+  <build_export_depend>libcli11-dev</build_export_depend>
+  <build_depend>nlohmann-json3-dev</build_depend>
+  <build_export_depend>nlohmann-json3-dev</build_export_depend>
   <depend>sim_core</depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

@@ -44,6 +44,9 @@ else()
     "trailer_dynamics sources, for the simulated rig")
   set(RIG_RT_SIM_CORE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../sim_core" CACHE PATH
     "sim_core sources (parameters, rk4), for the simulated rig")
+  # The command-line layer (sim_core/cli.h: header-only, on CLI11, found in /usr/include or the
+  # sysroot) for rig_rt and rig_keygen.
+  include_directories(${RIG_RT_SIM_CORE_DIR}/include)
   find_package(Eigen3 QUIET NO_MODULE)
   set(RIG_RT_TD_SOURCES ${RIG_RT_SIM_CORE_DIR}/src/param_map.cpp)
   foreach(f car_trailer_model car_trailer_params car_trailer_simulator)

@@ -14,6 +14,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>eigen</build_depend>
   <build_export_depend>eigen</build_export_depend>
+  <build_depend>libcli11-dev</build_depend>
   <depend>libsodium-dev</depend>
   <depend>sim_core</depend>
   <depend>trailer_dynamics</depend>

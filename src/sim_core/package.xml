@@ -4,12 +4,18 @@
   <version>0.1.0</version>
   <description>ROS-free core shared by the packages of the suite: validated parameter maps
     (ParamMap, Range, ParamError, checked*), YAML parameter files, the RK4 step and the time-true
-    delay buffer. No vehicle knowledge.</description>
+    delay buffer, the command-line layer of the tools (cli.h, on CLI11) and their JSON layer
+    (json.h, on nlohmann-json). No vehicle knowledge.</description>
   <maintainer email="maintainers@trailer-suite.org">Trailer suite maintainers</maintainer>
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>pkg-config</build_depend>
   <depend>yaml-cpp</depend>
+  <!-- header-only: cli.h and json.h include them -->
+  <build_depend>libcli11-dev</build_depend>
+  <build_export_depend>libcli11-dev</build_export_depend>
+  <build_depend>nlohmann-json3-dev</build_depend>
+  <build_export_depend>nlohmann-json3-dev</build_export_depend>
   <test_depend>rosunit</test_depend>
 </package>

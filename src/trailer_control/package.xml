@@ -12,6 +12,9 @@
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>eigen</build_depend>
   <build_export_depend>eigen</build_export_depend>
+  <build_depend>libcli11-dev</build_depend>
+  <build_depend>nlohmann-json3-dev</build_depend>
+  <build_export_depend>nlohmann-json3-dev</build_export_depend>
   <depend>delay_stability</depend>
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>

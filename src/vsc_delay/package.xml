@@ -12,6 +12,8 @@
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>eigen</build_depend>
   <build_export_depend>eigen</build_export_depend>
+  <build_depend>libcli11-dev</build_depend>
+  <build_depend>nlohmann-json3-dev</build_depend>
   <depend>delay_stability</depend>
   <depend>sim_core</depend>
   <depend>sim_ros</depend>

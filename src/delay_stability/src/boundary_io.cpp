@@ -4,10 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
-
-#include "delay_stability/json_writer.h"
 
 namespace delay_stability {
 
@@ -32,11 +29,13 @@ void closeFile(std::ofstream& f, const std::string& path) {
   if (!f) throw std::runtime_error("writing '" + path + "' failed");
 }
 
-std::string ring(const std::vector<Eigen::Vector2d>& r) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < r.size(); ++i)
-    s += (i ? ", [" : "[") + jsonNumber(r[i][0], 15) + ", " + jsonNumber(r[i][1], 15) + "]";
-  return s + "]";
+using sim_core::json::Json;
+using sim_core::json::number;
+
+Json ring(const std::vector<Eigen::Vector2d>& r) {
+  Json a = Json::array();
+  for (const auto& v : r) a.push_back(Json::array({number(v[0]), number(v[1])}));
+  return a;
 }
 
 }  // namespace
@@ -79,44 +78,40 @@ void writeMarginCsv(const std::string& path, const std::vector<MarginPoint>& pts
   closeFile(f, path);
 }
 
-std::string boundaryJson(const std::vector<BoundaryCurve>& curves,
-                         const std::vector<Region>& regions) {
-  std::ostringstream s;
-  long points = 0;
-  s << "\"curves\": [";
+Json boundaryJson(const std::vector<BoundaryCurve>& curves, const std::vector<Region>& regions) {
+  Json cs = Json::array(), points = Json::array(), rs = Json::array();
+  long n = 0;
   for (std::size_t c = 0; c < curves.size(); ++c) {
     const BoundaryCurve& k = curves[c];
-    points += static_cast<long>(k.points.size());
+    n += static_cast<long>(k.points.size());
     const char* side = k.unstable_side > 0 ? "left" : (k.unstable_side < 0 ? "right" : "mixed");
-    s << (c ? ", " : "") << "{\"id\": " << c << ", \"kind\": \"" << crossingKindName(k.kind)
-      << "\", \"points\": " << k.points.size()
-      << ", \"omega_first\": " << jsonNumber(k.points.front().omega, 15)
-      << ", \"omega_last\": " << jsonNumber(k.points.back().omega, 15)
-      << ", \"crossing_roots\": " << k.crossing_roots << ", \"unstable_side\": \"" << side << "\"}";
+    cs.push_back(Json{{"id", c},
+                      {"kind", crossingKindName(k.kind)},
+                      {"points", k.points.size()},
+                      {"omega_first", number(k.points.front().omega)},
+                      {"omega_last", number(k.points.back().omega)},
+                      {"crossing_roots", k.crossing_roots},
+                      {"unstable_side", side}});
+    for (const CurvePoint& p : k.points)
+      points.push_back(Json{{"curve", c},
+                            {"kind", crossingKindName(k.kind)},
+                            {"omega", number(p.omega)},
+                            {"x", number(p.x)},
+                            {"y", number(p.y)}});
   }
-  s << "], \"point_count\": " << points << ", \"points\": [";
-  bool first = true;
-  for (std::size_t c = 0; c < curves.size(); ++c)
-    for (const CurvePoint& p : curves[c].points) {
-      s << (first ? "" : ", ") << "{\"curve\": " << c << ", \"kind\": \""
-        << crossingKindName(curves[c].kind) << "\", \"omega\": " << jsonNumber(p.omega, 15)
-        << ", \"x\": " << jsonNumber(p.x, 15) << ", \"y\": " << jsonNumber(p.y, 15) << "}";
-      first = false;
-    }
-  s << "], \"regions\": [";
-  for (std::size_t r = 0; r < regions.size(); ++r) {
-    const Region& g = regions[r];
-    s << (r ? ", " : "") << "{\"vertices\": " << ring(g.vertices) << ", \"holes\": [";
-    for (std::size_t h = 0; h < g.holes.size(); ++h) s << (h ? ", " : "") << ring(g.holes[h]);
-    s << "], \"area\": " << jsonNumber(g.area, 15) << ", \"unstable_roots\": " << g.unstable_roots
-      << ", \"sample\": [" << jsonNumber(g.sample[0], 15) << ", " << jsonNumber(g.sample[1], 15)
-      << "]}";
+  for (const Region& g : regions) {
+    Json holes = Json::array();
+    for (const auto& h : g.holes) holes.push_back(ring(h));
+    rs.push_back(Json{{"vertices", ring(g.vertices)},
+                      {"holes", holes},
+                      {"area", number(g.area)},
+                      {"unstable_roots", g.unstable_roots},
+                      {"sample", Json::array({number(g.sample[0]), number(g.sample[1])})}});
   }
-  s << "]";
-  return s.str();
+  return Json{{"curves", cs}, {"point_count", n}, {"points", points}, {"regions", rs}};
 }
 
-std::string marginJson(const std::vector<MarginPoint>& pts, const std::vector<double>& levels) {
+Json marginJson(const std::vector<MarginPoint>& pts, const std::vector<double>& levels) {
   long stable0 = 0, every = 0, helps = 0;
   double hx0 = INFINITY, hx1 = -INFINITY, hy0 = INFINITY, hy1 = -INFINITY;
   double best = INFINITY, bx = NAN, by = NAN, tmax = 0.0;
@@ -136,22 +131,22 @@ std::string marginJson(const std::vector<MarginPoint>& pts, const std::vector<do
     hy0 = std::min(hy0, p.y);
     hy1 = std::max(hy1, p.y);
   }
-  std::ostringstream s;
-  s << "\"points\": " << pts.size() << ", \"stable_at_zero\": " << stable0
-    << ", \"stable_every_tau\": " << every
-    << ", \"largest_finite_margin\": " << jsonNumber(tmax, 15)
-    << ", \"best_max_re_0\": " << jsonNumber(best, 15) << ", \"best_at\": [" << jsonNumber(bx, 15)
-    << ", " << jsonNumber(by, 15) << "], \"levels\": [";
-  for (std::size_t i = 0; i < levels.size(); ++i) {
+  Json ls = Json::array();
+  for (double level : levels) {
     long above = 0;
-    for (const MarginPoint& p : pts) above += p.tau_margin > levels[i];
-    s << (i ? ", " : "") << "{\"tau\": " << jsonNumber(levels[i], 15)
-      << ", \"points_above\": " << above << "}";
+    for (const MarginPoint& p : pts) above += p.tau_margin > level;
+    ls.push_back(Json{{"tau", number(level)}, {"points_above", above}});
   }
-  s << "], \"delay_helps\": {\"points\": " << helps << ", \"x_range\": [" << jsonNumber(hx0, 15)
-    << ", " << jsonNumber(hx1, 15) << "], \"y_range\": [" << jsonNumber(hy0, 15) << ", "
-    << jsonNumber(hy1, 15) << "]}";
-  return s.str();
+  return Json{{"points", pts.size()},
+              {"stable_at_zero", stable0},
+              {"stable_every_tau", every},
+              {"largest_finite_margin", number(tmax)},
+              {"best_max_re_0", number(best)},
+              {"best_at", Json::array({number(bx), number(by)})},
+              {"levels", ls},
+              {"delay_helps", Json{{"points", helps},
+                                   {"x_range", Json::array({number(hx0), number(hx1)})},
+                                   {"y_range", Json::array({number(hy0), number(hy1)})}}}};
 }
 
 std::string sidecarName(const std::string& out, const std::string& suffix) {

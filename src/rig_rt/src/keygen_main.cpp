@@ -4,9 +4,11 @@
 
 #include <cstdio>
 #include <cstring>
+#include <iostream>
 #include <string>
 
 #include "rig_rt/link_key.h"
+#include "sim_core/cli.h"
 
 namespace {
 const char* kUsage =
@@ -23,34 +25,12 @@ const char* kUsage =
     "  -h, --help   this help\n"
     "\n"
     "Exit status: 0 written, 1 cannot write, 2 bad arguments.\n";
-}  // namespace
 
-int main(int argc, char** argv) {
-  std::string out;
-  bool force = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (a == "--out" && i + 1 < argc) {
-      out = argv[++i];
-    } else if (a == "--force") {
-      force = true;
-    } else {
-      std::fprintf(stderr,
-                   "rig_keygen: unknown or incomplete argument '%s' (allowed: --out FILE, "
-                   "--force, --help)\n",
-                   a.c_str());
-      return 2;
-    }
-  }
-  if (out.empty()) {
-    std::fprintf(stderr, "rig_keygen: --out FILE is required\n%s", kUsage);
-    return 2;
-  }
+int generate(const sim_core::cli::Args& a) {
+  const std::string out = a.get("out");
+  if (out.empty()) throw sim_core::cli::UsageError("flag --out: empty path");
   struct stat st {};
-  if (!force && ::lstat(out.c_str(), &st) == 0) {
+  if (!a.flag("force") && ::lstat(out.c_str(), &st) == 0) {
     std::fprintf(stderr, "rig_keygen: '%s' exists: not replaced (--force replaces it)\n",
                  out.c_str());
     return 2;
@@ -65,4 +45,16 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  sim_core::cli::Command c;
+  c.usage = kUsage;
+  c.values = {"out"};
+  c.switches = {"force"};
+  c.required = {"out"};
+  c.run = [](const sim_core::cli::Args& a, std::ostream&, std::ostream&) { return generate(a); };
+  return sim_core::cli::runCommand("rig_keygen", c, argc, argv, std::cout, std::cerr);
 }

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iostream>
 #include <memory>
 #include <stdexcept>
 
@@ -21,6 +22,7 @@
 #include "rig_rt/loop_stats.h"
 #include "rig_rt/rig_runtime.h"
 #include "rig_rt/udp_socket.h"
+#include "sim_core/cli.h"
 #ifdef RIG_RT_HAVE_SIM
 #include "rig_rt/simulated_rig.h"
 #endif
@@ -46,16 +48,6 @@ timespec toTimespec(std::int64_t ns) {
   ts.tv_sec = static_cast<time_t>(ns / 1000000000LL);
   ts.tv_nsec = static_cast<long>(ns % 1000000000LL);
   return ts;
-}
-
-int parseInt(const std::string& flag, const char* v, int lo, int hi) {
-  char* end = nullptr;
-  errno = 0;
-  const long x = std::strtol(v, &end, 10);
-  if (end == v || *end != '\0' || errno == ERANGE || x < lo || x > hi)
-    throw std::invalid_argument(flag + " '" + v + "': allowed an integer in [" +
-                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return static_cast<int>(x);
 }
 
 // Network keys of the program.
@@ -177,7 +169,7 @@ std::string availableHals() {
   return h.empty() ? "(none)" : h;
 }
 
-const char* usage() {
+const char* programUsage() {
   return "usage: rig_rt --hal sim|nifpga --config FILE [--config FILE ...] [--set KEY=VALUE ...]\n"
          "              [--rt-priority P] [--cpu N] [--port-file PATH] [--duration S]\n"
          "\n"
@@ -205,63 +197,44 @@ const char* usage() {
          "Keys and safety rules: doc/rig_rt.md of the rig_rt package.\n";
 }
 
-ProgramOptions parseOptions(int argc, char** argv) {
+namespace {
+
+using sim_core::cli::Args;
+using sim_core::cli::UsageError;
+
+ProgramOptions optionsFrom(const Args& a) {
   ProgramOptions o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* flag) -> const char* {
-      if (i + 1 >= argc) throw std::invalid_argument(std::string(flag) + " needs a value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
-      o.help = true;
-    } else if (a == "--hal") {
-      o.hal = value("--hal");
-      if (o.hal != "sim" && o.hal != "nifpga")
-        throw std::invalid_argument("--hal '" + o.hal + "': allowed sim, nifpga");
-    } else if (a == "--config") {
-      o.configs.push_back(value("--config"));
-    } else if (a == "--set") {
-      o.sets.push_back(value("--set"));
-    } else if (a == "--rt-priority") {
-      o.rt_priority = parseInt("--rt-priority", value("--rt-priority"), 0, 99);
-    } else if (a == "--cpu") {
-      o.cpu = parseInt("--cpu", value("--cpu"), 0, CPU_SETSIZE - 1);
-    } else if (a == "--port-file") {
-      o.port_file = value("--port-file");
-      if (o.port_file.empty()) throw std::invalid_argument("--port-file: empty path");
-    } else if (a == "--duration") {
-      const char* v = value("--duration");
-      char* end = nullptr;
-      o.duration = std::strtod(v, &end);
-      if (end == v || *end != '\0' || !(o.duration > 0.0 && o.duration <= 1e6))
-        throw std::invalid_argument(std::string("--duration '") + v + "': allowed (0, 1e6] s");
-    } else if (a.find(":=") != std::string::npos) {
-      // roslaunch's __name:= and __log:= arguments.
-    } else {
-      throw std::invalid_argument("unknown argument '" + a + "'");
-    }
-  }
-  if (!o.help) {
-    if (o.hal.empty()) throw std::invalid_argument("--hal is required (sim or nifpga)");
-    if (o.configs.empty()) throw std::invalid_argument("--config is required");
-  }
+  o.hal = a.get("hal");
+  if (o.hal != "sim" && o.hal != "nifpga")
+    throw UsageError("flag --hal = '" + o.hal + "': allowed sim, nifpga");
+  o.configs = a.all("config");
+  o.sets = a.all("set");
+  o.rt_priority = a.integer("rt-priority", 0, 99, 0);
+  o.cpu = a.integer("cpu", 0, CPU_SETSIZE - 1, -1);
+  o.port_file = a.getOr("port-file", "");
+  if (a.has("port-file") && o.port_file.empty()) throw UsageError("flag --port-file: empty path");
+  o.duration = a.numberOr("duration", 0.0, {0.0, 1e6, true, false}, "s");
   return o;
 }
 
-int runProgram(const ProgramOptions& o) {
-  Config cfg;
-  std::unique_ptr<Hal> hal;
+// The configuration, the HAL and the network keys of a run.
+struct Setup {
   RigControllerConfig cc;
   NetConfig net;
+  std::unique_ptr<Hal> hal;
+};
+
+// Loads the config files and --set overrides and makes the HAL; 0, or the exit status.
+int loadSetup(const ProgramOptions& o, Setup& s) {
+  Config cfg;
   try {
     for (const std::string& f : o.configs) cfg.loadFile(f);
-    for (const std::string& s : o.sets) cfg.set(s);
-    cc = controllerConfigFrom(cfg);
-    net = netConfigFrom(cfg);
+    for (const std::string& v : o.sets) cfg.set(v);
+    s.cc = controllerConfigFrom(cfg);
+    s.net = netConfigFrom(cfg);
     if (o.hal == "sim") {
 #ifdef RIG_RT_HAVE_SIM
-      hal = std::make_unique<SimulatedRig>(simulatedRigConfigFrom(cfg));
+      s.hal = std::make_unique<SimulatedRig>(simulatedRigConfigFrom(cfg));
 #else
       std::fprintf(stderr, "rig_rt: --hal sim is not in this build (HALs built: %s)\n",
                    availableHals().c_str());
@@ -269,7 +242,7 @@ int runProgram(const ProgramOptions& o) {
 #endif
     } else {
 #ifdef RIG_RT_HAVE_NIFPGA
-      hal = std::make_unique<NiFpgaHal>(niFpgaConfigFrom(cfg));
+      s.hal = std::make_unique<NiFpgaHal>(niFpgaConfigFrom(cfg));
 #else
       std::fprintf(stderr,
                    "rig_rt: --hal nifpga is not in this build (HALs built: %s); build with "
@@ -286,13 +259,14 @@ int runProgram(const ProgramOptions& o) {
     std::fprintf(stderr, "rig_rt: cannot start the %s HAL: %s\n", o.hal.c_str(), e.what());
     return 1;
   }
+  return 0;
+}
 
-  const bool sim = o.hal == "sim";
-  std::unique_ptr<UdpSocket> sock;
-  sockaddr_in driver{};
+// The bound socket (the simulated rig: loopback only); 0, or the exit status.
+int openSocket(const Setup& s, bool sim, std::unique_ptr<UdpSocket>& sock, sockaddr_in& driver) {
   try {
-    const sockaddr_in local = address(net.rig_host, net.rig_port, "rig", sim);
-    driver = address(net.driver_host, net.driver_port, "driver", sim);
+    const sockaddr_in local = address(s.net.rig_host, s.net.rig_port, "rig", sim);
+    driver = address(s.net.driver_host, s.net.driver_port, "driver", sim);
     sock = std::make_unique<UdpSocket>(local, driver);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "rig_rt: bad config: %s\n", e.what());
@@ -301,52 +275,156 @@ int runProgram(const ProgramOptions& o) {
     std::fprintf(stderr, "rig_rt: %s\n", e.what());
     return 1;
   }
-  const bool learn_port = net.driver_port == 0;
-  bool peer_known = !learn_port;
-  bool provisional = false;  // sending to a PC under another key (learn_port, none authentic yet)
-  if (!sock->enableTimestamps())
+  return 0;
+}
+
+// The start-up lines on stderr and the port file; false when the port file cannot be written.
+bool announce(const ProgramOptions& o, const Setup& s, UdpSocket& sock) {
+  if (!sock.enableTimestamps())
     std::fprintf(stderr, "rig_rt: WARNING: no kernel receive time stamps (SO_TIMESTAMPNS)\n");
-  const int bound_port = ntohs(sock->localAddress().sin_port);
+  const int bound_port = ntohs(sock.localAddress().sin_port);
+  const bool learn_port = s.net.driver_port == 0;
   std::fprintf(stderr,
                "rig_rt: bound %s (port %d), PC %s%s, hal %s, period %g s, protocol v%d, key id "
                "%s\n",
-               toString(sock->localAddress()).c_str(), bound_port, net.driver_host.c_str(),
+               toString(sock.localAddress()).c_str(), bound_port, s.net.driver_host.c_str(),
                learn_port ? ":<port of its first authentic command>"
-                          : (":" + std::to_string(net.driver_port)).c_str(),
-               hal->name(), cc.period, cc.link.key ? 2 : 1,
-               cc.link.key ? toHex(cc.link.key->id).c_str() : "none");
-  if (!cc.link.key)
+                          : (":" + std::to_string(s.net.driver_port)).c_str(),
+               s.hal->name(), s.cc.period, s.cc.link.key ? 2 : 1,
+               s.cc.link.key ? toHex(s.cc.link.key->id).c_str() : "none");
+  if (!s.cc.link.key)
     std::fprintf(stderr,
                  "rig_rt: WARNING: allow_unauthenticated: protocol v1, no authentication: anyone "
                  "who can send UDP to this port can steer the rig\n");
   if (!o.port_file.empty() && !writePortFile(o.port_file, bound_port)) {
     std::fprintf(stderr, "rig_rt: cannot write the port file '%s': %s\n", o.port_file.c_str(),
                  std::strerror(errno));
-    return 1;
+    return false;
   }
+  return true;
+}
 
+void installSignals() {
   struct sigaction sa {};
   sa.sa_handler = onSignal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   signal(SIGPIPE, SIG_IGN);
-  applyRealtime(o);
+}
 
-  RigRuntime rt(cc, *hal);
-  LatencyHistogram jitter_total, jitter_window, rtt_total, rtt_window;
-  Counters k;
-  const std::int64_t period_ns = std::llround(cc.period * 1e9);
+// The periodic loop: its peer tracking, statistics and counters.
+class Loop {
+ public:
+  Loop(const Setup& s, UdpSocket& sock, const sockaddr_in& driver)
+      : s_(s), sock_(sock), driver_(driver), rt_(s.cc, *s.hal) {
+    learn_port_ = s.net.driver_port == 0;
+    peer_known_ = !learn_port_;
+  }
+
+  void run(double duration);
+
+ private:
+  void receive(double t);
+  // The source of datagram d (status st) when the PC is learnt from it; whether it is the PC.
+  bool followPeer(const UdpSocket::Datagram& d, DecodeStatus st, double t, bool from_pc);
+  void send(double t);
+
+  const Setup& s_;
+  UdpSocket& sock_;
+  const sockaddr_in driver_;
+  RigRuntime rt_;
+  bool learn_port_ = false, peer_known_ = true;
+  bool provisional_ = false;  // sending to a PC under another key (learn_port, none authentic yet)
+  LatencyHistogram jitter_total_, jitter_window_, rtt_total_, rtt_window_;
+  Counters k_;
+  std::int64_t last_meas_ns_ = -1;  // CLOCK_REALTIME of the last measurement sent
+  bool answered_ = true;            // a command has arrived since then
+  double last_peer_cmd_t_ = -1e9;   // [s] last accepted command (or port change)
+  std::uint64_t accepted_seen_ = 0;
+  std::uint8_t buf_[kMaxDatagram], out_[kMaxDatagram];
+};
+
+bool Loop::followPeer(const UdpSocket::Datagram& d, DecodeStatus st, double t, bool from_pc) {
+  const bool valid = st == DecodeStatus::kOk;
+  const bool pc_host = d.from.sin_addr.s_addr == driver_.sin_addr.s_addr;
+  if (!from_pc && learn_port_ && !peer_known_ && !provisional_ && pc_host &&
+      (st == DecodeStatus::kWrongKey || st == DecodeStatus::kUnauthenticated)) {
+    // A PC under another key (or speaking v1) while no authentic one is known: our
+    // measurements go there too, so that it can report the mismatch with both key ids
+    // rather than a silent link. They carry nothing secret, and any authentic command
+    // takes the peer over at once.
+    sockaddr_in p = driver_;
+    p.sin_port = d.from.sin_port;
+    sock_.setPeer(p);
+    provisional_ = true;
+    std::fprintf(stderr, "rig_rt: ERROR: %s from %s\n",
+                 st == DecodeStatus::kWrongKey
+                     ? ("authentication failed (key id " + rt_.controller().link().keyId() +
+                        " vs " + toHex(KeyId{buf_[8], buf_[9], buf_[10], buf_[11]}) + ")")
+                           .c_str()
+                     : "authentication failed (the PC sends unauthenticated protocol v1)",
+                 toString(p).c_str());
+  }
+  if (!from_pc && learn_port_ && pc_host && valid &&
+      (!peer_known_ || provisional_ || t - last_peer_cmd_t_ >= s_.cc.command_timeout)) {
+    // A PC (re)starting on a new port: followed only while no command of the known one has
+    // been accepted for command_timeout. An authentic packet (MAC) is needed, not a fresh
+    // one: the new PC proves its session only in answer to our measurements.
+    sockaddr_in p = driver_;
+    p.sin_port = d.from.sin_port;
+    sock_.setPeer(p);
+    peer_known_ = from_pc = true;
+    provisional_ = false;
+    last_peer_cmd_t_ = t;  // the new port keeps the peer for command_timeout
+    std::fprintf(stderr, "rig_rt: PC at %s\n", toString(p).c_str());
+  }
+  return from_pc;
+}
+
+void Loop::receive(double t) {
+  for (int i = 0; i < 64; ++i) {  // bounded: a flood cannot hold the loop
+    const UdpSocket::Datagram d = sock_.receive(buf_, sizeof buf_, 0);
+    if (d.size == 0) break;
+    const DecodeStatus st = rt_.controller().link().check(buf_, d.size);
+    const bool valid = st == DecodeStatus::kOk;
+    if (!followPeer(d, st, t, d.from_peer)) {
+      ++k_.foreign;
+      continue;
+    }
+    if (valid && provisional_) {  // the provisional PC turned out to hold the key
+      peer_known_ = true;
+      provisional_ = false;
+    }
+    if (valid && !answered_ && d.rx_ns > last_meas_ns_ && last_meas_ns_ >= 0) {
+      const double us = 1e-3 * static_cast<double>(d.rx_ns - last_meas_ns_);
+      rtt_total_.add(us);
+      rtt_window_.add(us);
+      answered_ = true;
+    }
+    rt_.onDatagram(t, buf_, d.size);
+  }
+}
+
+void Loop::send(double t) {
+  for (std::size_t n; (n = rt_.popOutgoing(t, out_)) != 0;) {
+    if (!peer_known_ && !provisional_) continue;
+    if (sock_.send(out_, n)) {
+      ++k_.sent;
+      last_meas_ns_ = nowNs(CLOCK_REALTIME);
+      answered_ = false;
+    } else {
+      ++k_.send_failures;
+    }
+  }
+}
+
+void Loop::run(double duration) {
+  const std::int64_t period_ns = std::llround(s_.cc.period * 1e9);
   std::int64_t next = nowNs(CLOCK_MONOTONIC);
   const std::int64_t start = next;
-  std::int64_t next_report = start + std::llround(net.report_period * 1e9);
-  const std::int64_t end = o.duration > 0.0 ? start + std::llround(o.duration * 1e9) : 0;
-  std::int64_t last_meas_ns = -1;  // CLOCK_REALTIME of the last measurement sent
-  bool answered = true;            // a command has arrived since then
-  double last_peer_cmd_t = -1e9;   // [s] last accepted command (or port change)
-  std::uint64_t accepted_seen = 0;
-  std::uint8_t buf[kMaxDatagram], out[kMaxDatagram];
-
+  std::int64_t next_report = start + std::llround(s_.net.report_period * 1e9);
+  const std::int64_t end = duration > 0.0 ? start + std::llround(duration * 1e9) : 0;
   while (!g_stop) {
     next += period_ns;
     const timespec dl = toTimespec(next);
@@ -355,101 +433,62 @@ int runProgram(const ProgramOptions& o) {
     if (g_stop) break;
     const std::int64_t now = nowNs(CLOCK_MONOTONIC);
     const std::int64_t late = now - next;
-    jitter_total.add(1e-3 * static_cast<double>(late));
-    jitter_window.add(1e-3 * static_cast<double>(late));
-    ++k.ticks;
+    jitter_total_.add(1e-3 * static_cast<double>(late));
+    jitter_window_.add(1e-3 * static_cast<double>(late));
+    ++k_.ticks;
     if (late >= period_ns) {  // missed deadlines: count them and stay on the grid
       const std::int64_t missed = late / period_ns;
-      k.overruns += static_cast<std::uint64_t>(missed);
+      k_.overruns += static_cast<std::uint64_t>(missed);
       next += missed * period_ns;
     }
     const double t = 1e-9 * static_cast<double>(now);
-
-    for (int i = 0; i < 64; ++i) {  // bounded: a flood cannot hold the loop
-      const UdpSocket::Datagram d = sock->receive(buf, sizeof buf, 0);
-      if (d.size == 0) break;
-      bool from_pc = d.from_peer;
-      const DecodeStatus st = rt.controller().link().check(buf, d.size);
-      const bool valid = st == DecodeStatus::kOk;
-      if (!from_pc && learn_port && !peer_known && !provisional &&
-          d.from.sin_addr.s_addr == driver.sin_addr.s_addr &&
-          (st == DecodeStatus::kWrongKey || st == DecodeStatus::kUnauthenticated)) {
-        // A PC under another key (or speaking v1) while no authentic one is known: our
-        // measurements go there too, so that it can report the mismatch with both key ids
-        // rather than a silent link. They carry nothing secret, and any authentic command
-        // takes the peer over at once.
-        sockaddr_in p = driver;
-        p.sin_port = d.from.sin_port;
-        sock->setPeer(p);
-        provisional = true;
-        std::fprintf(stderr, "rig_rt: ERROR: %s from %s\n",
-                     st == DecodeStatus::kWrongKey
-                         ? ("authentication failed (key id " + rt.controller().link().keyId() +
-                            " vs " + toHex(KeyId{buf[8], buf[9], buf[10], buf[11]}) + ")")
-                               .c_str()
-                         : "authentication failed (the PC sends unauthenticated protocol v1)",
-                     toString(p).c_str());
-      }
-      if (!from_pc && learn_port && d.from.sin_addr.s_addr == driver.sin_addr.s_addr && valid &&
-          (!peer_known || provisional || t - last_peer_cmd_t >= cc.command_timeout)) {
-        // A PC (re)starting on a new port: followed only while no command of the known one has
-        // been accepted for command_timeout. An authentic packet (MAC) is needed, not a fresh
-        // one: the new PC proves its session only in answer to our measurements.
-        sockaddr_in p = driver;
-        p.sin_port = d.from.sin_port;
-        sock->setPeer(p);
-        peer_known = from_pc = true;
-        provisional = false;
-        last_peer_cmd_t = t;  // the new port keeps the peer for command_timeout
-        std::fprintf(stderr, "rig_rt: PC at %s\n", toString(p).c_str());
-      }
-      if (!from_pc) {
-        ++k.foreign;
-        continue;
-      }
-      if (valid && provisional) {  // the provisional PC turned out to hold the key
-        peer_known = true;
-        provisional = false;
-      }
-      if (valid && !answered && d.rx_ns > last_meas_ns && last_meas_ns >= 0) {
-        const double us = 1e-3 * static_cast<double>(d.rx_ns - last_meas_ns);
-        rtt_total.add(us);
-        rtt_window.add(us);
-        answered = true;
-      }
-      rt.onDatagram(t, buf, d.size);
+    receive(t);
+    rt_.tick(t);
+    if (rt_.controller().link().stats().accepted != accepted_seen_) {
+      accepted_seen_ = rt_.controller().link().stats().accepted;
+      last_peer_cmd_t_ = t;  // [s] the newest accepted command
     }
-
-    rt.tick(t);
-    if (rt.controller().link().stats().accepted != accepted_seen) {
-      accepted_seen = rt.controller().link().stats().accepted;
-      last_peer_cmd_t = t;  // [s] the newest accepted command
-    }
-    for (std::size_t n; (n = rt.popOutgoing(t, out)) != 0;) {
-      if (!peer_known && !provisional) continue;
-      if (sock->send(out, n)) {
-        ++k.sent;
-        last_meas_ns = nowNs(CLOCK_REALTIME);
-        answered = false;
-      } else {
-        ++k.send_failures;
-      }
-    }
-
-    if (net.report_period > 0.0 && now >= next_report) {
-      next_report += std::llround(net.report_period * 1e9);
-      report("last period", jitter_window, rtt_window, k, rt);
-      jitter_window.clear();
-      rtt_window.clear();
+    send(t);
+    if (s_.net.report_period > 0.0 && now >= next_report) {
+      next_report += std::llround(s_.net.report_period * 1e9);
+      report("last period", jitter_window_, rtt_window_, k_, rt_);
+      jitter_window_.clear();
+      rtt_window_.clear();
     }
     if (end != 0 && now >= end) break;
   }
+  s_.hal->writeServoPulse(1e-9 * static_cast<double>(nowNs(CLOCK_MONOTONIC)),
+                          rt_.controller().neutralPulse());
+  report(g_stop ? "at exit (signal)" : "at exit", jitter_total_, rtt_total_, k_, rt_);
+}
 
-  hal->writeServoPulse(1e-9 * static_cast<double>(nowNs(CLOCK_MONOTONIC)),
-                       rt.controller().neutralPulse());
-  report(g_stop ? "at exit (signal)" : "at exit", jitter_total, rtt_total, k, rt);
+}  // namespace
+
+int runProgram(const ProgramOptions& o) {
+  Setup s;
+  if (const int rc = loadSetup(o, s)) return rc;
+  std::unique_ptr<UdpSocket> sock;
+  sockaddr_in driver{};
+  if (const int rc = openSocket(s, o.hal == "sim", sock, driver)) return rc;
+  if (!announce(o, s, *sock)) return 1;
+  installSignals();
+  applyRealtime(o);
+  auto loop = std::make_unique<Loop>(s, *sock, driver);
+  loop->run(o.duration);
   if (!o.port_file.empty()) std::remove(o.port_file.c_str());
   return 0;
+}
+
+int programMain(int argc, char** argv) {
+  sim_core::cli::Command c;
+  c.name = "";  // one command: the program
+  c.usage = programUsage();
+  c.values = {"hal", "config", "set", "rt-priority", "cpu", "port-file", "duration"};
+  c.required = {"hal", "config"};
+  c.repeatable = {"config", "set"};
+  c.ros_remaps = true;  // roslaunch's __name:= and __log:= arguments
+  c.run = [](const Args& a, std::ostream&, std::ostream&) { return runProgram(optionsFrom(a)); };
+  return sim_core::cli::runCommand("rig_rt", c, argc, argv, std::cout, std::cerr);
 }
 
 }  // namespace rig_rt

@@ -65,13 +65,32 @@ TEST(Program, BadOptionsExitTwo) {
   EXPECT_EQ(exitCode(run("").status), 2);
   const Result r = run("--hal gpu --config x");
   EXPECT_EQ(exitCode(r.status), 2);
-  EXPECT_NE(r.err.find("--hal 'gpu': allowed sim, nifpga"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--hal = 'gpu': allowed sim, nifpga"), std::string::npos) << r.err;
   EXPECT_EQ(exitCode(run("--hal sim --config x --rt-priority 100").status), 2);
-  const Result p = run("--hal sim --config x --rt-priority -1");
+  const Result p = run("--hal sim --config x --rt-priority -1");  // a negative value is a value
   EXPECT_EQ(exitCode(p.status), 2);
-  EXPECT_NE(p.err.find("--rt-priority '-1': allowed an integer in [0, 99]"), std::string::npos)
+  EXPECT_NE(p.err.find("--rt-priority = '-1': allowed a whole number in [0, 99]"),
+            std::string::npos)
       << p.err;
-  EXPECT_EQ(exitCode(run("--hal sim --config x --frobnicate").status), 2);
+  const Result u = run("--hal sim --config x --frobnicate");
+  EXPECT_EQ(exitCode(u.status), 2);
+  EXPECT_NE(u.err.find("unknown flag --frobnicate"), std::string::npos) << u.err;
+  EXPECT_NE(u.err.find("usage: rig_rt"), std::string::npos) << u.err;
+  const Result d = run("--hal=sim --config=x --duration=-1");  // the = form
+  EXPECT_EQ(exitCode(d.status), 2);
+  EXPECT_NE(d.err.find("--duration = '-1': allowed (0, 1000000] s"), std::string::npos) << d.err;
+  const Result m = run("--config x");
+  EXPECT_EQ(exitCode(m.status), 2);
+  EXPECT_NE(m.err.find("missing required flag --hal"), std::string::npos) << m.err;
+  EXPECT_EQ(exitCode(run("--hal sim --config x stray").status), 2);
+}
+
+// roslaunch appends __name:= and __log:= to a node's arguments: ignored, the flags still parsed.
+TEST(Program, IgnoresRoslaunchArguments) {
+  const Result r = run("--hal sim --config /nonexistent.conf __name:=rig_rt __log:=/tmp/x.log");
+  EXPECT_EQ(exitCode(r.status), 2);
+  EXPECT_NE(r.err.find("/nonexistent.conf"), std::string::npos) << r.err;  // reached the config
+  EXPECT_EQ(r.err.find("unexpected"), std::string::npos) << r.err;
 }
 
 TEST(Program, BadConfigNamesTheKeyAndExitsTwo) {
@@ -99,7 +118,14 @@ TEST(Keygen, WritesA0600KeyAndPrintsOnlyItsId) {
   bin = bin.substr(0, bin.rfind('/') + 1) + "rig_keygen";
   EXPECT_EQ(exitCode(run("--help", bin).status), 0);
   EXPECT_EQ(exitCode(run("", bin).status), 2);
-  EXPECT_EQ(exitCode(run("--out", bin).status), 2);
+  const Result v = run("--out", bin);
+  EXPECT_EQ(exitCode(v.status), 2);
+  EXPECT_NE(v.err.find("flag --out needs a value"), std::string::npos) << v.err;
+  const Result u = run("--outfile x", bin);
+  EXPECT_EQ(exitCode(u.status), 2);
+  EXPECT_NE(u.err.find("unknown flag --outfile"), std::string::npos) << u.err;
+  EXPECT_NE(u.err.find("allowed: --force, --out"), std::string::npos) << u.err;
+  EXPECT_EQ(exitCode(run("--force=1 --out x", bin).status), 2);  // a switch takes no value
   const std::string key = tmpPath("keygen.key");
   std::remove(key.c_str());
   Result r = run("--out " + key, bin);
@@ -113,7 +139,7 @@ TEST(Keygen, WritesA0600KeyAndPrintsOnlyItsId) {
   EXPECT_NE(r.err.find(toHex(k.id)), std::string::npos);
   EXPECT_EQ(exitCode(run("--out " + key, bin).status), 2) << "an existing key is kept";
   EXPECT_EQ(loadKeyFile(key).bytes, k.bytes);
-  r = run("--force --out " + key, bin);
+  r = run("--force --out=" + key, bin);
   EXPECT_EQ(exitCode(r.status), 0);
   EXPECT_NE(loadKeyFile(key).bytes, k.bytes);
   std::remove(key.c_str());

@@ -8,13 +8,7 @@
 namespace sim_core {
 
 namespace {
-std::string num(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return Range::describeNumber(v); }
 }  // namespace
 
 void ParamMap::declare(std::initializer_list<std::string> keys) const {
@@ -42,17 +36,6 @@ std::vector<std::string> ParamMap::unknownKeys() const {
     if (!isKnown(kv.first)) out.insert(kv.first);
   }
   return {out.begin(), out.end()};
-}
-
-bool Range::contains(double v) const {
-  if (std::isnan(v)) return false;
-  const bool above_lo = lo_open ? v > lo : v >= lo;
-  const bool below_hi = hi_open ? v < hi : v <= hi;
-  return above_lo && below_hi;
-}
-
-std::string Range::describe() const {
-  return std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
 }
 
 double checkValue(const std::string& key, double value, const Range& range) {

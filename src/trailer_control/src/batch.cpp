@@ -15,7 +15,6 @@
 #include <stdexcept>
 #include <thread>
 
-#include "delay_stability/json_writer.h"
 #include "delay_stability/parallel_for.h"
 #include "trailer_control/git_revision.h"
 #include "trailer_dynamics/car_trailer_params.h"
@@ -210,7 +209,7 @@ std::string BatchDefinition::header() const {
 
 namespace {
 
-using delay_stability::jsonString;
+using sim_core::json::Json;
 
 std::string exact(double v) {  // round-trip text of a double
   char buf[64];
@@ -236,27 +235,45 @@ std::uint64_t fnv1a(const std::string& s) {
 
 }  // namespace
 
-std::string BatchDefinition::definitionJson() const {
-  std::ostringstream o;
+Json BatchDefinition::definition() const {
   if (command == "sweep") {
-    o << "{\"vary\": [";
-    for (std::size_t i = 0; i < axes.size(); ++i) {
-      o << (i ? ", " : "") << "{\"name\": " << jsonString(axes[i].name)
-        << ", \"from\": " << exact(axes[i].axis.lo) << ", \"to\": " << exact(axes[i].axis.hi)
-        << ", \"n\": " << axes[i].axis.n << "}";
-    }
-    o << "]}";
-  } else {
-    o << "{\"runs\": " << runs << ", \"seed\": " << seed
-      << ", \"dist\": " << jsonString(toString(dist)) << ", \"perturb\": [";
-    for (std::size_t i = 0; i < perturbations.size(); ++i) {
-      o << (i ? ", " : "") << "{\"key\": " << jsonString(perturbations[i].key)
-        << ", \"rel\": " << exact(perturbations[i].rel) << "}";
-    }
-    o << "]}";
+    Json vary = Json::array();
+    for (const auto& a : axes)
+      vary.push_back(
+          Json{{"name", a.name}, {"from", a.axis.lo}, {"to", a.axis.hi}, {"n", a.axis.n}});
+    return Json{{"vary", vary}};
   }
+  Json perturb = Json::array();
+  for (const auto& p : perturbations) perturb.push_back(Json{{"key", p.key}, {"rel", p.rel}});
+  return Json{{"runs", runs}, {"seed", seed}, {"dist", toString(dist)}, {"perturb", perturb}};
+}
+
+namespace {
+
+// The definition's text in the parameter hash: fixed since format trailer_batch/1 (17 digits,
+// ", " and ": " between members), so that a hash stays the hash of the same batch; the sidecar's
+// "definition" is the JSON of definition().
+std::string hashedDefinition(const BatchDefinition& d) {
+  std::ostringstream o;
+  const auto q = [](const std::string& s) { return sim_core::json::text(Json(s)); };
+  if (d.command == "sweep") {
+    o << "{" << q("vary") << ": [";
+    for (std::size_t i = 0; i < d.axes.size(); ++i)
+      o << (i ? ", " : "") << "{" << q("name") << ": " << q(d.axes[i].name) << ", " << q("from")
+        << ": " << exact(d.axes[i].axis.lo) << ", " << q("to") << ": " << exact(d.axes[i].axis.hi)
+        << ", " << q("n") << ": " << d.axes[i].axis.n << "}";
+  } else {
+    o << "{" << q("runs") << ": " << d.runs << ", " << q("seed") << ": " << d.seed << ", "
+      << q("dist") << ": " << q(toString(d.dist)) << ", " << q("perturb") << ": [";
+    for (std::size_t i = 0; i < d.perturbations.size(); ++i)
+      o << (i ? ", " : "") << "{" << q("key") << ": " << q(d.perturbations[i].key) << ", "
+        << q("rel") << ": " << exact(d.perturbations[i].rel) << "}";
+  }
+  o << "]}";
   return o.str();
 }
+
+}  // namespace
 
 std::string BatchDefinition::parameterHash() const {
   std::string s = "command=" + command + "\n[plant]\n" + canonicalMap(base.plant) +
@@ -273,7 +290,7 @@ std::string BatchDefinition::parameterHash() const {
                   "\nconfirm_interval=" + exact(early_stop.confirm_interval) +
                   "\nlinear_bound=" + exact(early_stop.linear_bound) +
                   "\ncommand_bound=" + exact(early_stop.command_bound) + "\n[definition]\n" +
-                  definitionJson() + "\n";
+                  hashedDefinition(*this) + "\n";
   char buf[32];
   std::snprintf(buf, sizeof buf, "%016" PRIx64, fnv1a(s));
   return buf;
@@ -330,21 +347,26 @@ std::vector<RowResult> runRows(const BatchDefinition& def, RowRange range, int t
 
 // ---- sidecar ----
 
+namespace {
+
+Json shardJson(int K, int N, RowRange range) {
+  return Json{{"K", K}, {"N", N}, {"begin", range.begin}, {"end", range.end}};
+}
+
+std::string sidecarText(const Json& meta) { return sim_core::json::text(meta, 2) + "\n"; }
+
+}  // namespace
+
 std::string metaJson(const BatchDefinition& def, int K, int N, RowRange range,
                      const std::string& git_revision) {
-  std::ostringstream o;
-  o << "{\n"
-    << "  \"format\": \"trailer_batch/1\",\n"
-    << "  \"command\": " << jsonString(def.command) << ",\n"
-    << "  \"definition\": " << def.definitionJson() << ",\n"
-    << "  \"parameter_hash\": " << jsonString(def.parameterHash()) << ",\n"
-    << "  \"header\": " << jsonString(def.header()) << ",\n"
-    << "  \"rows\": " << def.rows() << ",\n"
-    << "  \"git_revision\": " << jsonString(git_revision) << ",\n"
-    << "  \"shard\": {\"K\": " << K << ", \"N\": " << N << ", \"begin\": " << range.begin
-    << ", \"end\": " << range.end << "}\n"
-    << "}\n";
-  return o.str();
+  return sidecarText(Json{{"format", "trailer_batch/1"},
+                          {"command", def.command},
+                          {"definition", def.definition()},
+                          {"parameter_hash", def.parameterHash()},
+                          {"header", def.header()},
+                          {"rows", def.rows()},
+                          {"git_revision", git_revision},
+                          {"shard", shardJson(K, N, range)}});
 }
 
 std::string gitRevision() { return TRAILER_CONTROL_GIT_REVISION; }
@@ -378,9 +400,9 @@ namespace {
 
 struct ShardInfo {
   std::string path;
-  std::string common;  // every sidecar line but the shard line
+  Json common;  // the sidecar without its shard member
   int K = 0, N = 0;
-  long begin = 0, end = 0;
+  long begin = 0, end = 0, rows = 0;
   std::string header;
   std::vector<std::string> lines;  // data lines, each with its newline
 };
@@ -396,23 +418,21 @@ ShardInfo readShard(const std::string& path) {
     throw std::runtime_error("shard '" + path + "' has no sidecar '" + meta_path +
                              "' (was it written by trailer_batch --shard?)");
   }
-  std::istringstream ml(meta);
-  std::string line;
-  bool have_shard = false, have_format = false;
-  while (std::getline(ml, line)) {
-    if (line.rfind("  \"shard\": ", 0) == 0) {
-      if (std::sscanf(line.c_str(),
-                      "  \"shard\": {\"K\": %d, \"N\": %d, \"begin\": %ld, \"end\": %ld}", &s.K,
-                      &s.N, &s.begin, &s.end) != 4)
-        throw std::runtime_error("sidecar '" + meta_path + "': unreadable shard line");
-      have_shard = true;
-    } else {
-      if (line == "  \"format\": \"trailer_batch/1\",") have_format = true;
-      s.common += line + "\n";
-    }
+  try {
+    s.common = sim_core::json::parse(meta, "sidecar '" + meta_path + "'");
+    if (!s.common.is_object() || s.common.value("format", "") != "trailer_batch/1")
+      throw std::runtime_error("sidecar '" + meta_path + "' is not a trailer_batch/1 sidecar");
+    const Json& k = s.common.at("shard");
+    s.K = k.at("K").get<int>();
+    s.N = k.at("N").get<int>();
+    s.begin = k.at("begin").get<long>();
+    s.end = k.at("end").get<long>();
+    s.common.erase("shard");
+    s.rows = s.common.at("rows").get<long>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("sidecar '" + meta_path + "': unreadable shard fields (" + e.what() +
+                             ")");
   }
-  if (!have_shard || !have_format)
-    throw std::runtime_error("sidecar '" + meta_path + "' is not a trailer_batch/1 sidecar");
   const std::string csv = readFile(path);
   std::size_t pos = 0;
   bool first = true;
@@ -474,12 +494,7 @@ Merged mergeShards(const std::vector<std::string>& paths) {
     if (!byK.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
   if (!missing.empty())
     throw std::runtime_error("shards missing: " + missing + " of 1.." + std::to_string(N));
-  long rows = -1;
-  {
-    const std::string key = "  \"rows\": ";
-    const std::size_t p = ref.common.find(key);
-    if (p != std::string::npos) rows = std::atol(ref.common.c_str() + p + key.size());
-  }
+  const long rows = ref.rows;
   Merged m;
   m.csv = ref.header;
   long expect = 0;
@@ -495,18 +510,10 @@ Merged mergeShards(const std::vector<std::string>& paths) {
     for (const auto& l : s.lines) m.csv += l;
     m.rows += static_cast<long>(s.lines.size());
   }
-  // The merged sidecar: the common lines with the shard line K = N = 1 put back in place.
-  std::string meta;
-  std::istringstream cl(ref.common);
-  std::string line;
-  while (std::getline(cl, line)) {
-    if (line == "}") {
-      meta += "  \"shard\": {\"K\": 1, \"N\": 1, \"begin\": 0, \"end\": " + std::to_string(rows) +
-              "}\n";
-    }
-    meta += line + "\n";
-  }
-  m.meta = meta;
+  // The merged sidecar: the common members with the shard K = N = 1 of every row.
+  Json meta = ref.common;
+  meta["shard"] = shardJson(1, 1, {0, rows});
+  m.meta = sidecarText(meta);
   return m;
 }
 

@@ -14,10 +14,11 @@
 #include <sstream>
 #include <thread>
 
-#include "delay_stability/cli.h"
-#include "delay_stability/json_writer.h"
 #include "delay_stability/parallel_for.h"
 #include "delay_stability/tool_process.h"
+#include "sim_core/cli.h"
+#include "sim_core/json.h"
+#include "trailer_control/control_law.h"
 #include "trailer_dynamics/car_trailer_params.h"
 
 namespace trailer_control {
@@ -25,167 +26,109 @@ namespace trailer_control {
 namespace {
 
 using sim_core::ParamError;
+using sim_core::Range;
+using sim_core::cli::Args;
+using sim_core::cli::Command;
+using sim_core::cli::UsageError;  // exit status 2
+using sim_core::json::Json;
+using sim_core::json::number;
 
-using delay_stability::cli::UsageError;  // exit status 2
-
-const char* kUsage =
-    "usage:\n"
+const char* kSweepUsage =
     "  trailer_batch sweep --params F --speed V --gains PY,Ppsi1,Ppsi2 --vary NAME=A:B:N\n"
     "                      [--vary NAME=A:B:N ...] [--delay TAU] [--filter T_f] [--sample T_s]\n"
     "                      [--scenario FILE] [--psi2-0 RAD] [--duration S] [--dt H]\n"
     "                      [--threads T] [--shard K/N] [--no-early-stop] --out FILE.csv\n"
-    "                      [--png P] [--json]\n"
+    "                      [--png P] [--json]\n";
+const char* kMonteCarloUsage =
     "  trailer_batch montecarlo --params F --speed V --gains PY,Ppsi1,Ppsi2 --runs N --seed S\n"
     "                      --perturb KEY=REL[,KEY=REL...] [--dist uniform|normal]\n"
-    "                      [... as sweep, without --vary and --png] --out FILE.csv [--json]\n"
-    "  trailer_batch merge --out FILE.csv SHARD.csv...\n"
+    "                      [... as sweep, without --vary and --png] --out FILE.csv [--json]\n";
+const char* kMergeUsage = "  trailer_batch merge --out FILE.csv SHARD.csv...\n";
+const char* kSubmitUsage =
     "  trailer_batch submit --scheduler slurm --shards N [--partition P] [--time T] [--wait]\n"
-    "                      --out DIR sweep|montecarlo ARGS-without---out\n"
+    "                      --out DIR sweep|montecarlo ARGS-without---out\n";
+const char* kNotes =
     "NAME: PY, Ppsi1, Ppsi2, speed, delay, filter, sample. KEY: a vehicle key (m1 ... C_T).\n"
     "Every run is the closed loop of sim.launch (plant + controller in lockstep) without ROS;\n"
     "the CSV columns, sidecar, JSON fields and early-stop rules: trailer_control/doc/batch.md.\n";
 
-struct Args {
-  std::string command;
-  std::map<std::string, std::vector<std::string>> values;
-  std::set<std::string> switches;
-  std::vector<std::string> positional;
-  std::vector<std::string> rest;  // submit: the job's command and flags
-
-  bool has(const std::string& f) const { return values.count(f) > 0; }
-  const std::string& get(const std::string& f) const {
-    auto it = values.find(f);
-    if (it == values.end()) throw UsageError("missing required flag --" + f);
-    return it->second.front();
-  }
-  std::string getOr(const std::string& f, const std::string& d) const {
-    return has(f) ? get(f) : d;
-  }
-};
-
-const std::set<std::string> kRunFlags = {"params",  "speed",    "gains",  "delay",    "filter",
-                                         "sample",  "scenario", "psi2-0", "duration", "dt",
-                                         "threads", "shard",    "out"};
-
-struct CommandSpec {
-  std::set<std::string> values, switches, repeatable;
-  bool positional = false, rest = false;
-};
-
-const std::map<std::string, CommandSpec>& specs() {
-  static const std::map<std::string, CommandSpec> s = [] {
-    std::map<std::string, CommandSpec> m;
-    CommandSpec sweep;
-    sweep.values = kRunFlags;
-    sweep.values.insert({"vary", "png"});
-    sweep.switches = {"json", "no-early-stop"};
-    sweep.repeatable = {"vary"};
-    m["sweep"] = sweep;
-    CommandSpec mc;
-    mc.values = kRunFlags;
-    mc.values.insert({"runs", "seed", "perturb", "dist"});
-    mc.switches = {"json", "no-early-stop"};
-    m["montecarlo"] = mc;
-    CommandSpec merge;
-    merge.values = {"out"};
-    merge.switches = {"json"};
-    merge.positional = true;
-    m["merge"] = merge;
-    CommandSpec submit;
-    submit.values = {"scheduler", "shards", "partition", "time", "out"};
-    submit.switches = {"wait", "json"};
-    submit.rest = true;
-    m["submit"] = submit;
-    return m;
-  }();
-  return s;
+std::string usage() {
+  return std::string("usage:\n") + kSweepUsage + kMonteCarloUsage + kMergeUsage + kSubmitUsage +
+         kNotes;
 }
 
-Args parse(const std::vector<std::string>& argv) {
-  Args a;
-  if (argv.empty()) throw UsageError("missing command (sweep, montecarlo, merge or submit)");
-  a.command = argv[0];
-  auto it = specs().find(a.command);
-  if (it == specs().end())
-    throw UsageError("unknown command '" + a.command +
-                     "'; allowed: sweep, montecarlo, merge, submit");
-  const CommandSpec& spec = it->second;
-  for (std::size_t i = 1; i < argv.size(); ++i) {
-    const std::string& arg = argv[i];
-    if (arg.rfind("--", 0) != 0) {
-      if (spec.rest && (arg == "sweep" || arg == "montecarlo")) {
-        a.rest.assign(argv.begin() + static_cast<long>(i), argv.end());
-        break;
-      }
-      if (spec.positional) {
-        a.positional.push_back(arg);
-        continue;
-      }
-      throw UsageError("unexpected argument '" + arg + "' for '" + a.command + "'" +
-                       (spec.rest ? " (the job's command is sweep or montecarlo)" : ""));
-    }
-    std::string name = arg.substr(2), value;
-    bool attached = false;
-    const auto eq = name.find('=');
-    if (eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-      attached = true;
-    }
-    if (spec.switches.count(name)) {
-      if (attached) throw UsageError("flag --" + name + " takes no value");
-      a.switches.insert(name);
-      continue;
-    }
-    if (!spec.values.count(name)) {
-      std::string list;
-      for (const auto& f : spec.values) list += " --" + f;
-      for (const auto& f : spec.switches) list += " --" + f;
-      throw UsageError("unknown flag --" + name + " for '" + a.command + "'; allowed:" + list);
-    }
-    if (!attached) {
-      if (i + 1 >= argv.size()) throw UsageError("flag --" + name + " needs a value");
-      value = argv[++i];  // may start with '-' (negative numbers)
-    }
-    if (a.values.count(name) && !spec.repeatable.count(name))
-      throw UsageError("flag --" + name + " given twice");
-    a.values[name].push_back(value);
-  }
-  return a;
+const std::vector<std::string> kRunFlags = {"params",  "speed",    "gains",  "delay",    "filter",
+                                            "sample",  "scenario", "psi2-0", "duration", "dt",
+                                            "threads", "shard",    "out"};
+
+std::vector<std::string> runFlags(std::initializer_list<std::string> more) {
+  std::vector<std::string> v = kRunFlags;
+  v.insert(v.end(), more);
+  return v;
+}
+
+int cmdRun(const Args& a, std::ostream& out, std::ostream& err);
+int cmdMerge(const Args& a, std::ostream& out, std::ostream& err);
+int cmdSubmit(const Args& a, std::ostream& out, std::ostream& err);
+
+const sim_core::cli::Tool& tool() {
+  static const sim_core::cli::Tool t = [] {
+    sim_core::cli::Tool t;
+    t.name = "trailer_batch";
+    t.usage = usage();
+    Command sweep{"sweep",
+                  kSweepUsage,
+                  runFlags({"vary", "png"}),
+                  {"json", "no-early-stop"},
+                  {"params", "speed", "gains", "vary", "out"},
+                  cmdRun};
+    sweep.repeatable = {"vary"};
+    Command mc{"montecarlo",
+               kMonteCarloUsage,
+               runFlags({"runs", "seed", "perturb", "dist"}),
+               {"json", "no-early-stop"},
+               {"params", "speed", "gains", "runs", "seed", "perturb", "out"},
+               cmdRun};
+    Command merge{"merge", kMergeUsage, {"out"}, {"json"}, {"out"}, cmdMerge};
+    merge.words = true;
+    Command submit{
+        "submit",         kSubmitUsage,      {"scheduler", "shards", "partition", "time", "out"},
+        {"wait", "json"}, {"shards", "out"}, cmdSubmit};
+    submit.rest_after = {"sweep", "montecarlo"};
+    t.commands = {sweep, mc, merge, submit};
+    return t;
+  }();
+  return t;
+}
+
+const Command& command(const std::string& name) {
+  for (const Command& c : tool().commands)
+    if (c.name == name) return c;
+  throw UsageError("unknown command '" + name + "'");
 }
 
 // Longest run of --duration [s]: a day of simulated time (8.64e7 steps at 1 ms, about half a
 // minute per run); 1e12 s ran out of memory before the first step.
 constexpr double kMaxDuration = 86400.0;
 
-double toNumber(const std::string& flag, const std::string& s) {
-  std::size_t pos = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(s, &pos);
-  } catch (const std::exception&) {
-    pos = 0;
-  }
-  if (pos == 0 || pos != s.size() || !std::isfinite(v))
-    throw UsageError("flag --" + flag + " = '" + s + "' is not a finite number");
-  return v;
+// The allowed ranges of the numeric flags (the controller's own ranges where it has one).
+const Range kSpeedRange = Range::closed(-100.0, 100.0);  // --speed [m/s], not 0
+const Range kDelayRange = Range::closed(0.0, 60.0);      // --delay [s]
+const Range kDtRange = {0.0, 1.0, true, false};          // --dt (0, 1] [s]
+const Range kPsi2Range = Range::closed(-M_PI, M_PI);     // --psi2-0 [rad]
+const Range kRelRange = Range::closed(0.0, 10.0);        // --perturb KEY=REL
+
+double toNumber(const std::string& flag, const std::string& s, const Range& allowed,
+                const std::string& unit = "") {
+  return sim_core::cli::checkedNumber(flag, s, allowed, unit);
 }
 
 long toWhole(const std::string& flag, const std::string& s, long lo, long hi) {
-  const double v = toNumber(flag, s);
-  if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
-    throw UsageError("flag --" + flag + " = '" + s + "' must be a whole number in [" +
-                     std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return static_cast<long>(v);
+  return sim_core::cli::checkedWhole(flag, s, lo, hi);
 }
 
 std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, sep)) v.push_back(item);
-  if (!s.empty() && s.back() == sep) v.push_back("");
-  return v;
+  return sim_core::cli::splitList(s, sep);
 }
 
 void set(sim_core::ParamMap& m, const std::string& key, double v) {
@@ -202,40 +145,35 @@ void baseDefinition(const Args& a, BatchDefinition& def) {
         std::string(a.has("scenario") ? "flag --params or --scenario: " : "flag --params: ") +
         e.what());
   }
-  const double V = toNumber("speed", a.get("speed"));
+  const double V = a.number("speed", kSpeedRange, "m/s");
   try {
     trailer_dynamics::checkSpeed(V, "speed");
   } catch (const ParamError& e) {
     throw UsageError(std::string("flag --speed: ") + e.what());
   }
   setVariable(def.base, "speed", V);
-  const std::vector<std::string> g = split(a.get("gains"), ',');
-  if (g.size() != 3)
-    throw UsageError("flag --gains = '" + a.get("gains") +
-                     "' needs 3 comma-separated values (PY,Ppsi1,Ppsi2)");
-  setVariable(def.base, "PY", toNumber("gains", g[0]));
-  setVariable(def.base, "Ppsi1", toNumber("gains", g[1]));
-  setVariable(def.base, "Ppsi2", toNumber("gains", g[2]));
-  if (a.has("delay")) setVariable(def.base, "delay", toNumber("delay", a.get("delay")));
-  if (a.has("filter")) setVariable(def.base, "filter", toNumber("filter", a.get("filter")));
-  if (a.has("sample")) setVariable(def.base, "sample", toNumber("sample", a.get("sample")));
-  if (a.has("dt")) set(def.base.plant, "dt", toNumber("dt", a.get("dt")));
+  const std::vector<double> g = a.list("gains", 3, ControlLimits::gain(), "PY,Ppsi1,Ppsi2");
+  setVariable(def.base, "PY", g[0]);
+  setVariable(def.base, "Ppsi1", g[1]);
+  setVariable(def.base, "Ppsi2", g[2]);
+  if (a.has("delay")) setVariable(def.base, "delay", a.number("delay", kDelayRange, "s"));
+  if (a.has("filter"))
+    setVariable(def.base, "filter", a.number("filter", ControlLimits::filter(), "s"));
+  if (a.has("sample"))
+    setVariable(def.base, "sample", a.number("sample", ControlLimits::period(), "s"));
+  if (a.has("dt")) set(def.base.plant, "dt", a.number("dt", kDtRange, "s"));
   // Without a scenario (or a value in it): a 0.01 rad hitch-angle perturbation and 40 s.
   if (a.has("psi2-0")) {
-    set(def.base.plant, "initial/psi2", toNumber("psi2-0", a.get("psi2-0")));
+    set(def.base.plant, "initial/psi2", a.number("psi2-0", kPsi2Range, "rad"));
   } else if (!def.base.plant.has("initial/psi2")) {
     set(def.base.plant, "initial/psi2", 0.01);
   }
   if (a.has("duration")) {
-    const double d = toNumber("duration", a.get("duration"));
-    if (!(d > 0.0 && d <= kMaxDuration))
-      throw UsageError("flag --duration = '" + a.get("duration") + "': allowed (0, " +
-                       std::to_string(static_cast<long long>(kMaxDuration)) + "] s");
-    set(def.base.plant, "duration", d);
+    set(def.base.plant, "duration", a.number("duration", {0.0, kMaxDuration, true, false}, "s"));
   } else if (!def.base.plant.has("duration") || !(def.base.plant.numbers.at("duration") > 0.0)) {
     set(def.base.plant, "duration", 40.0);
   }
-  def.early_stop.enabled = !a.switches.count("no-early-stop");
+  def.early_stop.enabled = !a.flag("no-early-stop");
 }
 
 // Every row's configuration is checked before anything runs (a bad value of a --vary range or a
@@ -262,86 +200,91 @@ void validateRows(const BatchDefinition& def, RowRange r) {
   }
 }
 
+// sweep: the --vary axes.
+void sweepAxes(const Args& a, BatchDefinition& def) {
+  std::set<std::string> seen;
+  for (const std::string& v : a.all("vary")) {
+    const auto eq = v.find('=');
+    if (eq == std::string::npos) throw UsageError("flag --vary = '" + v + "' must be NAME=A:B:N");
+    SweepAxis ax;
+    ax.name = v.substr(0, eq);
+    if (!isSweepVariable(ax.name)) {
+      std::string list;
+      for (const auto& s : sweepVariableNames()) list += (list.empty() ? "" : ", ") + s;
+      throw UsageError("flag --vary: unknown name '" + ax.name + "'; allowed: " + list);
+    }
+    if (!seen.insert(ax.name).second)
+      throw UsageError("flag --vary: '" + ax.name + "' is varied twice");
+    const std::string range = v.substr(eq + 1);
+    const std::vector<std::string> parts = split(range, ':');
+    if (parts.size() == 3 && sim_core::cli::parseNumber(parts[2]).value_or(1.0) < 1)
+      throw UsageError("flag --vary " + ax.name + "=" + range +
+                       ": empty range (N must be at least 1)");
+    try {
+      ax.axis = delay_stability::parseAxis(range, "vary " + ax.name);
+    } catch (const ParamError& e) {
+      throw UsageError(std::string("flag --") + e.what());
+    }
+    def.axes.push_back(ax);
+  }
+}
+
+// montecarlo: --runs, --seed, --dist, --perturb.
+void monteCarloDefinition(const Args& a, BatchDefinition& def) {
+  def.runs = toWhole("runs", a.get("runs"), 1, 100000000);
+  const std::string seed = a.get("seed");
+  if (seed.empty() || seed.find_first_not_of("0123456789") != std::string::npos || seed.size() > 20)
+    throw UsageError("flag --seed = '" + seed + "' must be a whole number in [0, 2^64)");
+  try {
+    def.seed = std::stoull(seed);
+  } catch (const std::exception&) {
+    throw UsageError("flag --seed = '" + seed + "' must be a whole number in [0, 2^64)");
+  }
+  const std::string dist = a.getOr("dist", "uniform");
+  if (dist == "uniform") {
+    def.dist = Distribution::kUniform;
+  } else if (dist == "normal") {
+    def.dist = Distribution::kNormal;
+  } else {
+    throw UsageError("flag --dist = '" + dist + "'; allowed: uniform, normal");
+  }
+  std::set<std::string> seen;
+  for (const std::string& item : split(a.get("perturb"), ',')) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) throw UsageError("flag --perturb: '" + item + "' must be KEY=REL");
+    Perturbation p;
+    p.key = item.substr(0, eq);
+    if (!isVehicleKey(p.key)) {
+      std::string list;
+      for (const char* const* k = trailer_dynamics::carTrailerParamKeys(); *k; ++k)
+        list += std::string(list.empty() ? "" : ", ") + *k;
+      throw UsageError("flag --perturb: unknown key '" + p.key +
+                       "' (not a vehicle key); allowed: " + list);
+    }
+    if (!seen.insert(p.key).second)
+      throw UsageError("flag --perturb: key '" + p.key + "' given twice");
+    p.rel = toNumber("perturb", item.substr(eq + 1), kRelRange);
+    def.perturbations.push_back(p);
+  }
+}
+
 BatchRunOptions runOptions(const Args& a) {
   BatchRunOptions o;
   BatchDefinition& def = o.def;
   def.command = a.command;
   if (a.command == "sweep") {
-    if (!a.has("vary")) throw UsageError("missing required flag --vary NAME=A:B:N");
-    std::set<std::string> seen;
-    for (const std::string& v : a.values.at("vary")) {
-      const auto eq = v.find('=');
-      if (eq == std::string::npos) throw UsageError("flag --vary = '" + v + "' must be NAME=A:B:N");
-      SweepAxis ax;
-      ax.name = v.substr(0, eq);
-      if (!isSweepVariable(ax.name)) {
-        std::string list;
-        for (const auto& s : sweepVariableNames()) list += (list.empty() ? "" : ", ") + s;
-        throw UsageError("flag --vary: unknown name '" + ax.name + "'; allowed: " + list);
-      }
-      if (!seen.insert(ax.name).second)
-        throw UsageError("flag --vary: '" + ax.name + "' is varied twice");
-      const std::string range = v.substr(eq + 1);
-      const std::vector<std::string> parts = split(range, ':');
-      if (parts.size() == 3 && toNumber("vary", parts[2]) < 1)
-        throw UsageError("flag --vary " + ax.name + "=" + range +
-                         ": empty range (N must be at least 1)");
-      try {
-        ax.axis = delay_stability::parseAxis(range, "vary " + ax.name);
-      } catch (const ParamError& e) {
-        throw UsageError(std::string("flag --") + e.what());
-      }
-      def.axes.push_back(ax);
-    }
+    sweepAxes(a, def);
     if (a.has("png")) o.png = a.get("png");
   } else {
-    def.runs = toWhole("runs", a.get("runs"), 1, 100000000);
-    const std::string seed = a.get("seed");
-    if (seed.empty() || seed.find_first_not_of("0123456789") != std::string::npos ||
-        seed.size() > 20)
-      throw UsageError("flag --seed = '" + seed + "' must be a whole number in [0, 2^64)");
-    try {
-      def.seed = std::stoull(seed);
-    } catch (const std::exception&) {
-      throw UsageError("flag --seed = '" + seed + "' must be a whole number in [0, 2^64)");
-    }
-    const std::string dist = a.getOr("dist", "uniform");
-    if (dist == "uniform") {
-      def.dist = Distribution::kUniform;
-    } else if (dist == "normal") {
-      def.dist = Distribution::kNormal;
-    } else {
-      throw UsageError("flag --dist = '" + dist + "'; allowed: uniform, normal");
-    }
-    std::set<std::string> seen;
-    for (const std::string& item : split(a.get("perturb"), ',')) {
-      const auto eq = item.find('=');
-      if (eq == std::string::npos)
-        throw UsageError("flag --perturb: '" + item + "' must be KEY=REL");
-      Perturbation p;
-      p.key = item.substr(0, eq);
-      if (!isVehicleKey(p.key)) {
-        std::string list;
-        for (const char* const* k = trailer_dynamics::carTrailerParamKeys(); *k; ++k)
-          list += std::string(list.empty() ? "" : ", ") + *k;
-        throw UsageError("flag --perturb: unknown key '" + p.key +
-                         "' (not a vehicle key); allowed: " + list);
-      }
-      if (!seen.insert(p.key).second)
-        throw UsageError("flag --perturb: key '" + p.key + "' given twice");
-      p.rel = toNumber("perturb", item.substr(eq + 1));
-      if (!(p.rel >= 0.0) || p.rel > 10.0)
-        throw UsageError("flag --perturb: " + item + ": REL must be in [0, 10]");
-      def.perturbations.push_back(p);
-    }
+    monteCarloDefinition(a, def);
   }
   baseDefinition(a, def);
   for (const auto& p : def.perturbations)
     if (!def.base.plant.has(p.key))
       throw UsageError("flag --perturb: key '" + p.key + "' is not in the vehicle file");
   o.out = a.get("out");
-  o.json = a.switches.count("json") > 0;
-  if (a.has("threads")) o.threads = static_cast<int>(toWhole("threads", a.get("threads"), 1, 256));
+  o.json = a.flag("json");
+  o.threads = a.integer("threads", 1, 256, o.threads);
   if (a.has("shard")) {
     const std::string s = a.get("shard");
     const std::vector<std::string> kn = split(s, '/');
@@ -355,9 +298,6 @@ BatchRunOptions runOptions(const Args& a) {
   validateRows(def, shardRange(def.rows(), o.K, o.N));
   return o;
 }
-
-std::string jstr(const std::string& v) { return delay_stability::jsonString(v); }
-std::string jnum(double v) { return delay_stability::jsonNumber(v, 15); }
 
 bool onPath(const std::string& exe) {
   const char* path = std::getenv("PATH");
@@ -426,22 +366,30 @@ int batchRun(const BatchRunOptions& o, std::ostream& out, std::ostream& err) {
   }
   const long n = static_cast<long>(rows.size());
   if (o.json) {
-    out << "{\"command\": " << jstr(def.command) << ", \"rows\": " << n
-        << ", \"total_rows\": " << def.rows()
-        << ", \"shard\": " << jstr(std::to_string(o.K) + "/" + std::to_string(o.N))
-        << ", \"stable\": " << stable << ", \"unstable\": " << unstable
-        << ", \"jackknife\": " << jackknife << ", \"disagreements\": " << disagree
-        << ", \"early_stops\": " << early << ", \"steps\": " << steps
-        << ", \"seconds\": " << jnum(secs) << ", \"threads\": " << o.threads
-        << ", \"out\": " << jstr(o.out) << ", \"meta\": " << jstr(o.out + ".meta.json")
-        << ", \"parameter_hash\": " << jstr(def.parameterHash());
+    Json j{{"command", def.command},
+           {"rows", n},
+           {"total_rows", def.rows()},
+           {"shard", std::to_string(o.K) + "/" + std::to_string(o.N)},
+           {"stable", stable},
+           {"unstable", unstable},
+           {"jackknife", jackknife},
+           {"disagreements", disagree},
+           {"early_stops", early},
+           {"steps", steps},
+           {"seconds", number(secs)},
+           {"threads", o.threads},
+           {"out", o.out},
+           {"meta", o.out + ".meta.json"},
+           {"parameter_hash", def.parameterHash()}};
     if (def.command == "montecarlo") {
       const Interval ci = wilson95(stable, n);
-      out << ", \"runs\": " << n << ", \"p_stable\": " << jnum(n ? double(stable) / n : NAN)
-          << ", \"ci95_low\": " << jnum(ci.low) << ", \"ci95_high\": " << jnum(ci.high)
-          << ", \"redraws\": " << redraws;
+      j["runs"] = n;
+      j["p_stable"] = number(n ? double(stable) / n : NAN);
+      j["ci95_low"] = number(ci.low);
+      j["ci95_high"] = number(ci.high);
+      j["redraws"] = redraws;
     }
-    out << "}\n";
+    out << sim_core::json::text(j) << "\n";
   } else {
     err << def.command << ": " << n << " runs in " << secs << " s (" << stable << " stable, "
         << unstable << " unstable, " << jackknife << " jackknife; " << disagree
@@ -461,8 +409,11 @@ int batchMerge(const MergeOptions& o, std::ostream& out, std::ostream& err) {
   writeFileAtomic(o.out, m.csv);
   writeFileAtomic(o.out + ".meta.json", m.meta);
   if (o.json) {
-    out << "{\"rows\": " << m.rows << ", \"shards\": " << o.shards.size()
-        << ", \"out\": " << jstr(o.out) << ", \"meta\": " << jstr(o.out + ".meta.json") << "}\n";
+    out << sim_core::json::text(Json{{"rows", m.rows},
+                                     {"shards", o.shards.size()},
+                                     {"out", o.out},
+                                     {"meta", o.out + ".meta.json"}})
+        << "\n";
   } else {
     err << "merge: " << o.shards.size() << " shards, " << m.rows << " rows -> " << o.out << "\n";
   }
@@ -504,7 +455,11 @@ std::string jobId(const std::string& parsable) {  // "123" or "123;cluster"
 
 }  // namespace
 
-int batchSubmit(const SubmitOptions& o, std::ostream& out, std::ostream& err) {
+namespace {
+
+// The submission directory DIR (absolute), created; refused when sbatch is missing or DIR holds
+// a submission already.
+std::string submissionDir(const SubmitOptions& o) {
   if (!onPath("sbatch")) {
     throw UsageError(
         "submit --scheduler slurm: 'sbatch' is not on PATH; run this on a Slurm login node (or "
@@ -519,8 +474,13 @@ int batchSubmit(const SubmitOptions& o, std::ostream& out, std::ostream& err) {
     throw UsageError("flag --out: '" + dir +
                      "' already holds a submission (shard.sh); choose a new directory");
   mkdir((dir + "/logs").c_str(), 0775);
-  // --threads of the job (default 1 per task) is what each array task asks for.
-  int cpus = 1;
+  return dir;
+}
+
+// The job's command line (quoted words); --threads of the job (default 1 per task) is what each
+// array task asks for (`cpus`).
+std::string jobLine(const SubmitOptions& o, int& cpus) {
+  cpus = 1;
   bool has_threads = false;
   for (std::size_t i = 1; i < o.job_args.size(); ++i) {
     const std::string& a = o.job_args[i];
@@ -533,11 +493,17 @@ int batchSubmit(const SubmitOptions& o, std::ostream& out, std::ostream& err) {
     }
   }
   cpus = std::max(1, cpus);
-  const std::string N = std::to_string(o.shards);
   std::string job;
   for (const auto& a : o.job_args) job += " " + shq(a);
   if (!has_threads) job += " --threads " + std::to_string(cpus);
+  return job;
+}
 
+// shard.sh (one array task), merge.sh and submit.sh (what `trailer_batch submit` does) in dir.
+void writeSubmitScripts(const SubmitOptions& o, const std::string& dir) {
+  int cpus = 1;
+  const std::string job = jobLine(o, cpus);
+  const std::string N = std::to_string(o.shards);
   const std::string shard_sh =
       "#!/bin/bash\n"
       "# trailer_batch: one task of the array = shard K of " +
@@ -585,141 +551,144 @@ int batchSubmit(const SubmitOptions& o, std::ostream& out, std::ostream& err) {
   writeFileAtomic(dir + "/merge.sh", merge_sh);
   writeFileAtomic(dir + "/submit.sh", submit_sh);
   for (const char* f : {"/shard.sh", "/merge.sh", "/submit.sh"}) chmod((dir + f).c_str(), 0755);
+}
 
-  std::string a_out, m_out;
-  int rc = delay_stability::runProcess(
-      {"sbatch", "--parsable", "--array=1-" + N, dir + "/shard.sh"}, &a_out);
-  const std::string array_id = jobId(a_out);
-  if (rc != 0 || array_id.empty()) {
-    err << "trailer_batch submit: sbatch of the array failed (exit " << rc << "): " << a_out
-        << "\n";
-    return 1;
+// sbatch ARGS: the job id, or empty (the failure reported on err) when sbatch failed.
+std::string sbatch(const std::vector<std::string>& args, const std::string& what,
+                   std::ostream& err) {
+  std::vector<std::string> cmd = {"sbatch", "--parsable"};
+  cmd.insert(cmd.end(), args.begin(), args.end());
+  std::string answer;
+  const int rc = delay_stability::runProcess(cmd, &answer);
+  const std::string id = jobId(answer);
+  if (rc != 0 || id.empty()) {
+    err << "trailer_batch submit: sbatch of the " << what << " failed (exit " << rc
+        << "): " << answer << "\n";
+    return "";
   }
-  rc = delay_stability::runProcess(
-      {"sbatch", "--parsable", "--dependency=afterok:" + array_id, dir + "/merge.sh"}, &m_out);
-  const std::string merge_id = jobId(m_out);
-  if (rc != 0 || merge_id.empty()) {
-    err << "trailer_batch submit: sbatch of the merge job failed (exit " << rc << "): " << m_out
-        << "\n";
-    return 1;
+  return id;
+}
+
+// Waits until the merge job has left the queue; the failure, or empty when merged.csv is there.
+std::string waitForMerge(const std::string& dir, const std::string& array_id,
+                         const std::string& merge_id, std::ostream& err) {
+  const std::string merged_csv = dir + "/merged.csv";
+  auto last_note = std::chrono::steady_clock::now();
+  for (;;) {
+    std::string q;
+    const int qrc =
+        delay_stability::runProcess({"squeue", "-h", "-j", merge_id, "-o", "%T %r"}, &q);
+    if (qrc != 0 || q.find_first_not_of(" \n") == std::string::npos) {  // gone
+      if (access(merged_csv.c_str(), R_OK) == 0) return "";
+      return "the merge job ended without writing merged.csv (see " + dir + "/logs/merge.out)";
+    }
+    if (q.find("DependencyNeverSatisfied") != std::string::npos) {
+      std::string ignored;
+      delay_stability::runProcess({"scancel", merge_id}, &ignored);
+      return "a shard of array job " + array_id + " failed, the merge job " + merge_id +
+             " can never run and was cancelled (see " + dir + "/logs/shard_*.out)";
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_note > std::chrono::seconds(10)) {
+      last_note = now;
+      err << "submit: waiting for merge job " << merge_id << ": " << q.substr(0, q.find('\n'))
+          << "\n";
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
+}
+
+}  // namespace
+
+int batchSubmit(const SubmitOptions& o, std::ostream& out, std::ostream& err) {
+  const std::string dir = submissionDir(o);
+  writeSubmitScripts(o, dir);
+  const std::string N = std::to_string(o.shards);
+  const std::string array_id = sbatch({"--array=1-" + N, dir + "/shard.sh"}, "array", err);
+  if (array_id.empty()) return 1;
+  const std::string merge_id =
+      sbatch({"--dependency=afterok:" + array_id, dir + "/merge.sh"}, "merge job", err);
+  if (merge_id.empty()) return 1;
   err << "submit: array job " << array_id << " (" << N << " shards), merge job " << merge_id
       << "; outputs in " << dir << "\n";
   if (!o.json) out << "array_job " << array_id << "\nmerge_job " << merge_id << "\n" << std::flush;
-  bool merged = false;
   std::string failure;
   if (o.wait) {
-    const std::string merged_csv = dir + "/merged.csv";
-    auto last_note = std::chrono::steady_clock::now();
-    for (;;) {
-      std::string q;
-      const int qrc =
-          delay_stability::runProcess({"squeue", "-h", "-j", merge_id, "-o", "%T %r"}, &q);
-      const bool gone = qrc != 0 || q.find_first_not_of(" \n") == std::string::npos;
-      if (gone) {
-        merged = access(merged_csv.c_str(), R_OK) == 0;
-        if (!merged)
-          failure =
-              "the merge job ended without writing merged.csv (see " + dir + "/logs/merge.out)";
-        break;
-      }
-      if (q.find("DependencyNeverSatisfied") != std::string::npos) {
-        std::string ignored;
-        delay_stability::runProcess({"scancel", merge_id}, &ignored);
-        failure = "a shard of array job " + array_id + " failed, the merge job " + merge_id +
-                  " can never run and was cancelled (see " + dir + "/logs/shard_*.out)";
-        break;
-      }
-      const auto now = std::chrono::steady_clock::now();
-      if (now - last_note > std::chrono::seconds(10)) {
-        last_note = now;
-        err << "submit: waiting for merge job " << merge_id << ": " << q.substr(0, q.find('\n'))
-            << "\n";
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    }
+    failure = waitForMerge(dir, array_id, merge_id, err);
     if (!failure.empty()) err << "trailer_batch submit: " << failure << "\n";
   }
   if (o.json) {
-    out << "{\"scheduler\": \"slurm\", \"array_job\": " << jstr(array_id)
-        << ", \"merge_job\": " << jstr(merge_id) << ", \"shards\": " << o.shards
-        << ", \"dir\": " << jstr(dir) << ", \"merged\": " << jstr(dir + "/merged.csv")
-        << ", \"waited\": " << (o.wait ? "true" : "false");
-    if (o.wait) out << ", \"ok\": " << (failure.empty() ? "true" : "false");
-    out << "}\n";
+    Json j{{"scheduler", "slurm"},
+           {"array_job", array_id},
+           {"merge_job", merge_id},
+           {"shards", o.shards},
+           {"dir", dir},
+           {"merged", dir + "/merged.csv"},
+           {"waited", o.wait}};
+    if (o.wait) j["ok"] = failure.empty();
+    out << sim_core::json::text(j) << "\n";
   }
   return failure.empty() ? 0 : 1;
 }
 
-int runTrailerBatch(int argc, char** argv, std::ostream& out, std::ostream& err) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  try {
-    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-      (args.empty() ? err : out) << kUsage;
-      return args.empty() ? 2 : 0;
-    }
-    // --help of a subcommand (not inside submit's job arguments)
-    for (const auto& a : args) {
-      if (a == "sweep" || a == "montecarlo") {
-        if (args[0] == "submit") break;
-      }
-      if (a == "--help" || a == "-h") {
-        out << kUsage;
-        return 0;
-      }
-    }
-    const Args a = parse(args);
-    if (a.command == "sweep" || a.command == "montecarlo") return batchRun(runOptions(a), out, err);
-    if (a.command == "merge") {
-      MergeOptions m;
-      m.out = a.get("out");
-      m.shards = a.positional;
-      m.json = a.switches.count("json") > 0;
-      if (m.shards.empty()) throw UsageError("merge: no shard files given");
-      return batchMerge(m, out, err);
-    }
-    SubmitOptions s;
-    s.scheduler = a.getOr("scheduler", "slurm");
-    if (s.scheduler != "slurm")
-      throw UsageError("flag --scheduler = '" + s.scheduler + "'; allowed: slurm");
-    s.shards = static_cast<int>(toWhole("shards", a.get("shards"), 1, 100000));
-    s.partition = a.getOr("partition", "");
-    s.time_limit = a.getOr("time", "");
-    for (const std::string* v : {&s.partition, &s.time_limit})
-      if (v->find_first_of(" \t\n'\"$`\\") != std::string::npos)
-        throw UsageError("flags --partition/--time: '" + *v + "' has a character not allowed");
-    s.wait = a.switches.count("wait") > 0;
-    s.json = a.switches.count("json") > 0;
-    s.dir = a.get("out");
-    s.job_args = a.rest;
-    s.self = delay_stability::selfPath();
-    if (s.job_args.empty())
+namespace {
+
+int cmdRun(const Args& a, std::ostream& out, std::ostream& err) {
+  return batchRun(runOptions(a), out, err);
+}
+
+int cmdMerge(const Args& a, std::ostream& out, std::ostream& err) {
+  MergeOptions m;
+  m.out = a.get("out");
+  m.shards = a.words;
+  m.json = a.flag("json");
+  if (m.shards.empty()) throw UsageError("merge: no shard files given");
+  return batchMerge(m, out, err);
+}
+
+SubmitOptions submitOptions(const Args& a) {
+  SubmitOptions s;
+  s.scheduler = a.getOr("scheduler", "slurm");
+  if (s.scheduler != "slurm")
+    throw UsageError("flag --scheduler = '" + s.scheduler + "'; allowed: slurm");
+  s.shards = static_cast<int>(toWhole("shards", a.get("shards"), 1, 100000));
+  s.partition = a.getOr("partition", "");
+  s.time_limit = a.getOr("time", "");
+  for (const std::string* v : {&s.partition, &s.time_limit})
+    if (v->find_first_of(" \t\n'\"$`\\") != std::string::npos)
+      throw UsageError("flags --partition/--time: '" + *v + "' has a character not allowed");
+  s.wait = a.flag("wait");
+  s.json = a.flag("json");
+  s.dir = a.get("out");
+  s.job_args = a.rest;
+  s.self = delay_stability::selfPath();
+  if (s.job_args.empty())
+    throw UsageError("submit: the job's command is missing (sweep or montecarlo, then its flags)");
+  for (const auto& j : s.job_args) {
+    if (j == "--out" || j.rfind("--out=", 0) == 0 || j == "--shard" ||
+        j.rfind("--shard=", 0) == 0 || j == "--png" || j.rfind("--png=", 0) == 0)
       throw UsageError(
-          "submit: the job's command is missing (sweep or montecarlo, then its flags)");
-    for (const auto& j : s.job_args) {
-      if (j == "--out" || j.rfind("--out=", 0) == 0 || j == "--shard" ||
-          j.rfind("--shard=", 0) == 0 || j == "--png" || j.rfind("--png=", 0) == 0)
-        throw UsageError(
-            "submit: the job's flags must not hold --out, --shard or --png (submit "
-            "sets them); got '" +
-            j + "'");
-    }
-    // The job's flags are checked here, before anything is submitted.
-    std::vector<std::string> check = s.job_args;
-    check.push_back("--out");
-    check.push_back("/dev/null");
-    runOptions(parse(check));
-    return batchSubmit(s, out, err);
-  } catch (const UsageError& e) {
-    err << "trailer_batch: " << e.what() << "\n" << kUsage;
-    return 2;
-  } catch (const ParamError& e) {
-    err << "trailer_batch: bad parameter '" << e.key() << "': " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    err << "trailer_batch: error: " << e.what() << "\n";
-    return 1;
+          "submit: the job's flags must not hold --out, --shard or --png (submit "
+          "sets them); got '" +
+          j + "'");
   }
+  return s;
+}
+
+int cmdSubmit(const Args& a, std::ostream& out, std::ostream& err) {
+  const SubmitOptions s = submitOptions(a);
+  // The job's flags are checked here, before anything is submitted.
+  std::vector<std::string> check(s.job_args.begin() + 1, s.job_args.end());
+  check.push_back("--out");
+  check.push_back("/dev/null");
+  runOptions(sim_core::cli::parse(command(s.job_args[0]), check));
+  return batchSubmit(s, out, err);
+}
+
+}  // namespace
+
+int runTrailerBatch(int argc, char** argv, std::ostream& out, std::ostream& err) {
+  return sim_core::cli::runTool(tool(), argc, argv, out, err);
 }
 
 }  // namespace trailer_control

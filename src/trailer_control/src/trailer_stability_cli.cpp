@@ -16,9 +16,9 @@
 #include "delay_stability/boundary_io.h"
 #include "delay_stability/cli.h"
 #include "delay_stability/delay_margin.h"
-#include "delay_stability/json_writer.h"
 #include "delay_stability/parallel_for.h"
 #include "delay_stability/tool_process.h"
+#include "sim_core/json.h"
 #include "sim_core/param_file.h"
 #include "trailer_control/control_law.h"
 #include "trailer_control/trailer_boundary.h"
@@ -29,9 +29,20 @@ namespace trailer_control {
 
 namespace {
 
-using delay_stability::cli::Args;
-using delay_stability::cli::UsageError;
 using sim_core::ParamError;
+using sim_core::Range;
+using sim_core::cli::Args;
+using sim_core::cli::UsageError;
+using sim_core::json::Json;
+using sim_core::json::number;
+
+// The allowed ranges of the numeric flags (the controller's own ranges where it has one).
+const Range kDelayRange = Range::closed(0.0, 60.0);      // --delay [s]
+const Range kFilterRange = ControlLimits::filter();      // --filter [s]
+const Range kSampleRange = ControlLimits::period();      // --sample [s]
+const Range kLagRange = Range::closed(0.0, 10.0);        // --lag [s]
+const Range kSpeedRange = Range::closed(-100.0, 100.0);  // --speed [m/s], not 0
+const Range kLevelRange = {0.0, 100.0, true, false};     // --levels (0, 100] [s]
 
 const char* kUsage =
     "usage:\n"
@@ -59,10 +70,10 @@ int threadsFlag(const Args& a) { return a.integer("threads", 1, 64, 2); }
 // Flag values validated by the core are re-labelled with the flag's name.
 LoopOptions loopOptions(const Args& a) {
   LoopOptions o;
-  o.tau = a.numberOr("delay", 0.0);
-  o.T_f = a.numberOr("filter", 0.0);
-  o.T_s = a.numberOr("sample", 0.0);
-  o.T_a = a.numberOr("lag", 0.0);
+  o.tau = a.numberOr("delay", 0.0, kDelayRange, "s");
+  o.T_f = a.numberOr("filter", 0.0, kFilterRange, "s");
+  o.T_s = a.numberOr("sample", 0.0, kSampleRange, "s");
+  o.T_a = a.numberOr("lag", 0.0, kLagRange, "s");
   try {
     validate(o);
   } catch (const ParamError& e) {
@@ -73,27 +84,16 @@ LoopOptions loopOptions(const Args& a) {
 
 // A gain flag's value in the controller's own gain range (ControlLimits::gain(): the range the
 // controller node accepts); far outside it the closed-loop matrices lose their meaning.
-double checkedGain(const Args& a, const std::string& flag, const std::string& name, double g) {
-  try {
-    return sim_core::checkValue(name, g, ControlLimits::gain());
-  } catch (const ParamError& e) {
-    throw UsageError("flag --" + flag + " = '" + a.get(flag) + "': " + e.what());
-  }
-}
-
 // --gains PY,Ppsi1,Ppsi2
 std::vector<double> gainsFlag(const Args& a) {
-  std::vector<double> g = a.list("gains", 3, "PY,Ppsi1,Ppsi2");
-  const char* names[] = {"PY", "Ppsi1", "Ppsi2"};
-  for (std::size_t i = 0; i < g.size(); ++i) g[i] = checkedGain(a, "gains", names[i], g[i]);
-  return g;
+  return a.list("gains", 3, ControlLimits::gain(), "PY,Ppsi1,Ppsi2");
 }
 
-double ppsi2Flag(const Args& a) { return checkedGain(a, "ppsi2", "Ppsi2", a.number("ppsi2")); }
+double ppsi2Flag(const Args& a) { return a.number("ppsi2", ControlLimits::gain()); }
 
 TrailerStability model(const Args& a) {
   const std::string file = a.get("params");
-  const double V = a.number("speed");
+  const double V = a.number("speed", kSpeedRange, "m/s");
   try {
     trailer_dynamics::checkSpeed(V, "speed");
   } catch (const ParamError& e) {
@@ -105,13 +105,22 @@ TrailerStability model(const Args& a) {
   return TrailerStability(p, V);
 }
 
-std::string jnum(double v) { return delay_stability::jsonNumber(v, 15); }
-std::string jstr(const std::string& v) { return delay_stability::jsonString(v); }
-
-std::string loopJson(double V, const LoopOptions& o) {
-  return "\"speed\": " + jnum(V) + ", \"delay\": " + jnum(o.tau) + ", \"filter\": " + jnum(o.T_f) +
-         ", \"sample\": " + jnum(o.T_s) + ", \"lag\": " + jnum(o.T_a);
+// The loop's fields of every JSON answer.
+void addLoop(Json& j, double V, const LoopOptions& o) {
+  j["speed"] = number(V);
+  j["delay"] = number(o.tau);
+  j["filter"] = number(o.T_f);
+  j["sample"] = number(o.T_s);
+  j["lag"] = number(o.T_a);
 }
+
+void addGains(Json& j, const std::vector<double>& g) {
+  j["PY"] = number(g[0]);
+  j["Ppsi1"] = number(g[1]);
+  j["Ppsi2"] = number(g[2]);
+}
+
+void print(std::ostream& out, const Json& j) { out << sim_core::json::text(j) << "\n"; }
 
 int cmdRoots(const Args& a, std::ostream& out) {
   const LoopOptions o = loopOptions(a);
@@ -121,16 +130,15 @@ int cmdRoots(const Args& a, std::ostream& out) {
   const delay_stability::Spectrum s = m.spectrum({g[0], g[1], g[2]}, o, count);
   const bool stable = s.max_re < 0.0 && s.unstable == 0;
   if (a.flag("json")) {
-    out << "{\"roots\": [";
-    for (std::size_t i = 0; i < s.roots.size(); ++i)
-      out << (i ? ", " : "") << "{\"re\": " << jnum(s.roots[i].real())
-          << ", \"im\": " << jnum(s.roots[i].imag()) << "}";
-    out << "], \"max_re\": " << jnum(s.max_re) << ", \"stable\": " << (stable ? "true" : "false")
-        << ", \"unstable_roots\": " << s.unstable
-        << ", \"converged\": " << (s.converged ? "true" : "false")
-        << ", \"nodes\": " << s.nodes_used << ", \"PY\": " << jnum(g[0])
-        << ", \"Ppsi1\": " << jnum(g[1]) << ", \"Ppsi2\": " << jnum(g[2]) << ", "
-        << loopJson(m.speed(), o) << "}\n";
+    Json j{{"roots", sim_core::json::roots(s.roots)},
+           {"max_re", number(s.max_re)},
+           {"stable", stable},
+           {"unstable_roots", s.unstable},
+           {"converged", s.converged},
+           {"nodes", s.nodes_used}};
+    addGains(j, g);
+    addLoop(j, m.speed(), o);
+    print(out, j);
   } else {
     out << std::setprecision(12);
     for (const auto& z : s.roots)
@@ -170,18 +178,55 @@ int cmdOptimize(const Args& a, std::ostream& out, std::ostream& err) {
       << " grid, then tie/triple-root refinement\n";
   const delay_stability::OptimumResult r = optimiseGains(m, P2, o, box, opt);
   if (a.flag("json")) {
-    out << "{\"PY\": " << jnum(r.x) << ", \"Ppsi1\": " << jnum(r.y) << ", \"max_re\": " << jnum(r.f)
-        << ", \"max_re_engine\": " << jnum(r.f_engine)
-        << ", \"triple_root\": " << jnum(r.triple_root)
-        << ", \"refinement\": " << jstr(r.refinement) << ", \"evaluations\": " << r.evaluations
-        << ", \"active_roots\": [";
-    for (std::size_t i = 0; i < r.active.size(); ++i)
-      out << (i ? ", " : "") << "{\"re\": " << jnum(r.active[i].real())
-          << ", \"im\": " << jnum(r.active[i].imag()) << "}";
-    out << "], \"Ppsi2\": " << jnum(P2) << ", " << loopJson(m.speed(), o) << "}\n";
+    Json j{{"PY", number(r.x)},
+           {"Ppsi1", number(r.y)},
+           {"max_re", number(r.f)},
+           {"max_re_engine", number(r.f_engine)},
+           {"triple_root", number(r.triple_root)},
+           {"refinement", r.refinement},
+           {"evaluations", r.evaluations},
+           {"active_roots", sim_core::json::roots(r.active)},
+           {"Ppsi2", number(P2)}};
+    addLoop(j, m.speed(), o);
+    print(out, j);
   } else {
     out << std::setprecision(12) << "PY " << r.x << " Ppsi1 " << r.y << " max_re " << r.f << " ("
         << r.refinement << ")\n";
+  }
+  return 0;
+}
+
+// chart --png: the exact boundaries of the chart window (the decay-rate levels stay from the
+// grid) beside the CSV, then plot_chart.py; their file names go to `fields`. 0, or 1 when the plot
+// failed.
+int chartPng(const TrailerStability& m, double P2, const LoopOptions& o,
+             const delay_stability::GridAxis& py, const delay_stability::GridAxis& p1,
+             const std::string& outFile, const std::string& png, Json& fields, std::ostream& err) {
+  std::vector<std::string> boundaryFiles;
+  const delay_stability::GainWindow w{py.lo, py.hi, p1.lo, p1.hi};
+  if (w.x_hi > w.x_lo && w.y_hi > w.y_lo) {
+    try {
+      const TrailerBoundary b = trailerBoundary(m, P2, o, w);
+      const std::string bc = delay_stability::sidecarName(outFile, "_boundary.csv");
+      const std::string rc2 = delay_stability::sidecarName(outFile, "_regions.csv");
+      writeBoundaryCsv(bc, b.curves);
+      writeRegionsCsv(rc2, b.regions);
+      boundaryFiles = {"--boundary", bc, "--regions", rc2};
+      fields = Json{{"boundary", bc}, {"regions", rc2}};
+    } catch (const std::invalid_argument& e) {
+      err << "chart: no exact boundary (" << e.what() << "); drawing the grid edges\n";
+    }
+  }
+  const std::string script =
+      delay_stability::findToolScript("trailer_control", "plot_chart.py", "TRAILER_STABILITY_PLOT");
+  std::ostringstream title;
+  title << "V = " << m.speed() << " m/s, P_psi2 = " << P2 << ", tau = " << o.tau
+        << " s, T_f = " << o.T_f << " s, T_s = " << o.T_s << " s, T_a = " << o.T_a << " s";
+  std::vector<std::string> args = {"--csv", outFile, "--png", png, "--title", title.str()};
+  args.insert(args.end(), boundaryFiles.begin(), boundaryFiles.end());
+  if (delay_stability::runPython(script, args) != 0) {
+    err << "trailer_stability: plotting failed: " << script << " --csv " << outFile << "\n";
+    return 1;
   }
   return 0;
 }
@@ -223,42 +268,16 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
   if (unconverged)
     err << "chart: warning: " << unconverged << " points did not pass the self-check\n";
   int rc = 0;
-  std::vector<std::string> boundaryFiles;
-  std::string boundaryJsonFields;
-  if (a.has("png")) {
-    // The exact boundaries of the chart window (the decay-rate levels stay from the grid).
-    const delay_stability::GainWindow w{py.lo, py.hi, p1.lo, p1.hi};
-    if (w.x_hi > w.x_lo && w.y_hi > w.y_lo) {
-      try {
-        const TrailerBoundary b = trailerBoundary(m, P2, o, w);
-        const std::string bc = delay_stability::sidecarName(outFile, "_boundary.csv");
-        const std::string rc2 = delay_stability::sidecarName(outFile, "_regions.csv");
-        writeBoundaryCsv(bc, b.curves);
-        writeRegionsCsv(rc2, b.regions);
-        boundaryFiles = {"--boundary", bc, "--regions", rc2};
-        boundaryJsonFields = ", \"boundary\": " + jstr(bc) + ", \"regions\": " + jstr(rc2);
-      } catch (const std::invalid_argument& e) {
-        err << "chart: no exact boundary (" << e.what() << "); drawing the grid edges\n";
-      }
-    }
-    const std::string script = delay_stability::findToolScript("trailer_control", "plot_chart.py",
-                                                               "TRAILER_STABILITY_PLOT");
-    std::ostringstream title;
-    title << "V = " << m.speed() << " m/s, P_psi2 = " << P2 << ", tau = " << o.tau
-          << " s, T_f = " << o.T_f << " s, T_s = " << o.T_s << " s, T_a = " << o.T_a << " s";
-    std::vector<std::string> args = {"--csv",      outFile,   "--png",
-                                     a.get("png"), "--title", title.str()};
-    args.insert(args.end(), boundaryFiles.begin(), boundaryFiles.end());
-    if (delay_stability::runPython(script, args) != 0) {
-      err << "trailer_stability: plotting failed: " << script << " --csv " << outFile << "\n";
-      rc = 1;
-    }
-  }
+  Json boundaryFields = Json::object();
+  if (a.has("png")) rc = chartPng(m, P2, o, py, p1, outFile, a.get("png"), boundaryFields, err);
   if (a.flag("json")) {
-    out << "{\"points\": " << pts.size() << ", \"stable_points\": " << stable
-        << ", \"unconverged_points\": " << unconverged << ", \"seconds\": " << jnum(secs)
-        << ", \"threads\": " << threads << ", \"out\": " << jstr(outFile) << boundaryJsonFields
-        << ", \"Ppsi2\": " << jnum(P2) << ", " << loopJson(m.speed(), o) << "}\n";
+    Json j{
+        {"points", pts.size()},    {"stable_points", stable}, {"unconverged_points", unconverged},
+        {"seconds", number(secs)}, {"threads", threads},      {"out", outFile}};
+    j.update(boundaryFields);
+    j["Ppsi2"] = number(P2);
+    addLoop(j, m.speed(), o);
+    print(out, j);
   } else {
     err << "chart: " << pts.size() << " points in " << secs << " s -> " << outFile << "\n";
   }
@@ -300,14 +319,18 @@ int cmdBoundary(const Args& a, std::ostream& out, std::ostream& err) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   writeBoundaryCsv(outFile, b.curves);
   if (a.flag("json")) {
-    out << "{" << boundaryJson(b.curves, b.regions)
-        << ", \"singular_points\": " << b.stats.singular_points
-        << ", \"branch_ends\": " << b.stats.branch_ends
-        << ", \"omega_max\": " << jnum(b.stats.omega_max)
-        << ", \"evaluations\": " << b.stats.evaluations << ", \"seconds\": " << jnum(secs)
-        << ", \"out\": " << jstr(outFile) << ", \"window\": {\"PY\": [" << jnum(w.x_lo) << ", "
-        << jnum(w.x_hi) << "], \"Ppsi1\": [" << jnum(w.y_lo) << ", " << jnum(w.y_hi)
-        << "]}, \"Ppsi2\": " << jnum(P2) << ", " << loopJson(m.speed(), o) << "}\n";
+    Json j = boundaryJson(b.curves, b.regions);
+    j["singular_points"] = b.stats.singular_points;
+    j["branch_ends"] = b.stats.branch_ends;
+    j["omega_max"] = number(b.stats.omega_max);
+    j["evaluations"] = b.stats.evaluations;
+    j["seconds"] = number(secs);
+    j["out"] = outFile;
+    j["window"] =
+        Json{{"PY", {number(w.x_lo), number(w.x_hi)}}, {"Ppsi1", {number(w.y_lo), number(w.y_hi)}}};
+    j["Ppsi2"] = number(P2);
+    addLoop(j, m.speed(), o);
+    print(out, j);
   } else {
     long pts = 0;
     for (const auto& c : b.curves) pts += static_cast<long>(c.points.size());
@@ -325,15 +348,19 @@ int cmdDelayMargin(const Args& a, std::ostream& out) {
   const TrailerStability m = model(a);
   const delay_stability::DelayMarginResult r = trailerDelayMargin(m, {g[0], g[1], g[2]}, o);
   if (a.flag("json")) {
-    out << "{\"tau_margin\": " << jnum(r.tau_margin) << ", \"omega\": " << jnum(r.omega)
-        << ", \"method\": " << jstr(r.method) << ", \"crossing_omegas\": [";
-    for (std::size_t i = 0; i < r.crossing_omegas.size(); ++i)
-      out << (i ? ", " : "") << jnum(r.crossing_omegas[i]);
-    out << "], \"max_re_0\": " << jnum(r.max_re_0)
-        << ", \"stable_without_delay\": " << (r.max_re_0 < 0 ? "true" : "false")
-        << ", \"PY\": " << jnum(g[0]) << ", \"Ppsi1\": " << jnum(g[1])
-        << ", \"Ppsi2\": " << jnum(g[2]) << ", \"speed\": " << jnum(m.speed())
-        << ", \"filter\": " << jnum(o.T_f) << ", \"lag\": " << jnum(o.T_a) << "}\n";
+    Json omegas = Json::array();
+    for (double w : r.crossing_omegas) omegas.push_back(number(w));
+    Json j{{"tau_margin", number(r.tau_margin)},
+           {"omega", number(r.omega)},
+           {"method", r.method},
+           {"crossing_omegas", omegas},
+           {"max_re_0", number(r.max_re_0)},
+           {"stable_without_delay", r.max_re_0 < 0}};
+    addGains(j, g);
+    j["speed"] = number(m.speed());
+    j["filter"] = number(o.T_f);
+    j["lag"] = number(o.T_a);
+    print(out, j);
   } else {
     out << std::setprecision(12);
     if (r.tau_margin == 0.0)
@@ -348,19 +375,14 @@ int cmdDelayMargin(const Args& a, std::ostream& out) {
 }
 
 std::vector<double> levelList(const Args& a) {
-  if (!a.has("levels")) return {};
-  const std::vector<double> v = a.list("levels", 0);
-  for (double x : v)
-    if (!(x > 0.0) || x > 100.0)
-      throw UsageError("flag --levels = '" + a.get("levels") + "': " + jnum(x) +
-                       " is not a delay in (0, 100] s");
-  return v;
+  return a.has("levels") ? a.list("levels", 0, kLevelRange) : std::vector<double>{};
 }
 
 int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
   LoopOptions o = loopOptions(a);
   const double P2 = ppsi2Flag(a);
-  const delay_stability::GridAxis py = a.axis("py"), p1 = a.axis("ppsi1");
+  const delay_stability::GridAxis py = delay_stability::cli::axis(a, "py"),
+                                  p1 = delay_stability::cli::axis(a, "ppsi1");
   const std::vector<double> levels = levelList(a);
   const std::string outFile = a.get("out");
   const int threads = threadsFlag(a);
@@ -386,7 +408,11 @@ int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
     title << "delay margin: V = " << m.speed() << " m/s, P_psi2 = " << P2 << ", T_f = " << o.T_f
           << " s, T_a = " << o.T_a << " s";
     std::string lv;
-    for (double l : levels) lv += (lv.empty() ? "" : ",") + jnum(l);
+    for (double l : levels) {
+      std::ostringstream t;
+      t << std::setprecision(15) << l;  // as the levels were given
+      lv += (lv.empty() ? "" : ",") + t.str();
+    }
     std::vector<std::string> args = {"--csv",      outFile,   "--png",
                                      a.get("png"), "--title", title.str()};
     if (!lv.empty()) args.insert(args.end(), {"--levels", lv});
@@ -396,10 +422,15 @@ int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
     }
   }
   if (a.flag("json")) {
-    out << "{" << marginJson(pts, levels) << ", \"seconds\": " << jnum(secs)
-        << ", \"threads\": " << threads << ", \"out\": " << jstr(outFile)
-        << ", \"Ppsi2\": " << jnum(P2) << ", \"speed\": " << jnum(m.speed())
-        << ", \"filter\": " << jnum(o.T_f) << ", \"lag\": " << jnum(o.T_a) << "}\n";
+    Json j = marginJson(pts, levels);
+    j["seconds"] = number(secs);
+    j["threads"] = threads;
+    j["out"] = outFile;
+    j["Ppsi2"] = number(P2);
+    j["speed"] = number(m.speed());
+    j["filter"] = number(o.T_f);
+    j["lag"] = number(o.T_a);
+    print(out, j);
   } else {
     err << "margin-chart: " << pts.size() << " points in " << secs << " s -> " << outFile << "\n";
   }
@@ -413,9 +444,9 @@ int cmdDelayMarginTool(const Args& a, std::ostream& out, std::ostream& /*err*/) 
   return cmdDelayMargin(a, out);
 }
 
-const delay_stability::cli::Tool& tool() {
-  static const delay_stability::cli::Tool t = [] {
-    delay_stability::cli::Tool t;
+const sim_core::cli::Tool& tool() {
+  static const sim_core::cli::Tool t = [] {
+    sim_core::cli::Tool t;
     t.name = "trailer_stability";
     t.usage = kUsage;
     t.aliases = {{"optimise", "optimize"}};
@@ -485,7 +516,7 @@ const delay_stability::cli::Tool& tool() {
 }  // namespace
 
 int runTrailerStability(int argc, char** argv, std::ostream& out, std::ostream& err) {
-  return delay_stability::cli::runTool(tool(), argc, argv, out, err);
+  return sim_core::cli::runTool(tool(), argc, argv, out, err);
 }
 
 }  // namespace trailer_control

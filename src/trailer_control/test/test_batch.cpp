@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 
+#include "sim_core/json.h"
 #include "trailer_control/batch.h"
 #include "trailer_control/trailer_batch_cli.h"
 
@@ -188,10 +189,15 @@ TEST_F(TempDir, SweepShardsMergeByteIdentical) {
   // P_Y = +0.1 is beyond the static boundary: unstable in theory and in the simulation
   EXPECT_NE(lines[5].find(",unstable,"), std::string::npos) << lines[5];
   const std::string meta = readFile(whole + ".meta.json");
-  EXPECT_NE(meta.find("\"shard\": {\"K\": 1, \"N\": 1, \"begin\": 0, \"end\": 6}"),
-            std::string::npos);
-  EXPECT_NE(meta.find("\"git_revision\": "), std::string::npos);
-  EXPECT_NE(meta.find("\"parameter_hash\": "), std::string::npos);
+  const sim_core::json::Json m = sim_core::json::parse(meta);
+  EXPECT_EQ(m["format"], "trailer_batch/1");
+  EXPECT_EQ(m["shard"], (sim_core::json::Json{{"K", 1}, {"N", 1}, {"begin", 0}, {"end", 6}}));
+  EXPECT_EQ(m["rows"], 6);
+  EXPECT_TRUE(m["git_revision"].is_string());
+  EXPECT_EQ(m["parameter_hash"].get<std::string>().size(), 16u);
+  ASSERT_EQ(m["definition"]["vary"].size(), 2u);
+  EXPECT_EQ(m["definition"]["vary"][0]["name"], "PY");
+  EXPECT_EQ(m["definition"]["vary"][0]["from"].get<double>(), -0.8);
 
   std::vector<std::string> shards;
   for (int k = 1; k <= 4; ++k) {
@@ -267,9 +273,16 @@ std::vector<std::string> mcArgs(const std::string& out) {
 TEST_F(TempDir, MonteCarloRowsDependOnlyOnSeedAndIndex) {
   Tool t = tool(mcArgs(path("mc.csv")));
   ASSERT_EQ(t.rc, 0) << t.err;
-  for (const char* f : {"\"runs\": 8", "\"p_stable\": ", "\"ci95_low\": ", "\"ci95_high\": ",
-                        "\"disagreements\": ", "\"redraws\": "})
-    EXPECT_NE(t.out.find(f), std::string::npos) << f << " in " << t.out;
+  const sim_core::json::Json j = sim_core::json::parse(t.out);
+  EXPECT_EQ(j["runs"], 8);
+  EXPECT_EQ(j["rows"], 8);
+  EXPECT_EQ(j["command"], "montecarlo");
+  const double stable = j["stable"].get<double>();
+  EXPECT_DOUBLE_EQ(j["p_stable"].get<double>(), stable / 8.0);
+  EXPECT_LE(j["ci95_low"].get<double>(), j["p_stable"].get<double>());
+  EXPECT_GE(j["ci95_high"].get<double>(), j["p_stable"].get<double>());
+  for (const char* f : {"disagreements", "redraws", "early_stops", "steps"})
+    EXPECT_TRUE(j[f].is_number_integer()) << f << " in " << t.out;
   const std::string csv = readFile(path("mc.csv"));
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "run,C_F,m2,verdict,decay_rate,peak_psi2,jackknife_time,lane_error,lane_overshoot,"
@@ -314,6 +327,13 @@ TEST_F(TempDir, BadInputExitsTwo) {
       // 1e12 s ended in std::bad_alloc (exit 1)
       {replaceAt(12, "1e12"), "--duration = '1e12': allowed (0, 86400] s"},
       {replaceAt(12, "0"), "--duration = '0'"},
+      // a range for every numeric flag (negative values are values)
+      {replaceAt(6, "-0.6566,6.182,1e308"),
+       "--gains = '-0.6566,6.182,1e308': Ppsi2 = 1e308 is out of range; allowed [-1000, 1000]"},
+      {replaceAt(4, "-1e3"), "--speed = '-1e3': allowed [-100, 100] m/s"},
+      {replaceAt(14, "0"), "--threads = '0': allowed a whole number in [1, 256]"},
+      {with(base, {"--dt=-0.001"}), "--dt = '-0.001': allowed (0, 1] s"},
+      {with(base, {"--duration", "5"}), "flag --duration given twice"},
   };
   auto mc = mcArgs(out);
   mc[12] = "C_X=0.1";

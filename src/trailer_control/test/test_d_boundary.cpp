@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "delay_stability/delay_margin.h"
+#include "sim_core/json.h"
 #include "sim_core/param_file.h"
 #include "trailer_control/trailer_boundary.h"
 #include "trailer_control/trailer_stability_cli.h"
@@ -517,12 +518,25 @@ TEST(BoundaryCli, CsvJsonAndErrors) {
   CliRun r = cli({"boundary", "--params", kFull, "--speed", "-1", "--ppsi2", "10", "--py", "-3:0.5",
                   "--ppsi1", "-5:30", "--delay", "0.1", "--lag", "0.02", "--out", out, "--json"});
   ASSERT_EQ(r.rc, 0) << r.err;
-  EXPECT_NE(r.out.find("\"curves\": ["), std::string::npos);
-  EXPECT_NE(r.out.find("\"points\": [{\"curve\": 0, \"kind\": \"static\", \"omega\": 0, \"x\": "),
-            std::string::npos);
-  EXPECT_NE(r.out.find("\"regions\": [{\"vertices\": [["), std::string::npos);
-  EXPECT_NE(r.out.find("\"unstable_roots\": 0"), std::string::npos);
-  EXPECT_NE(r.out.find("\"lag\": 0.02"), std::string::npos);
+  const sim_core::json::Json j = sim_core::json::parse(r.out);
+  ASSERT_TRUE(j["curves"].is_array());
+  EXPECT_FALSE(j["curves"].empty());
+  const auto& p0 = j["points"].at(0);
+  EXPECT_EQ(p0["curve"], 0);
+  EXPECT_EQ(p0["kind"], "static");
+  EXPECT_EQ(p0["omega"].get<double>(), 0.0);
+  EXPECT_TRUE(p0["x"].is_number());
+  std::size_t points = 0;
+  for (const auto& c : j["curves"]) points += c["points"].get<std::size_t>();
+  EXPECT_EQ(j["point_count"].get<std::size_t>(), points);
+  EXPECT_EQ(j["points"].size(), points);
+  ASSERT_FALSE(j["regions"].empty());
+  EXPECT_TRUE(j["regions"][0]["vertices"].at(0).is_array());
+  int stable_regions = 0;
+  for (const auto& g : j["regions"]) stable_regions += g["unstable_roots"] == 0;
+  EXPECT_GT(stable_regions, 0);
+  EXPECT_EQ(j["lag"].get<double>(), 0.02);
+  EXPECT_EQ(j["window"]["PY"], sim_core::json::Json::array({-3.0, 0.5}));
   std::ifstream f(out);
   std::string line;
   std::getline(f, line);
@@ -563,15 +577,17 @@ TEST(BoundaryCli, DelayMarginAndMarginChart) {
   CliRun r = cli(
       {"delay-margin", "--params", kFull, "--speed", "-1", "--gains", "-0.6,6.08,10", "--json"});
   ASSERT_EQ(r.rc, 0) << r.err;
-  EXPECT_NE(r.out.find("\"method\": \"crossing\""), std::string::npos);
+  sim_core::json::Json j = sim_core::json::parse(r.out);
+  EXPECT_EQ(j["method"], "crossing");
   const TrailerStability m = vehicle(kFull, -1.0);
   const double ref = bisectionMargin(m.closedLoop({-0.6, 6.08, 10.0}, {}), 2.0, 0.004);
-  const auto p = r.out.find("\"tau_margin\": ");
-  ASSERT_NE(p, std::string::npos);
-  EXPECT_NEAR(std::stod(r.out.substr(p + 14)), ref, 1e-6);
+  ASSERT_TRUE(j["tau_margin"].is_number());
+  EXPECT_NEAR(j["tau_margin"].get<double>(), ref, 1e-6);
   r = cli({"delay-margin", "--params", kFull, "--speed", "-1", "--gains", "0.1,3,10", "--json"});
   ASSERT_EQ(r.rc, 0);
-  EXPECT_NE(r.out.find("\"tau_margin\": 0, \"omega\": null"), std::string::npos);
+  j = sim_core::json::parse(r.out);
+  EXPECT_EQ(j["tau_margin"].get<double>(), 0.0);  // unstable without delay
+  EXPECT_TRUE(j["omega"].is_null());
   r = cli({"delay-margin", "--params", kFull, "--speed", "-1", "--gains", "0.1,3", "--json"});
   EXPECT_EQ(r.rc, 2);
   r = cli({"delay-margin", "--params", kFull, "--speed", "-1", "--gains", "0.1,3,10", "--delay",
@@ -582,7 +598,12 @@ TEST(BoundaryCli, DelayMarginAndMarginChart) {
   r = cli({"margin-chart", "--params", kFull, "--speed", "-1", "--ppsi2", "10", "--py", "-2:0:11",
            "--ppsi1", "0:10:11", "--levels", "0.05,0.1", "--out", out, "--json"});
   ASSERT_EQ(r.rc, 0) << r.err;
-  EXPECT_NE(r.out.find("\"delay_helps\": {\"points\": "), std::string::npos);
+  j = sim_core::json::parse(r.out);
+  EXPECT_EQ(j["points"], 121);
+  EXPECT_TRUE(j["delay_helps"]["points"].is_number_integer());
+  ASSERT_EQ(j["levels"].size(), 2u);
+  EXPECT_EQ(j["levels"][1]["tau"].get<double>(), 0.1);
+  EXPECT_LE(j["levels"][1]["points_above"], j["levels"][0]["points_above"]);
   std::ifstream f(out);
   std::string line;
   std::getline(f, line);
@@ -609,8 +630,7 @@ TEST(BoundaryCli, ChartPngDrawsTheExactBoundary) {
       cli({"chart", "--params", kRig, "--speed", "-0.3", "--ppsi2", "10", "--py", "-15:1:21",
            "--ppsi1", "-3:25:21", "--delay", "0.03", "--out", out, "--png", png, "--json"});
   ASSERT_EQ(r.rc, 0) << r.err;
-  EXPECT_NE(r.out.find("\"boundary\": \"/tmp/trailer_boundary_test_c_boundary.csv\""),
-            std::string::npos);
+  EXPECT_EQ(sim_core::json::parse(r.out)["boundary"], "/tmp/trailer_boundary_test_c_boundary.csv");
   EXPECT_TRUE(std::ifstream(png).good());
   std::ifstream reg("/tmp/trailer_boundary_test_c_regions.csv");
   std::string line;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sim_core/json.h"
 #include "trailer_control/trailer_stability.h"
 #include "trailer_control/trailer_stability_cli.h"
 
@@ -41,11 +42,12 @@ CliRun cli(std::vector<std::string> args) {
   return r;
 }
 
-// Number after "key": in a flat JSON text.
+using sim_core::json::Json;
+
+// Member `key` of the JSON object in text j, a number (NaN when absent or null).
 double jsonNumber(const std::string& j, const std::string& key) {
-  const auto p = j.find("\"" + key + "\":");
-  if (p == std::string::npos) return std::nan("");
-  return std::stod(j.substr(p + key.size() + 3));
+  const Json d = sim_core::json::parse(j);
+  return d.contains(key) && d[key].is_number() ? d[key].get<double>() : std::nan("");
 }
 
 std::string tempFile(const std::string& name, const std::string& text) {
@@ -256,8 +258,13 @@ TEST(Cli, RootsJson) {
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(r.out.find('{'), 0u);
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);
-  EXPECT_NE(r.out.find("\"roots\": [{\"re\":"), std::string::npos);
-  EXPECT_NE(r.out.find("\"stable\": true"), std::string::npos);
+  const Json j = sim_core::json::parse(r.out);
+  ASSERT_TRUE(j["roots"].is_array());
+  ASSERT_EQ(j["roots"].size(), 6u);  // --count's default
+  EXPECT_TRUE(j["roots"][0]["re"].is_number());
+  EXPECT_EQ(j["stable"], true);
+  EXPECT_EQ(j["delay"].get<double>(), 0.1);
+  EXPECT_EQ(j["Ppsi2"].get<double>(), 10.0);
   const TrailerStability m(CarTrailerParams::table1(), -1.0);
   LoopOptions o;
   o.tau = 0.1;
@@ -266,10 +273,7 @@ TEST(Cli, RootsJson) {
   const CliRun e = cli({"roots", "--params=" + kFull, "--speed=-1", "--gains=-0.6566,6.182,10",
                         "--count=3", "--json"});
   ASSERT_EQ(e.rc, 0) << e.err;
-  std::size_t n = 0;
-  for (auto p = e.out.find("\"re\":"); p != std::string::npos; p = e.out.find("\"re\":", p + 1))
-    ++n;
-  EXPECT_EQ(n, 3u);
+  EXPECT_EQ(sim_core::json::parse(e.out)["roots"].size(), 3u);
 }
 
 TEST(Cli, ChartWritesCsv) {
@@ -315,7 +319,18 @@ TEST(Cli, BadArgumentsExitTwoNamingTheFlag) {
       // far outside the controller's gain range [-1000, 1000] (it ended in "charPoly:
       // eigenvalues failed", exit 1)
       {{"delay-margin", "--params", kFull, "--speed", "-1", "--gains", "-0.6566,6.182,1e308"},
-       "Ppsi2"},
+       "flag --gains = '-0.6566,6.182,1e308': Ppsi2 = 1e308 is out of range; allowed [-1000, "
+       "1000]"},
+      {{"roots", "--params", kFull, "--speed", "-1e3", "--gains", g},
+       "--speed = '-1e3': allowed"
+       " [-100, 100] m/s"},
+      {{"roots", "--params", kFull, "--speed", "-1", "--gains", g, "--delay=61"},
+       "--delay = '61': allowed [0, 60] s"},
+      {{"roots", "--params", kFull, "--speed", "-1", "--gains", g, "--sample", "2"},
+       "--sample = '2': allowed [0, 1] s"},
+      {{"margin-chart", "--params", kFull, "--speed", "-1", "--ppsi2", "10", "--py", "0:1:3",
+        "--ppsi1", "0:1:3", "--levels", "0.1,0", "--out", "/tmp/x.csv"},
+       "--levels = '0.1,0': 0 is out of range; allowed (0, 100]"},
       {{"roots", "--params", kFull, "--speed", "-1", "--gains", "-1001,6,10"}, "[-1000, 1000]"},
       {{"optimize", "--params", kFull, "--speed", "-1", "--ppsi2", "-2e3"}, "--ppsi2"},
       {{"roots", "--params", kFull, "--speed", "-1", "--gains", g, "--delay", "-0.1"}, "delay"},

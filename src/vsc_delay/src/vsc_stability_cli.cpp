@@ -18,6 +18,7 @@
 #include "delay_stability/dde_roots.h"
 #include "delay_stability/parallel_for.h"
 #include "delay_stability/tool_process.h"
+#include "sim_core/json.h"
 #include "sim_core/param_file.h"
 #include "vsc_delay/bicycle_model.h"
 #include "vsc_delay/d_subdivision.h"
@@ -32,9 +33,14 @@ namespace vsc_delay {
 namespace {
 
 using delay_stability::AxisRules;
-using delay_stability::cli::Args;
-using delay_stability::cli::UsageError;
+using delay_stability::cli::axis;
+using sim_core::Range;
+using sim_core::cli::Args;
+using sim_core::cli::UsageError;
+using sim_core::json::Json;
+using sim_core::json::number;
 
+// A number in the text output, plot titles and arguments (17 digits, null when not finite).
 std::string num(double v) {
   if (!std::isfinite(v)) return "null";
   char b[40];
@@ -42,6 +48,16 @@ std::string num(double v) {
   return b;
 }
 std::string opt(const std::optional<double>& v) { return v ? num(*v) : "null"; }
+
+void print(std::ostream& out, const Json& j) { out << sim_core::json::text(j) << "\n"; }
+
+// The allowed ranges of the numeric flags.
+const Range kSpeedRange = {0.0, 100.0, true, false};     // --speed (0, 100] [m/s]
+const Range kSteerRange = Range::open(-1.0, 1.0);        // --steer (-1, 1) [rad]
+const Range kGainRange = Range::closed(-1e3, 1e3);       // --gains KV,KR
+const Range kStateRange = Range::closed(-100.0, 100.0);  // --history/--initial V [m/s],R [rad/s]
+const Range kZetaRange = Range::closed(-100.0, 100.0);   // --zeta decay rates [1/s]
+const Range kLevelRange = {0.0, 60.0, true, false};      // --levels (0, 60] [s]
 std::string csv(double v) {
   if (std::isnan(v)) return "nan";
   char b[40];
@@ -101,8 +117,8 @@ Setup setup(const Args& a, bool need_model = true) {
   s.p = VscParams::fromParams(file);
   file.declare("tyre_model");  // the plant's choice; here --linear chooses
   sim_core::rejectUnknownKeys(file);
-  s.u = checkSpeed(a.number("speed"));
-  s.delta = a.has("steer") ? checkSteering(a.number("steer")) : 0.0;
+  s.u = checkSpeed(a.number("speed", kSpeedRange, "m/s"));
+  s.delta = checkSteering(a.numberOr("steer", 0.0, kSteerRange, "rad"));
   s.linear = a.flag("linear") || a.command == "linear";
   if (!need_model) return s;
   if (s.linear) {
@@ -132,11 +148,9 @@ Setup setup(const Args& a, bool need_model = true) {
   return s;
 }
 
-double delayArg(const Args& a) { return a.numberIn("delay", 0.0, 0.0, 60.0, "[0, 60] s"); }
+double delayArg(const Args& a) { return a.numberOr("delay", 0.0, Range::closed(0.0, 60.0), "s"); }
 
-std::ofstream openOut(const std::string& path) {
-  return delay_stability::cli::openOutput(path, "out");
-}
+std::ofstream openOut(const std::string& path) { return sim_core::cli::openOutput(path, "out"); }
 
 // Grid flags: A:B:N (need_n) or A:B[:N] (2 values by default), N <= max_n, B > A.
 AxisRules axisRules(bool need_n, int max_n = 2000) {
@@ -186,25 +200,38 @@ void writeDcurves(std::ostream& f, const PlantMatrix& M, double tau,
   }
 }
 
-std::string eqJson(const Equilibrium& e) {
-  return "{\"v\": " + num(e.v) + ", \"r\": " + num(e.r) + ", \"beta\": " + num(e.beta) +
-         ", \"b0\": " + num(e.b0) + ", \"c0\": " + num(e.c0) + ", \"type\": \"" + e.type +
-         "\", \"alpha_f\": " + num(e.alpha_f) + ", \"alpha_r\": " + num(e.alpha_r) + "}";
+Json eqJson(const Equilibrium& e) {
+  return Json{{"v", number(e.v)},
+              {"r", number(e.r)},
+              {"beta", number(e.beta)},
+              {"b0", number(e.b0)},
+              {"c0", number(e.c0)},
+              {"type", e.type},
+              {"alpha_f", number(e.alpha_f)},
+              {"alpha_r", number(e.alpha_r)}};
 }
 
+const char* modelName(const Setup& s) { return s.linear ? "linear" : "pac2002"; }
+
+std::vector<double> gainsArg(const Args& a) { return a.list("gains", 2, kGainRange, "KV,KR"); }
+
 int cmdDelayMargin(const Args& a, const Setup& s, std::ostream& out) {
-  const auto g = a.list("gains", 2);
+  const auto g = gainsArg(a);
   const delay_stability::DelayMarginResult r = vscDelayMargin(s.M, g[0], g[1]);
   if (a.flag("json")) {
-    out << "{\"tau_margin\": " << num(r.tau_margin) << ", \"omega\": " << num(r.omega)
-        << ", \"method\": \"" << r.method << "\", \"crossing_omegas\": [";
-    for (std::size_t i = 0; i < r.crossing_omegas.size(); ++i)
-      out << (i ? ", " : "") << num(r.crossing_omegas[i]);
-    out << "], \"max_re_0\": " << num(r.max_re_0)
-        << ", \"stable_without_delay\": " << (r.max_re_0 < 0 ? "true" : "false")
-        << ", \"kv\": " << num(g[0]) << ", \"kr\": " << num(g[1]) << ", \"model\": \""
-        << (s.linear ? "linear" : "pac2002") << "\", \"v0\": " << num(s.eq.v)
-        << ", \"r0\": " << num(s.eq.r) << "}\n";
+    Json omegas = Json::array();
+    for (double w : r.crossing_omegas) omegas.push_back(number(w));
+    print(out, Json{{"tau_margin", number(r.tau_margin)},
+                    {"omega", number(r.omega)},
+                    {"method", r.method},
+                    {"crossing_omegas", omegas},
+                    {"max_re_0", number(r.max_re_0)},
+                    {"stable_without_delay", r.max_re_0 < 0},
+                    {"kv", number(g[0])},
+                    {"kr", number(g[1])},
+                    {"model", modelName(s)},
+                    {"v0", number(s.eq.v)},
+                    {"r0", number(s.eq.r)}});
   } else if (r.tau_margin == 0.0) {
     out << "unstable without delay (max_re " << r.max_re_0 << ")\n";
   } else if (std::isinf(r.tau_margin)) {
@@ -217,15 +244,10 @@ int cmdDelayMargin(const Args& a, const Setup& s, std::ostream& out) {
 }
 
 int cmdMarginChart(const Args& a, const Setup& s, std::ostream& out, std::ostream& err) {
-  const delay_stability::GridAxis kv = a.axis("kv", axisRules(true)),
-                                  kr = a.axis("kr", axisRules(true));
-  std::vector<double> levels;
-  if (a.has("levels"))
-    for (double l : a.list("levels", 0)) {
-      if (!(l > 0.0) || l > 60.0)
-        throw UsageError("--levels: " + num(l) + " is not a delay in (0, 60] s");
-      levels.push_back(l);
-    }
+  const delay_stability::GridAxis kv = axis(a, "kv", axisRules(true)),
+                                  kr = axis(a, "kr", axisRules(true));
+  const std::vector<double> levels =
+      a.has("levels") ? a.list("levels", 0, kLevelRange) : std::vector<double>{};
   const int threads = a.integer("threads", 1, 64, 2);
   std::vector<double> xs, ys;
   for (int i = 0; i < kv.n; ++i) xs.push_back(kv.at(i));
@@ -240,9 +262,13 @@ int cmdMarginChart(const Args& a, const Setup& s, std::ostream& out, std::ostrea
   } catch (const std::runtime_error& e) {
     throw UsageError(std::string("--out: ") + e.what());
   }
-  if (a.flag("json"))
-    out << "{" << delay_stability::marginJson(pts, levels) << ", \"seconds\": " << num(secs)
-        << ", \"threads\": " << threads << ", \"out\": \"" << a.get("out") << "\"}\n";
+  if (a.flag("json")) {
+    Json j = delay_stability::marginJson(pts, levels);
+    j["seconds"] = number(secs);
+    j["threads"] = threads;
+    j["out"] = a.get("out");
+    print(out, j);
+  }
   if (!a.has("png")) return 0;
   std::string lv;
   for (double l : levels) lv += (lv.empty() ? "" : ",") + num(l);
@@ -278,8 +304,8 @@ LoopSetup loopSetup(const Setup& s, double tau) {
 
 SimOptions simOptions(const Args& a) {
   SimOptions so;
-  so.duration = a.numberIn("duration", 10.0, 1e-3, 1e4, "(0, 1e4] s");
-  so.dt_max = a.numberIn("dt", 0.005, 1e-5, 0.1, "[1e-5, 0.1] s");
+  so.duration = a.numberOr("duration", 10.0, Range::closed(1e-3, 1e4), "s");
+  so.dt_max = a.numberOr("dt", 0.005, Range::closed(1e-5, 0.1), "s");
   return so;
 }
 
@@ -291,12 +317,17 @@ int cmdLinear(const Args& a, std::ostream& out, std::ostream& /*err*/) {
   const auto tcr = criticalDelay(M.b0(), M.c0());
   const auto ts = tauStar(M.b0(), M.c0());
   if (json) {
-    out << "{\"a11\": " << num(M.A(0, 0)) << ", \"a12\": " << num(M.A(0, 1))
-        << ", \"a21\": " << num(M.A(1, 0)) << ", \"a22\": " << num(M.A(1, 1))
-        << ", \"b0\": " << num(M.b0()) << ", \"c0\": " << num(M.c0()) << ", \"u_cr\": " << opt(ucr)
-        << ", \"tau_cr\": " << opt(tcr) << ", \"tau_star\": " << opt(ts)
-        << ", \"understeer_moment\": " << num(s.p.understeerMoment()) << ", \"characteristic\": \""
-        << (s.p.understeerMoment() > 0 ? "oversteer" : "understeer") << "\"}\n";
+    print(out, Json{{"a11", number(M.A(0, 0))},
+                    {"a12", number(M.A(0, 1))},
+                    {"a21", number(M.A(1, 0))},
+                    {"a22", number(M.A(1, 1))},
+                    {"b0", number(M.b0())},
+                    {"c0", number(M.c0())},
+                    {"u_cr", number(ucr)},
+                    {"tau_cr", number(tcr)},
+                    {"tau_star", number(ts)},
+                    {"understeer_moment", number(s.p.understeerMoment())},
+                    {"characteristic", s.p.understeerMoment() > 0 ? "oversteer" : "understeer"}});
   } else {
     out << "A (13) = [" << M.A(0, 0) << " " << M.A(0, 1) << "; " << M.A(1, 0) << " " << M.A(1, 1)
         << "]\n"
@@ -311,13 +342,12 @@ int cmdEquilibria(const Args& a, std::ostream& out, std::ostream& /*err*/) {
   const bool json = a.flag("json");
   const Setup s = setup(a);
   if (json) {
-    out << "{\"equilibria\": [";
-    for (std::size_t i = 0; i < s.all.size(); ++i) out << (i ? ", " : "") << eqJson(s.all[i]);
+    Json eqs = Json::array();
+    for (const auto& e : s.all) eqs.push_back(eqJson(e));
     int pi = 0;
     for (std::size_t i = 0; i < s.all.size(); ++i)
       if (s.all[i].v == s.eq.v && s.all[i].r == s.eq.r) pi = static_cast<int>(i);
-    out << "], \"principal\": " << pi << ", \"model\": \"" << (s.linear ? "linear" : "pac2002")
-        << "\"}\n";
+    print(out, Json{{"equilibria", eqs}, {"principal", pi}, {"model", modelName(s)}});
   } else {
     for (const auto& e : s.all)
       out << "v = " << e.v << " m/s, r = " << e.r << " rad/s, beta = " << e.beta
@@ -330,7 +360,7 @@ int cmdRoots(const Args& a, std::ostream& out, std::ostream& /*err*/) {
   const bool json = a.flag("json");
   const Setup s = setup(a);
   const double tau = delayArg(a);
-  const auto g = a.list("gains", 2);
+  const auto g = gainsArg(a);
   delay_stability::RootOptions o;
   o.count = a.integer("count", 1, 100, 6);
   const auto sys = rankOne(s.M, g[0], g[1], tau);
@@ -338,16 +368,14 @@ int cmdRoots(const Args& a, std::ostream& out, std::ostream& /*err*/) {
   const int stepan = stepanCount(s.M, g[0], g[1], tau);
   const int spectral = delay_stability::unstableRootCount(sys);
   if (json) {
-    out << "{\"roots\": [";
-    for (std::size_t i = 0; i < res.roots.size(); ++i)
-      out << (i ? ", " : "") << "{\"re\": " << num(res.roots[i].real())
-          << ", \"im\": " << num(res.roots[i].imag()) << "}";
-    out << "], \"max_re\": " << num(res.max_re)
-        << ", \"stable\": " << (res.max_re < 0 ? "true" : "false")
-        << ", \"unstable_roots\": " << spectral
-        << ", \"stepan_count\": " << (stepan < 0 ? "null" : std::to_string(stepan))
-        << ", \"converged\": " << (res.converged ? "true" : "false") << ", \"v0\": " << num(s.eq.v)
-        << ", \"r0\": " << num(s.eq.r) << "}\n";
+    print(out, Json{{"roots", sim_core::json::roots(res.roots)},
+                    {"max_re", number(res.max_re)},
+                    {"stable", res.max_re < 0},
+                    {"unstable_roots", spectral},
+                    {"stepan_count", stepan < 0 ? Json(nullptr) : Json(stepan)},
+                    {"converged", res.converged},
+                    {"v0", number(s.eq.v)},
+                    {"r0", number(s.eq.r)}});
   } else {
     for (const auto& z : res.roots)
       out << z.real() << (z.imag() < 0 ? " - " : " + ") << std::abs(z.imag()) << "i\n";
@@ -365,12 +393,17 @@ int cmdZetaMax(const Args& a, std::ostream& out, std::ostream& /*err*/) {
     throw UsageError("--delay must be > 0 for zeta-max (no delay: unbounded decay rate)");
   const DecayOptimum o = optimiseDecay(s.M, tau);
   if (json) {
-    out << "{\"zeta_max\": " << num(o.zeta) << ", \"kv\": " << num(o.kv)
-        << ", \"kr\": " << num(o.kr) << ", \"formula\": " << opt(o.formula41)
-        << ", \"formula_44\": " << opt(o.formula44) << ", \"tau_star\": " << opt(o.tau_star)
-        << ", \"method\": \"" << o.method << "\", \"omega\": " << num(o.omega)
-        << ", \"engine_max_re\": " << num(o.engine_max_re) << ", \"v0\": " << num(s.eq.v)
-        << ", \"r0\": " << num(s.eq.r) << "}\n";
+    print(out, Json{{"zeta_max", number(o.zeta)},
+                    {"kv", number(o.kv)},
+                    {"kr", number(o.kr)},
+                    {"formula", number(o.formula41)},
+                    {"formula_44", number(o.formula44)},
+                    {"tau_star", number(o.tau_star)},
+                    {"method", o.method},
+                    {"omega", number(o.omega)},
+                    {"engine_max_re", number(o.engine_max_re)},
+                    {"v0", number(s.eq.v)},
+                    {"r0", number(s.eq.r)}});
   } else {
     out << "zeta_max = " << o.zeta << " 1/s at k_v = " << o.kv << ", k_r = " << o.kr << " ("
         << o.method << ")\neq. (41): " << opt(o.formula41) << ", eq. (44): " << opt(o.formula44)
@@ -384,8 +417,8 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
   const Setup s = setup(a);
   const double tau = delayArg(a);
   const int threads = threadsArg(a);
-  const delay_stability::GridAxis kv = a.axis("kv", axisRules(true)),
-                                  kr = a.axis("kr", axisRules(true));
+  const delay_stability::GridAxis kv = axis(a, "kv", axisRules(true)),
+                                  kr = axis(a, "kr", axisRules(true));
   delay_stability::ProgressEta pb(err, "chart", "points");
   ChartStats st;
   const auto pts = computeChart(s.M, tau, kv, kr, threads, std::ref(pb), &st);
@@ -396,7 +429,7 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
   f.close();
   std::vector<double> zetas = {0.0};
   if (a.has("zeta"))
-    for (double z : a.list("zeta", 0)) zetas.push_back(z);
+    for (double z : a.list("zeta", 0, kZetaRange)) zetas.push_back(z);
   const std::string dc = sidecar(a.get("out"), "_dcurves.csv");
   {
     auto g = openOut(dc);
@@ -404,8 +437,7 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
   }
   err << "chart: " << st.points << " points, " << st.engine_calls << " engine solves\n";
   if (json)
-    out << "{\"points\": " << st.points << ", \"engine_calls\": " << st.engine_calls
-        << ", \"dcurves\": \"" << dc << "\"}\n";
+    print(out, Json{{"points", st.points}, {"engine_calls", st.engine_calls}, {"dcurves", dc}});
   if (a.has("png")) return plot("chart", a.get("out"), a.get("png"), err);
   return 0;
 }
@@ -414,22 +446,23 @@ int cmdDcurves(const Args& a, std::ostream& out, std::ostream& /*err*/) {
   const bool json = a.flag("json");
   const Setup s = setup(a);
   const double tau = delayArg(a);
-  const delay_stability::GridAxis kv = a.axis("kv", axisRules(false)),
-                                  kr = a.axis("kr", axisRules(false));
-  std::vector<double> zetas = a.has("zeta") ? a.list("zeta", 0) : std::vector<double>{0.0};
-  const double wmax =
-      a.numberIn("omega-max", tau > 0 ? 4.0 * M_PI / tau : 100.0, 1e-6, 1e6, "(0, 1e6]");
+  const delay_stability::GridAxis kv = axis(a, "kv", axisRules(false)),
+                                  kr = axis(a, "kr", axisRules(false));
+  std::vector<double> zetas =
+      a.has("zeta") ? a.list("zeta", 0, kZetaRange) : std::vector<double>{0.0};
+  const double wmax = a.numberOr("omega-max", tau > 0 ? 4.0 * M_PI / tau : 100.0,
+                                 Range::closed(1e-6, 1e6), "rad/s");
   const int n = a.integer("n", 2, 1000000, 4000);
   auto f = openOut(a.get("out"));
   writeDcurves(f, s.M, tau, zetas, kv, kr, wmax, n);
-  if (json) out << "{\"out\": \"" << a.get("out") << "\"}\n";
+  if (json) print(out, Json{{"out", a.get("out")}});
   return 0;
 }
 
 int cmdZetaCurve(const Args& a, std::ostream& out, std::ostream& err) {
   const bool json = a.flag("json");
   const Setup s = setup(a);
-  const delay_stability::GridAxis tg = a.axis("tau", axisRules(true, 500));
+  const delay_stability::GridAxis tg = axis(a, "tau", axisRules(true, 500));
   if (!(tg.lo > 0.0)) throw UsageError("--tau: delays must be > 0");
   const auto ts = tauStar(s.M.b0(), s.M.c0());
   const auto tb = tauBar(s.M.b0(), s.M.c0());
@@ -454,8 +487,10 @@ int cmdZetaCurve(const Args& a, std::ostream& out, std::ostream& err) {
         << "\n";
   }
   if (json)
-    out << "{\"tau_star\": " << opt(ts) << ", \"tau_bar\": " << opt(tb)
-        << ", \"b0\": " << num(s.M.b0()) << ", \"c0\": " << num(s.M.c0()) << "}\n";
+    print(out, Json{{"tau_star", number(ts)},
+                    {"tau_bar", number(tb)},
+                    {"b0", number(s.M.b0())},
+                    {"c0", number(s.M.c0())}});
   else
     out << "tau_star = " << opt(ts) << " s, tau_bar = " << opt(tb) << " s\n";
   if (a.has("png")) return plot("zeta-curve", a.get("out"), a.get("png"), err);
@@ -469,13 +504,13 @@ int cmdPhasePlane(const Args& a, std::ostream& out, std::ostream& err) {
   const int threads = threadsArg(a);
   LoopSetup ls = loopSetup(s, tau);
   SimOptions so = simOptions(a);
-  const auto need_gains = [&]() { return a.list("gains", 2); };
+  const auto need_gains = [&]() { return gainsArg(a); };
   const auto g = need_gains();
   ls.kv = g[0];
   ls.kr = g[1];
   delay_stability::GridAxis gb{-0.3, 0.3, 20}, gy{s.eq.r - 0.8, s.eq.r + 0.8, 20};
-  if (a.has("beta")) gb = a.axis("beta", axisRules(true, 200));
-  if (a.has("yaw")) gy = a.axis("yaw", axisRules(true, 200));
+  if (a.has("beta")) gb = axis(a, "beta", axisRules(true, 200));
+  if (a.has("yaw")) gy = axis(a, "yaw", axisRules(true, 200));
   if (gb.lo <= -1.5 || gb.hi >= 1.5) throw UsageError("--beta: allowed within (-1.5, 1.5) rad");
   std::vector<Eigen::Vector2d> starts;
   for (int i = 0; i < gb.n; ++i)
@@ -512,8 +547,8 @@ int cmdPhasePlane(const Args& a, std::ostream& out, std::ostream& err) {
   int diverged = 0;
   for (const auto& t : trs) diverged += t.diverged;
   if (json)
-    out << "{\"trajectories\": " << trs.size() << ", \"diverged\": " << diverged
-        << ", \"equilibria\": " << eqs.size() << "}\n";
+    print(out,
+          Json{{"trajectories", trs.size()}, {"diverged", diverged}, {"equilibria", eqs.size()}});
   if (a.has("png")) return plot("phase-plane", a.get("out"), a.get("png"), err);
   return 0;
 }
@@ -524,8 +559,8 @@ int cmdGlobalMap(const Args& a, std::ostream& out, std::ostream& err) {
   const double tau = delayArg(a);
   const int threads = threadsArg(a);
   if (s.linear) throw UsageError("--linear: global-map needs the non-linear (PAC2002) model");
-  const delay_stability::GridAxis kv = a.axis("kv", axisRules(true, 1000)),
-                                  kr = a.axis("kr", axisRules(true, 1000));
+  const delay_stability::GridAxis kv = axis(a, "kv", axisRules(true, 1000)),
+                                  kr = axis(a, "kr", axisRules(true, 1000));
   delay_stability::ProgressEta pb(err, "global-map", "points");
   const auto pts =
       computeGlobalMap(*s.model, s.delta, s.u, s.eq, tau, kv, kr, threads, std::ref(pb));
@@ -539,7 +574,7 @@ int cmdGlobalMap(const Args& a, std::ostream& out, std::ostream& err) {
   if (json) {
     int n1 = 0;
     for (const auto& p : pts) n1 += p.cls == 1;
-    out << "{\"points\": " << pts.size() << ", \"globally_stable\": " << n1 << "}\n";
+    print(out, Json{{"points", pts.size()}, {"globally_stable", n1}});
   }
   if (a.has("png")) return plot("global-map", a.get("out"), a.get("png"), err);
   return 0;
@@ -551,18 +586,18 @@ int cmdSimulate(const Args& a, std::ostream& out, std::ostream& err) {
   const double tau = delayArg(a);
   LoopSetup ls = loopSetup(s, tau);
   SimOptions so = simOptions(a);
-  const auto need_gains = [&]() { return a.list("gains", 2); };
+  const auto need_gains = [&]() { return gainsArg(a); };
   const auto g = need_gains();
   ls.kv = g[0];
   ls.kr = g[1];
   Eigen::Vector2d hist(s.eq.v, s.eq.r), x0 = hist;
   if (a.has("history")) {
-    const auto h = a.list("history", 2);
+    const auto h = a.list("history", 2, kStateRange, "V,R");
     hist = Eigen::Vector2d(h[0], h[1]);
     x0 = hist;
   }
   if (a.has("initial")) {
-    const auto h = a.list("initial", 2);
+    const auto h = a.list("initial", 2, kStateRange, "V,R");
     x0 = Eigen::Vector2d(h[0], h[1]);
   }
   const Trajectory tr = simulateDelayedLoop(*s.model, ls, hist, x0, so);
@@ -577,9 +612,11 @@ int cmdSimulate(const Args& a, std::ostream& out, std::ostream& err) {
   const double rate =
       fittedExponent(tr, Eigen::Vector2d(s.eq.v, s.eq.r), 0.3 * so.duration, so.duration);
   if (json)
-    out << "{\"v0\": " << num(s.eq.v) << ", \"r0\": " << num(s.eq.r) << ", \"max_re\": " << num(mre)
-        << ", \"fitted_rate\": " << num(rate)
-        << ", \"diverged\": " << (tr.diverged ? "true" : "false") << "}\n";
+    print(out, Json{{"v0", number(s.eq.v)},
+                    {"r0", number(s.eq.r)},
+                    {"max_re", number(mre)},
+                    {"fitted_rate", number(rate)},
+                    {"diverged", tr.diverged}});
   if (a.has("png")) return plot("simulate", a.get("out"), a.get("png"), err);
   return 0;
 }
@@ -592,9 +629,9 @@ int cmdMarginChartTool(const Args& a, std::ostream& out, std::ostream& err) {
   return cmdMarginChart(a, setup(a), out, err);
 }
 
-const delay_stability::cli::Tool& tool() {
-  static const delay_stability::cli::Tool t = [] {
-    delay_stability::cli::Tool t;
+const sim_core::cli::Tool& tool() {
+  static const sim_core::cli::Tool t = [] {
+    sim_core::cli::Tool t;
     t.name = "vsc_stability";
     t.usage = kUsage;
     t.commands.push_back({"linear",
@@ -718,7 +755,7 @@ const delay_stability::cli::Tool& tool() {
 }  // namespace
 
 int runVscStability(int argc, char** argv, std::ostream& out, std::ostream& err) {
-  return delay_stability::cli::runTool(tool(), argc, argv, out, err);
+  return sim_core::cli::runTool(tool(), argc, argv, out, err);
 }
 
 }  // namespace vsc_delay

@@ -2,14 +2,16 @@
 // naming the flag or key, values starting with '-').
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "sim_core/json.h"
 #include "vsc_delay/vsc_stability_cli.h"
 
 namespace {
@@ -28,14 +30,14 @@ CliRun run(std::vector<std::string> args) {
 const std::string kUs = std::string(CONFIG_DIR) + "/vsc_understeer.yaml";
 const std::string kOs = std::string(CONFIG_DIR) + "/vsc_oversteer.yaml";
 
+// Member `key` of the JSON object in text `json`: a number (NaN when absent or null).
 double field(const std::string& json, const std::string& key) {
-  const std::regex re("\"" + key + "\": (-?[0-9.eE+-]+|null)");
-  std::smatch m;
-  if (!std::regex_search(json, m, re)) return std::nan("missing");
-  return m[1] == "null" ? std::nan("null") : std::stod(m[1]);
+  const sim_core::json::Json j = sim_core::json::parse(json);
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
 }
 bool isNull(const std::string& json, const std::string& key) {
-  return json.find("\"" + key + "\": null") != std::string::npos;
+  const sim_core::json::Json j = sim_core::json::parse(json);
+  return j.contains(key) && j[key].is_null();
 }
 // exactly one JSON object on stdout
 bool oneObject(const std::string& s) {
@@ -64,14 +66,19 @@ TEST(Cli, EquilibriaRootsAndZetaMax) {
       run({"equilibria", "--params", kOs, "--speed", "15", "--steer", "0.07", "--json"});
   ASSERT_EQ(e.rc, 0) << e.err;
   EXPECT_TRUE(oneObject(e.out));
-  EXPECT_NE(e.out.find("\"type\": \"saddle\""), std::string::npos);
-  EXPECT_NE(e.out.find("\"type\": \"stable"), std::string::npos);
+  std::set<std::string> types;
+  for (const auto& q : sim_core::json::parse(e.out)["equilibria"])
+    types.insert(q["type"].get<std::string>());
+  EXPECT_EQ(types.count("saddle"), 1u);
+  EXPECT_TRUE(std::any_of(types.begin(), types.end(),
+                          [](const std::string& t) { return t.rfind("stable", 0) == 0; }));
   // negative gain value right after its flag
   const CliRun r = run({"roots", "--params", kUs, "--speed", "15", "--steer", "0.2", "--gains",
                         "-0.2,3", "--delay", "0.2", "--count", "4", "--json"});
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_TRUE(oneObject(r.out));
-  EXPECT_NE(r.out.find("\"stable\": true"), std::string::npos);
+  EXPECT_EQ(sim_core::json::parse(r.out)["stable"], true);
+  EXPECT_EQ(sim_core::json::parse(r.out)["roots"].size(), 4u);
   EXPECT_EQ(field(r.out, "unstable_roots"), field(r.out, "stepan_count"));
   // linear, below tau_star: zeta_max equals eq. (41)
   const CliRun z =
@@ -105,6 +112,20 @@ TEST(Cli, BadInputExitsTwoNamingTheFlagOrKey) {
        "--kv"},
       {{"frobnicate"}, "frobnicate"},
       {{}, "command"},
+      // every numeric flag has a range, named with the flag (the = form, negative values)
+      {{"linear", "--params", kUs, "--speed=-3"}, "flag --speed = '-3': allowed (0, 100] m/s"},
+      {{"roots", "--params", kUs, "--speed", "15", "--gains", "-2e3,1", "--delay", "0.1"},
+       "flag --gains = '-2e3,1': KV = -2e3 is out of range; allowed [-1000, 1000]"},
+      {{"roots", "--params", kUs, "--speed", "15", "--gains", "1,2", "--delay=61"},
+       "flag --delay = '61': allowed [0, 60] s"},
+      {{"roots", "--params", kUs, "--speed", "15", "--gains", "1,2", "--delay", "0.1", "--count",
+        "0"},
+       "flag --count = '0': allowed a whole number in [1, 100]"},
+      {{"simulate", "--params", kUs, "--speed", "15", "--gains", "1,2", "--delay", "0.1", "--dt",
+        "1", "--out", "/tmp/x.csv"},
+       "flag --dt = '1': allowed [1e-05, 0.1] s"},
+      {{"roots", "--params", kUs, "--speed", "15", "--speed", "16", "--gains", "1,2"},
+       "flag --speed given twice"},
   };
   for (const auto& c : cases) {
     const CliRun r = run(c.args);

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sim_core/json.h"
 #include "sim_core/param_file.h"
 #include "vsc_delay/bicycle_model.h"
 #include "vsc_delay/gain_chart.h"
@@ -183,15 +184,19 @@ TEST(VscMargin, Cli) {
   ASSERT_EQ(r.rc, 0) << r.err;
   double w = 0.0;
   const double cf = closedFormMargin(linearMatrix(params(kOs), 30.0), 5.0, 3.0, w);
-  const auto p = r.out.find("\"tau_margin\": ");
-  ASSERT_NE(p, std::string::npos);
-  EXPECT_NEAR(std::stod(r.out.substr(p + 14)), cf, 1e-9);
-  EXPECT_NE(r.out.find("\"method\": \"crossing\""), std::string::npos);
+  sim_core::json::Json j = sim_core::json::parse(r.out);
+  ASSERT_TRUE(j["tau_margin"].is_number());
+  EXPECT_NEAR(j["tau_margin"].get<double>(), cf, 1e-9);
+  EXPECT_EQ(j["method"], "crossing");
+  EXPECT_EQ(j["kv"].get<double>(), 5.0);
+  EXPECT_EQ(j["model"], "linear");
   r = run({"delay-margin", "--params", kUs, "--speed", "20", "--steer", "0.02", "--gains", "1,2",
            "--json"});
   ASSERT_EQ(r.rc, 0) << r.err;
-  EXPECT_NE(r.out.find("\"tau_margin\": null, \"omega\": null"), std::string::npos);
-  EXPECT_NE(r.out.find("\"model\": \"pac2002\""), std::string::npos);
+  j = sim_core::json::parse(r.out);
+  EXPECT_TRUE(j["tau_margin"].is_null());  // stable for every delay
+  EXPECT_TRUE(j["omega"].is_null());
+  EXPECT_EQ(j["model"], "pac2002");
   r = run({"delay-margin", "--params", kOs, "--speed", "30", "--linear", "--gains", "5"});
   EXPECT_EQ(r.rc, 2);
   r = run({"delay-margin", "--params", kOs, "--speed", "-3", "--linear", "--gains", "5,3"});
@@ -201,7 +206,11 @@ TEST(VscMargin, Cli) {
   r = run({"margin-chart", "--params", kOs, "--speed", "30", "--linear", "--kv", "-10:20:9", "--kr",
            "-10:30:9", "--levels", "0.1", "--out", out, "--json"});
   ASSERT_EQ(r.rc, 0) << r.err;
-  EXPECT_NE(r.out.find("\"levels\": [{\"tau\": 0.1"), std::string::npos);
+  j = sim_core::json::parse(r.out);
+  ASSERT_EQ(j["levels"].size(), 1u);
+  EXPECT_EQ(j["levels"][0]["tau"].get<double>(), 0.1);
+  EXPECT_EQ(j["points"], 81);
+  EXPECT_EQ(j["out"], out);
   std::ifstream f(out);
   std::string line;
   std::getline(f, line);

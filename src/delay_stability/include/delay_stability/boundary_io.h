@@ -12,6 +12,7 @@
 
 #include "delay_stability/d_boundary.h"
 #include "delay_stability/delay_margin.h"
+#include "sim_core/json.h"
 
 namespace delay_stability {
 
@@ -23,12 +24,14 @@ void writeRegionsCsv(const std::string& path, const std::vector<Region>& regions
 void writeMarginCsv(const std::string& path, const std::vector<MarginPoint>& pts,
                     const std::string& x = "PY", const std::string& y = "Ppsi1");
 
-// JSON fragments: `"curves": [...], "point_count": N, "points": [{curve, kind, omega, x, y}],
-// "regions": [...]` (without braces; x, y are the two gains, as in the CSV).
-std::string boundaryJson(const std::vector<BoundaryCurve>& curves,
-                         const std::vector<Region>& regions);
-// `"points": .., "stable_at_zero": .., "stable_every_tau": .., "delay_helps": {...}`.
-std::string marginJson(const std::vector<MarginPoint>& pts, const std::vector<double>& levels);
+// JSON members (an object the tools add their own members to): "curves": [...],
+// "point_count": N, "points": [{curve, kind, omega, x, y}], "regions": [...] (x, y are the two
+// gains, as in the CSV).
+sim_core::json::Json boundaryJson(const std::vector<BoundaryCurve>& curves,
+                                  const std::vector<Region>& regions);
+// "points": .., "stable_at_zero": .., "stable_every_tau": .., "delay_helps": {...}.
+sim_core::json::Json marginJson(const std::vector<MarginPoint>& pts,
+                                const std::vector<double>& levels);
 
 // "out.csv" -> "out<suffix>" (or out + suffix when there is no .csv).
 std::string sidecarName(const std::string& out, const std::string& suffix);

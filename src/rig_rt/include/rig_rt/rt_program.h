@@ -16,13 +16,15 @@ struct ProgramOptions {
   int cpu = -1;                      // pin to this CPU, -1 = any
   std::string port_file;             // write the bound UDP port here
   double duration = 0.0;             // stop after this many seconds, 0 = run until a signal
-  bool help = false;
 };
 
-// Parses argv (arguments of the form name:=value, as roslaunch appends, are ignored). Throws
-// std::invalid_argument naming the flag.
-ProgramOptions parseOptions(int argc, char** argv);
-const char* usage();
+// The usage text (--help).
+const char* programUsage();
+
+// main(): parses argv with the suite's command-line layer (sim_core/cli.h: --flag VALUE or
+// --flag=VALUE, --help; roslaunch's NAME:=VALUE arguments are ignored; a bad option is exit 2
+// naming the flag and what is allowed) and runs the program.
+int programMain(int argc, char** argv);
 
 // Runs the program; returns its exit status (0, 1 for a runtime failure, 2 for bad options or
 // configuration). Messages on stderr.

@@ -17,6 +17,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -70,8 +71,25 @@ struct Range {
   static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
   static Range open(double lo, double hi) { return {lo, hi, true, true}; }
 
-  bool contains(double v) const;
-  std::string describe() const;  // e.g. "(0, inf)" or "[-0.6, 0.6]"
+  bool contains(double v) const {
+    if (v != v) return false;  // NaN
+    const bool above_lo = lo_open ? v > lo : v >= lo;
+    const bool below_hi = hi_open ? v < hi : v <= hi;
+    return above_lo && below_hi;
+  }
+  // e.g. "(0, inf)" or "[-0.6, 0.6]" (10 significant digits)
+  std::string describe() const {
+    return std::string(lo_open ? "(" : "[") + describeNumber(lo) + ", " + describeNumber(hi) +
+           (hi_open ? ")" : "]");
+  }
+  static std::string describeNumber(double v) {
+    if (v == std::numeric_limits<double>::infinity()) return "inf";
+    if (v == -std::numeric_limits<double>::infinity()) return "-inf";
+    std::ostringstream s;
+    s.precision(10);
+    s << v;
+    return s.str();
+  }
 };
 
 // Error in one parameter; what() names the key, the value found and what is allowed.

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sim_core/json.h"
 #include "trailer_control/closed_loop.h"
 #include "trailer_control/run_metrics.h"
 #include "trailer_control/trailer_stability.h"
@@ -101,9 +102,10 @@ struct BatchDefinition {
 
   long rows() const;
   std::string header() const;  // the CSV header line (no newline)
-  // The definition as JSON (grid or sampling) and a hash of every parameter of it (FNV-1a 64
-  // over a canonical text of both maps, the early-stop options and the definition), 16 hex.
-  std::string definitionJson() const;
+  // The definition as JSON (grid or sampling: the sidecar's "definition") and a hash of every
+  // parameter of it (FNV-1a 64 over a canonical text of both maps, the early-stop options and
+  // the definition), 16 hex.
+  sim_core::json::Json definition() const;
   std::string parameterHash() const;
 };
 
