@@ -66,9 +66,11 @@ TEST(Cli, EquilibriaRootsAndZetaMax) {
       run({"equilibria", "--params", kOs, "--speed", "15", "--steer", "0.07", "--json"});
   ASSERT_EQ(e.rc, 0) << e.err;
   EXPECT_TRUE(oneObject(e.out));
+  const sim_core::json::Json eq = sim_core::json::parse(e.out);
   std::set<std::string> types;
-  for (const auto& q : sim_core::json::parse(e.out)["equilibria"])
-    types.insert(q["type"].get<std::string>());
+  for (const auto& q : eq["equilibria"]) types.insert(q["type"].get<std::string>());
+  EXPECT_EQ(eq["model"], "pac2002");
+  ASSERT_LT(eq["principal"].get<std::size_t>(), eq["equilibria"].size());
   EXPECT_EQ(types.count("saddle"), 1u);
   EXPECT_TRUE(std::any_of(types.begin(), types.end(),
                           [](const std::string& t) { return t.rfind("stable", 0) == 0; }));
