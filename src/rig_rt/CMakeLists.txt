@@ -47,6 +47,9 @@ else()
   set(RIG_RT_TRAILER_MODEL_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../trailer_model" CACHE PATH
     "trailer_model source tree (the car-trailer model), for the simulated rig")
   set(SIM_CORE_YAML OFF)  # the YAML parameter files are no part of the rig's program
+  # The command-line layer (sim_core/cli.h: header-only, on CLI11, found in /usr/include or the
+  # sysroot) for rig_rt and rig_keygen.
+  include_directories(${RIG_RT_SIM_CORE_DIR}/include)
   find_package(Eigen3 QUIET NO_MODULE)
   if(EXISTS ${RIG_RT_SIM_CORE_DIR}/CMakeLists.txt AND NOT TARGET sim_core::sim_core)
     add_subdirectory(${RIG_RT_SIM_CORE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sim_core EXCLUDE_FROM_ALL)
