@@ -178,29 +178,8 @@ def check(name, fn, cases):
     cases.append((name, msg))
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--ws", required=True)
-    ap.add_argument("--build", required=True)
-    ap.add_argument("--devel", required=True)
-    ap.add_argument("--out", required=True, help="directory of the JUnit XML")
-    ap.add_argument("--keep", action="store_true", help="keep the temporary install")
-    a = ap.parse_args()
-    # Absolute paths: a relative one would be searched for as a bare word ("build") in every
-    # installed file, and found.
-    a.ws, a.build, a.devel = (os.path.abspath(p) for p in (a.ws, a.build, a.devel))
-    os.makedirs(a.out, exist_ok=True)
-    tmp = tempfile.mkdtemp(prefix="trailer_install_")
-    cases = []
-    prefix, err = install(a.build, tmp)
-    cases.append(("install_into_temporary_prefix", err))
-    log("install into %s: %s" % (prefix, err or "ok"))
-    if err:
-        junit(os.path.join(a.out, "install_space.xml"), "install_space", cases)
-        return 1
-    needles = sorted({os.path.join(os.path.realpath(a.ws), "src"), os.path.join(a.ws, "src"),
-                      os.path.realpath(a.build), a.build, os.path.realpath(a.devel), a.devel})
-
+def check_build_paths(prefix, needles, cases):
+    """The two cases on installed files that would name the source, build or devel tree."""
     def no_build_paths(binary):
         # catkin installs the devel space's message/cfg Python packages with their
         # __pycache__; the file name inside a .pyc only labels tracebacks.
@@ -214,6 +193,9 @@ def main():
     # Programs and libraries must not find their data through a compiled-in source path either.
     check("no_source_build_or_devel_paths_in_binaries", lambda: no_build_paths(True), cases)
 
+
+def clean_shell(a, prefix, tmp):
+    """The CleanShell of the runs: the user's PATH, a private ROS_HOME, the trees hidden."""
     path, py = user_path(a.ws)
     log("user PATH for the clean shell: %s (python3 without ROS first: %s)" % (path, py))
     home = os.path.join(tmp, "ros_home")
@@ -224,10 +206,11 @@ def main():
     log("source, build and devel trees %s" % (
         "hidden from the runs (private mount namespace)" if hidden else
         "NOT hidden (no private mount namespace here): the runs could still read them"))
-    sh = CleanShell(prefix, path, home, hidden)
-    logs = os.path.join(tmp, "logs")
-    os.makedirs(logs)
+    return CleanShell(prefix, path, home, hidden)
 
+
+def check_help(sh, logs, cases):
+    """One case per HELP_TOOLS row: --help exits 0 and prints the usage on stdout."""
     for pkg, exe, sub in HELP_TOOLS:
         def help_case(pkg=pkg, exe=exe, sub=sub):
             cmd = " ".join(["rosrun", pkg, exe] + sub + ["--help"])
@@ -240,6 +223,9 @@ def main():
         check("help_%s" % "_".join([exe.replace(".py", "")] + [s.replace("-", "_") for s in sub]),
               help_case, cases)
 
+
+def check_pngs(sh, prefix, tmp, logs, cases):
+    """The two tools' charts, written as PNG from the installed parameter files."""
     share = os.path.join(prefix, "share")
 
     def png_case(cmd, png, log_name):
@@ -265,48 +251,79 @@ def main():
         "vsc_understeer.yaml --speed 35 --linear --tau 0.05:0.3:4 --out %s.csv --png %s.png"
         % (share, zeta, zeta), zeta + ".png", "vsc_stability_zeta_curve.log"), cases)
 
+
+def sim_launch_case(sh, bag, logs):
+    """sim.launch with record:=true against a master of its own; the failure or None."""
+    from rosmaster.master import Master
+
+    master = Master(port=0)  # the OS chooses the port, as rostest does
+    master.start()
+    try:
+        deadline = time.time() + 10
+        while not master.ok() and time.time() < deadline:
+            time.sleep(0.05)
+        uri = master.uri
+        cmd = ("roslaunch --no-summary launch_configs sim.launch record:=true duration:=3 "
+               "bag:=%s" % bag)
+        r = sh.run(cmd, timeout=180, extra_env={"ROS_MASTER_URI": uri},
+                   log_path=os.path.join(logs, "sim_launch.log"))
+    finally:
+        master.stop()
+    if r.returncode != 0:
+        return "exit %d: %s\n%s" % (r.returncode, cmd, tail(r.stderr + r.stdout))
+    if not os.path.isfile(bag):
+        return "no bag at %s:\n%s" % (bag, tail(r.stdout + r.stderr))
+    return None
+
+
+def report_case(sh, bag, tmp, logs):
+    """bag_report on the bag of sim_launch_case; the failure or None."""
+    if not os.path.isfile(bag):
+        return "no bag from sim_launch_record_own_master"
+    out = os.path.join(tmp, "report")
+    cmd = "rosrun launch_configs bag_report %s --out %s --json" % (bag, out)
+    r = sh.run(cmd, timeout=300, log_path=os.path.join(logs, "bag_report.log"))
+    if r.returncode != 0:
+        return "exit %d: %s\n%s" % (r.returncode, cmd, tail(r.stderr + r.stdout))
+    s = json.loads(r.stdout.strip().splitlines()[-1])
+    if s.get("verdict") not in ("stable", "unstable", "inconclusive"):
+        return "no verdict in the summary: %r" % s
+    if not os.path.isfile(os.path.join(out, "report.md")):
+        return "no report.md in %s" % out
+    return None
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--ws", required=True)
+    ap.add_argument("--build", required=True)
+    ap.add_argument("--devel", required=True)
+    ap.add_argument("--out", required=True, help="directory of the JUnit XML")
+    ap.add_argument("--keep", action="store_true", help="keep the temporary install")
+    a = ap.parse_args()
+    # Absolute paths: a relative one would be searched for as a bare word ("build") in every
+    # installed file, and found.
+    a.ws, a.build, a.devel = (os.path.abspath(p) for p in (a.ws, a.build, a.devel))
+    os.makedirs(a.out, exist_ok=True)
+    tmp = tempfile.mkdtemp(prefix="trailer_install_")
+    cases = []
+    prefix, err = install(a.build, tmp)
+    cases.append(("install_into_temporary_prefix", err))
+    log("install into %s: %s" % (prefix, err or "ok"))
+    if err:
+        junit(os.path.join(a.out, "install_space.xml"), "install_space", cases)
+        return 1
+    needles = sorted({os.path.join(os.path.realpath(a.ws), "src"), os.path.join(a.ws, "src"),
+                      os.path.realpath(a.build), a.build, os.path.realpath(a.devel), a.devel})
+    check_build_paths(prefix, needles, cases)
+    sh = clean_shell(a, prefix, tmp)
+    logs = os.path.join(tmp, "logs")
+    os.makedirs(logs)
+    check_help(sh, logs, cases)
+    check_pngs(sh, prefix, tmp, logs, cases)
     bag = os.path.join(tmp, "run.bag")
-
-    def sim_launch():
-        from rosmaster.master import Master
-
-        master = Master(port=0)  # the OS chooses the port, as rostest does
-        master.start()
-        try:
-            deadline = time.time() + 10
-            while not master.ok() and time.time() < deadline:
-                time.sleep(0.05)
-            uri = master.uri
-            cmd = ("roslaunch --no-summary launch_configs sim.launch record:=true duration:=3 "
-                   "bag:=%s" % bag)
-            r = sh.run(cmd, timeout=180, extra_env={"ROS_MASTER_URI": uri},
-                       log_path=os.path.join(logs, "sim_launch.log"))
-        finally:
-            master.stop()
-        if r.returncode != 0:
-            return "exit %d: %s\n%s" % (r.returncode, cmd, tail(r.stderr + r.stdout))
-        if not os.path.isfile(bag):
-            return "no bag at %s:\n%s" % (bag, tail(r.stdout + r.stderr))
-        return None
-
-    check("sim_launch_record_own_master", sim_launch, cases)
-
-    def report():
-        if not os.path.isfile(bag):
-            return "no bag from sim_launch_record_own_master"
-        out = os.path.join(tmp, "report")
-        cmd = "rosrun launch_configs bag_report %s --out %s --json" % (bag, out)
-        r = sh.run(cmd, timeout=300, log_path=os.path.join(logs, "bag_report.log"))
-        if r.returncode != 0:
-            return "exit %d: %s\n%s" % (r.returncode, cmd, tail(r.stderr + r.stdout))
-        s = json.loads(r.stdout.strip().splitlines()[-1])
-        if s.get("verdict") not in ("stable", "unstable", "inconclusive"):
-            return "no verdict in the summary: %r" % s
-        if not os.path.isfile(os.path.join(out, "report.md")):
-            return "no report.md in %s" % out
-        return None
-
-    check("bag_report_on_the_bag", report, cases)
+    check("sim_launch_record_own_master", lambda: sim_launch_case(sh, bag, logs), cases)
+    check("bag_report_on_the_bag", lambda: report_case(sh, bag, tmp, logs), cases)
 
     failed = junit(os.path.join(a.out, "install_space.xml"), "install_space", cases)
     if a.keep or failed:

@@ -13,6 +13,8 @@
 - launch_param_types: every <param> with value= or command= in a .launch or .test file under
   src/ has a type= (without one roslaunch guesses: an all-digit key id "01234567" becomes the
   int 1234567).
+- function_length: no C++ or Python function under src/ or scripts/ is over 80 lines, tables
+  and the listed exceptions aside (scripts/check_function_length.py says how).
 """
 import argparse
 import os
@@ -271,6 +273,16 @@ def check_warnings(logs):
              if found else None)]
 
 
+def check_function_length(ws):
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import check_function_length as cfl
+    long_, _, errors = cfl.check(ws)
+    bad = ["%s:%d: %s has %d lines" % (rel, first, name, n) for rel, first, name, n in long_]
+    return [("functions_at_most_%d_lines" % cfl.LIMIT,
+             ("over %d lines (split them; see scripts/check_function_length.py):\n" % cfl.LIMIT +
+              "\n".join(bad + errors)) if bad or errors else None)]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--ws", required=True)
@@ -283,6 +295,7 @@ def main():
                       ("rosinstall", check_rosinstall), ("package_graph", check_package_graph),
                       ("outside_references", check_no_outside_references),
                       ("launch_param_types", check_launch_param_types),
+                      ("function_length", check_function_length),
                       ("compiler_warnings", lambda ws: check_warnings(a.build_log))):
         cases = fn(a.ws)
         for name, msg in cases:

@@ -84,58 +84,60 @@ def _pick_topic(path, topics, wanted_type, explicit, role, required):
 
 
 
-def read_run(path, state_topic=None, run_info_topic=None, min_states=MIN_STATES):
-    """Reads a run. Returns a dict:
-    path, state_topic, t (array [s]), one array per field of CarTrailerState, jackknifed (bool
-    array), command (dict t, steering_angle, state_stamp or None), run_info (dict: scenario,
-    vehicle_file, git_revision, parameters (dict) or None), warnings (list of str), topics.
-    """
-    bag = open_bag(path)
-    warnings = []
-    try:
-        try:
-            topics = bag.get_type_and_topic_info().topics
-        except Exception as e:
-            raise BagError("%s: cannot read the topic index (%s)" % (path, e))
-        kind = "car_trailer"
-        n_ct = sum(1 for i in topics.values() if i.msg_type == STATE_TYPE)
-        n_v = sum(1 for i in topics.values() if i.msg_type == VEHICLE_TYPE)
-        if (state_topic and state_topic in topics and
-                topics[state_topic].msg_type == VEHICLE_TYPE) or (not state_topic and n_ct == 0
-                                                                   and n_v > 0):
-            kind = "vehicle"
-        st = _pick_topic(path, topics, VEHICLE_TYPE if kind == "vehicle" else STATE_TYPE,
-                         state_topic, "state", True)
-        fields = VEHICLE_FIELDS if kind == "vehicle" else STATE_FIELDS
-        ri = _pick_topic(path, topics, RUN_INFO_TYPE, run_info_topic, "run_info", False)
-        cmd = _pick_topic(path, topics, COMMAND_TYPE, None, "steering_cmd", False) \
-            if sum(1 for i in topics.values() if i.msg_type == COMMAND_TYPE) == 1 else None
-        wanted = [x for x in (st, ri, cmd) if x]
-        rows, flags, bag_stamps, cmds, infos = [], [], [], [], []
-        zero_stamps = 0
-        n_read = 0
-        try:
-            for topic, msg, bt in bag.read_messages(topics=wanted):
-                n_read += 1
-                if topic == st:
-                    if msg.header.stamp.to_sec() <= 0:
-                        zero_stamps += 1
-                    rows.append([msg.header.stamp.to_sec()] + [getattr(msg, f) for f in fields])
-                    flags.append(bool(getattr(msg, "jackknifed", False)))
-                    bag_stamps.append(bt.to_sec())
-                elif topic == cmd:
-                    cmds.append((msg.header.stamp.to_sec(), msg.steering_angle,
-                                 msg.state_stamp.to_sec()))
-                elif topic == ri:
-                    infos.append(msg)
-        except BagError:
-            raise
-        except Exception as e:
-            raise BagError("%s is truncated or damaged: reading stopped after %d messages (%s: %s)"
-                           % (path, n_read, type(e).__name__, e))
-    finally:
-        bag.close()
+def _state_kind(topics, state_topic):
+    """"vehicle" (paper 003's VehicleState) or "car_trailer" (CarTrailerState) states."""
+    n_ct = sum(1 for i in topics.values() if i.msg_type == STATE_TYPE)
+    n_v = sum(1 for i in topics.values() if i.msg_type == VEHICLE_TYPE)
+    if (state_topic and state_topic in topics and
+            topics[state_topic].msg_type == VEHICLE_TYPE) or (not state_topic and n_ct == 0
+                                                               and n_v > 0):
+        return "vehicle"
+    return "car_trailer"
 
+
+def _read_messages(path, bag, state_topic, run_info_topic):
+    """The raw messages of the bag: a dict topics, kind, fields, st, ri (topics chosen), rows
+    (stamp + fields per state), flags (jackknifed), bag_stamps, cmds, infos, zero_stamps."""
+    try:
+        topics = bag.get_type_and_topic_info().topics
+    except Exception as e:
+        raise BagError("%s: cannot read the topic index (%s)" % (path, e))
+    kind = _state_kind(topics, state_topic)
+    st = _pick_topic(path, topics, VEHICLE_TYPE if kind == "vehicle" else STATE_TYPE,
+                     state_topic, "state", True)
+    fields = VEHICLE_FIELDS if kind == "vehicle" else STATE_FIELDS
+    ri = _pick_topic(path, topics, RUN_INFO_TYPE, run_info_topic, "run_info", False)
+    cmd = _pick_topic(path, topics, COMMAND_TYPE, None, "steering_cmd", False) \
+        if sum(1 for i in topics.values() if i.msg_type == COMMAND_TYPE) == 1 else None
+    wanted = [x for x in (st, ri, cmd) if x]
+    raw = {"topics": topics, "kind": kind, "fields": fields, "st": st, "ri": ri, "rows": [],
+           "flags": [], "bag_stamps": [], "cmds": [], "infos": [], "zero_stamps": 0}
+    n_read = 0
+    try:
+        for topic, msg, bt in bag.read_messages(topics=wanted):
+            n_read += 1
+            if topic == st:
+                if msg.header.stamp.to_sec() <= 0:
+                    raw["zero_stamps"] += 1
+                raw["rows"].append([msg.header.stamp.to_sec()] + [getattr(msg, f) for f in fields])
+                raw["flags"].append(bool(getattr(msg, "jackknifed", False)))
+                raw["bag_stamps"].append(bt.to_sec())
+            elif topic == cmd:
+                raw["cmds"].append((msg.header.stamp.to_sec(), msg.steering_angle,
+                                    msg.state_stamp.to_sec()))
+            elif topic == ri:
+                raw["infos"].append(msg)
+    except BagError:
+        raise
+    except Exception as e:
+        raise BagError("%s is truncated or damaged: reading stopped after %d messages (%s: %s)"
+                       % (path, n_read, type(e).__name__, e))
+    return raw
+
+
+def _usable_states(path, raw, min_states, warnings):
+    """(data, jackknifed) of the states: stamped, finite, sorted, without repeated stamps."""
+    rows, st, zero_stamps = raw["rows"], raw["st"], raw["zero_stamps"]
     if len(rows) < min_states:
         raise BagError("%s: state topic %s has %d messages, at least %d are needed"
                        % (path, st, len(rows), min_states))
@@ -143,10 +145,10 @@ def read_run(path, state_topic=None, run_info_topic=None, min_states=MIN_STATES)
     if zero_stamps == len(rows):
         # a recorder without stamps in the messages: the bag's receive times are what there is
         warnings.append("no state message has a header stamp; the bag's receive times are used")
-        data[:, 0] = np.array(bag_stamps)
+        data[:, 0] = np.array(raw["bag_stamps"])
     elif zero_stamps > 1:
         warnings.append("%d state messages have a zero header stamp" % zero_stamps)
-    jk = np.array(flags, dtype=bool)
+    jk = np.array(raw["flags"], dtype=bool)
     finite = np.all(np.isfinite(data), axis=1)
     if not np.all(finite):
         warnings.append("%d state messages with NaN/Inf were dropped" % int(np.sum(~finite)))
@@ -162,35 +164,57 @@ def read_run(path, state_topic=None, run_info_topic=None, min_states=MIN_STATES)
         raise BagError("%s: only %d usable state messages on %s, at least %d are needed"
                        % (path, data.shape[0], st, min_states))
     warnings.extend(stamp_gaps(data[:, 0]))
-    run = {"path": path, "state_topic": st, "topics": {n: (i.msg_type, i.message_count)
-                                                       for n, i in topics.items()}}
-    run["kind"] = kind
-    run["t"] = data[:, 0]
-    for k, f in enumerate(fields):
-        run[f] = data[:, k + 1]
-    run["jackknifed"] = jk
-    run["command"] = None
-    if cmds:
-        c = np.array(cmds, dtype=float)
-        run["command"] = {"t": c[:, 0], "steering_angle": c[:, 1], "state_stamp": c[:, 2]}
-    run["run_info"] = None
+    return data, jk
+
+
+def _run_info(ri, infos, warnings):
+    """The run_info dict of the last RunInfo message, or None (with a warning saying why)."""
     if ri is None:
         warnings.append("no run_info topic (%s): the run's parameters are unknown; pass "
                         "--params, --speed, --gains to get the theory" % RUN_INFO_TYPE)
-    elif not infos:
+        return None
+    if not infos:
         warnings.append("run_info topic %s has no message" % ri)
-    else:
-        m = infos[-1]
-        params = None
-        try:
-            params = yaml.safe_load(m.parameters_yaml) if m.parameters_yaml else None
-            if params is not None and not isinstance(params, dict):
-                warnings.append("run_info parameters_yaml is not a mapping; ignored")
-                params = None
-        except yaml.YAMLError as e:
-            warnings.append("run_info parameters_yaml is not valid YAML (%s); ignored" % e)
-        run["run_info"] = {"scenario": m.scenario, "vehicle_file": m.vehicle_file,
-                           "git_revision": m.git_revision, "parameters": params or {}}
+        return None
+    m = infos[-1]
+    params = None
+    try:
+        params = yaml.safe_load(m.parameters_yaml) if m.parameters_yaml else None
+        if params is not None and not isinstance(params, dict):
+            warnings.append("run_info parameters_yaml is not a mapping; ignored")
+            params = None
+    except yaml.YAMLError as e:
+        warnings.append("run_info parameters_yaml is not valid YAML (%s); ignored" % e)
+    return {"scenario": m.scenario, "vehicle_file": m.vehicle_file,
+            "git_revision": m.git_revision, "parameters": params or {}}
+
+
+def read_run(path, state_topic=None, run_info_topic=None, min_states=MIN_STATES):
+    """Reads a run. Returns a dict:
+    path, state_topic, t (array [s]), one array per field of CarTrailerState, jackknifed (bool
+    array), command (dict t, steering_angle, state_stamp or None), run_info (dict: scenario,
+    vehicle_file, git_revision, parameters (dict) or None), warnings (list of str), topics.
+    """
+    bag = open_bag(path)
+    warnings = []
+    try:
+        raw = _read_messages(path, bag, state_topic, run_info_topic)
+    finally:
+        bag.close()
+    data, jk = _usable_states(path, raw, min_states, warnings)
+    st = raw["st"]
+    run = {"path": path, "state_topic": st, "topics": {n: (i.msg_type, i.message_count)
+                                                       for n, i in raw["topics"].items()}}
+    run["kind"] = raw["kind"]
+    run["t"] = data[:, 0]
+    for k, f in enumerate(raw["fields"]):
+        run[f] = data[:, k + 1]
+    run["jackknifed"] = jk
+    run["command"] = None
+    if raw["cmds"]:
+        c = np.array(raw["cmds"], dtype=float)
+        run["command"] = {"t": c[:, 0], "steering_angle": c[:, 1], "state_stamp": c[:, 2]}
+    run["run_info"] = _run_info(raw["ri"], raw["infos"], warnings)
     run["warnings"] = warnings
     return run
 

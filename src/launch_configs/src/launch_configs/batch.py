@@ -68,82 +68,63 @@ def run_batch(folder, out_dir, overrides=None, tool=None, theory_enabled=True, p
     return {"points": points, "skipped": skipped, "charts": charts}
 
 
-def _group_chart(gi, key, pts, out_dir, tool, theory_enabled, n, ranges=None, png=None,
-                 identify=True):
-    """Chart of one group: theory (if available) and the measured points by verdict.
-    ranges: ((a, b, N), (a, b, N)) of the points' grid; the chart extends it by half a cell."""
-    veh, V, P2, tau, T_f, T_s = key
+def _chart_ranges(pts, n, ranges):
+    """(rng_y, rng_1): the chart's (a, b, n) in P_Y and P_psi1. ranges: ((a, b, N), (a, b, N))
+    of the points' grid, extended by half a cell; None: around the points."""
     py = np.array([s["parameters"]["P_Y"] for s in pts])
     p1 = np.array([s["parameters"]["P_psi1"] for s in pts])
     if ranges:
         (ya, yb, yn), (pa, pb, pn) = ranges
         hy = 0.5 * (yb - ya) / max(int(yn) - 1, 1)
         hp = 0.5 * (pb - pa) / max(int(pn) - 1, 1)
-        rng_y, rng_1 = (ya - hy, yb + hy, n), (pa - hp, pb + hp, n)
-    else:
-        span_y = max(np.ptp(py), 0.2 * max(abs(py).max(), 0.1))
-        span_1 = max(np.ptp(p1), 0.2 * max(abs(p1).max(), 1.0))
-        rng_y = (min(py.min() - 0.3 * span_y, -0.05 * span_y),
-                 max(py.max() + 0.3 * span_y, 0.05 * span_y), n)
-        rng_1 = (p1.min() - 0.3 * span_1, p1.max() + 0.3 * span_1, n)
-    info = {"index": gi, "V": V, "P_psi2": P2, "tau": tau, "T_f": T_f, "T_s": T_s,
-            "n": len(pts), "png": png or "chart_%d.png" % gi, "error": None, "agree": None}
-    chart = None
-    if theory_enabled and veh and V is not None and P2 is not None:
-        try:
-            tdir = os.path.join(out_dir, "theory_%d" % gi)
-            os.makedirs(tdir, exist_ok=True)
-            pf = theory.write_vehicle_file(dict(veh), os.path.join(tdir, "vehicle.yaml"))
-            chart = theory.chart(pf, V, P2, rng_y, rng_1, os.path.join(tdir, "chart.csv"),
-                                 tau, T_f, T_s, tool=tool)
-        except theory.TheoryError as e:
-            info["error"] = str(e)
-    elif theory_enabled:
-        info["error"] = "vehicle, V or P_psi2 unknown"
+        return (ya - hy, yb + hy, n), (pa - hp, pb + hp, n)
+    span_y = max(np.ptp(py), 0.2 * max(abs(py).max(), 0.1))
+    span_1 = max(np.ptp(p1), 0.2 * max(abs(p1).max(), 1.0))
+    rng_y = (min(py.min() - 0.3 * span_y, -0.05 * span_y),
+             max(py.max() + 0.3 * span_y, 0.05 * span_y), n)
+    rng_1 = (p1.min() - 0.3 * span_1, p1.max() + 0.3 * span_1, n)
+    return rng_y, rng_1
+
+
+def _identified_chart(pf, tdir, key, rig_pts, rng_y, rng_1, tool, info):
+    """The rig's own delay and lag, identified from all stable events of the group, and the
+    boundary with them (paper 000 Fig. 5: measured points, ideal and "real" boundary).
+    Returns (identification or None, chart or None); an error goes to info["error"]."""
+    from . import rig_ident
+
+    veh, V, P2, tau, T_f, T_s = key
     ident, chart_id = None, None
-    rig_pts = [s for s in pts if s.get("analysis_mode") == "events" and s.get("events")]
-    if identify and theory_enabled and chart is not None and rig_pts:
-        # the rig's own delay and lag, identified from all stable events of the group, and the
-        # boundary with them (paper 000 Fig. 5: measured points, ideal and "real" boundary)
-        from . import rig_ident
+    try:
+        ident = rig_ident.identify([{
+            "params_file": pf, "V": V, "T_f": T_f, "T_s": T_s, "bag": s["bag"],
+            "gains": (s["parameters"]["P_Y"], s["parameters"]["P_psi1"], P2),
+            "events": s["events"]} for s in rig_pts], tool=tool)
+        ident.pop("grids", None)
+        if ident.get("tau") is not None:
+            chart_id = theory.chart(pf, V, P2, rng_y, rng_1,
+                                    os.path.join(tdir, "chart_identified.csv"),
+                                    tau + ident["tau"], T_f, T_s, tool=tool,
+                                    T_a=ident["lag"])
+    except theory.TheoryError as e:
+        info["error"] = "identified-delay chart: %s" % e
+    return ident, chart_id
 
-        try:
-            ident = rig_ident.identify([{
-                "params_file": pf, "V": V, "T_f": T_f, "T_s": T_s, "bag": s["bag"],
-                "gains": (s["parameters"]["P_Y"], s["parameters"]["P_psi1"], P2),
-                "events": s["events"]} for s in rig_pts], tool=tool)
-            ident.pop("grids", None)
-            if ident.get("tau") is not None:
-                chart_id = theory.chart(pf, V, P2, rng_y, rng_1,
-                                        os.path.join(tdir, "chart_identified.csv"),
-                                        tau + ident["tau"], T_f, T_s, tool=tool,
-                                        T_a=ident["lag"])
-        except theory.TheoryError as e:
-            info["error"] = "identified-delay chart: %s" % e
-    info["identification"] = ident
-    if chart is not None:
-        # theory verdict at each measured point, by nearest grid cell
-        agree = 0
-        for s in pts:
-            iy = int(np.argmin(np.abs(chart["PY"] - s["parameters"]["P_Y"])))
-            i1 = int(np.argmin(np.abs(chart["Ppsi1"] - s["parameters"]["P_psi1"])))
-            th = "stable" if chart["max_re"][i1, iy] < 0 else "unstable"
-            s["theory_verdict_grid"] = th
-            agree += int(th == s["verdict"])
-        info["agree"] = agree
-    import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def _theory_agreement(chart, pts):
+    """How many points' verdicts match the theory at their nearest grid cell (each point gets
+    its theory_verdict_grid)."""
+    agree = 0
+    for s in pts:
+        iy = int(np.argmin(np.abs(chart["PY"] - s["parameters"]["P_Y"])))
+        i1 = int(np.argmin(np.abs(chart["Ppsi1"] - s["parameters"]["P_psi1"])))
+        th = "stable" if chart["max_re"][i1, iy] < 0 else "unstable"
+        s["theory_verdict_grid"] = th
+        agree += int(th == s["verdict"])
+    return agree
 
-    fig, ax = plt.subplots(figsize=(7, 5.5))
-    title = "V = %g m/s, P_psi2 = %g, tau = %g s, T_f = %g s" % (V or 0, P2 or 0, tau, T_f)
-    if chart is not None:
-        report.draw_chart(ax, chart, title)
-    else:
-        ax.set_title(title + " (no theory)")
-        ax.set_xlabel("P_Y [rad/m]")
-        ax.set_ylabel("P_psi1 [-]")
+
+def _draw_group(ax, chart, chart_id, ident, pts, rig_pts, rng_y):
+    """The boundaries and the measured points (rig events and run verdicts) on ax."""
     if chart is not None and chart.get("boundary"):
         ax.plot([], [], color="b", lw=1.5, label="boundary, ideal (no delay, no lag)")
     if chart_id is not None and chart_id.get("boundary"):
@@ -171,6 +152,49 @@ def _group_chart(gi, key, pts, out_dir, tool, theory_enabled, n, ranges=None, pn
             ax.plot([s["parameters"]["P_Y"] for s in sel],
                     [s["parameters"]["P_psi1"] for s in sel], m, color=c, ms=7, mew=2,
                     ls="none", label="%s (%d)" % (v, len(sel)))
+
+
+def _group_chart(gi, key, pts, out_dir, tool, theory_enabled, n, ranges=None, png=None,
+                 identify=True):
+    """Chart of one group: theory (if available) and the measured points by verdict.
+    ranges: ((a, b, N), (a, b, N)) of the points' grid; the chart extends it by half a cell."""
+    veh, V, P2, tau, T_f, T_s = key
+    rng_y, rng_1 = _chart_ranges(pts, n, ranges)
+    info = {"index": gi, "V": V, "P_psi2": P2, "tau": tau, "T_f": T_f, "T_s": T_s,
+            "n": len(pts), "png": png or "chart_%d.png" % gi, "error": None, "agree": None}
+    chart = None
+    if theory_enabled and veh and V is not None and P2 is not None:
+        try:
+            tdir = os.path.join(out_dir, "theory_%d" % gi)
+            os.makedirs(tdir, exist_ok=True)
+            pf = theory.write_vehicle_file(dict(veh), os.path.join(tdir, "vehicle.yaml"))
+            chart = theory.chart(pf, V, P2, rng_y, rng_1, os.path.join(tdir, "chart.csv"),
+                                 tau, T_f, T_s, tool=tool)
+        except theory.TheoryError as e:
+            info["error"] = str(e)
+    elif theory_enabled:
+        info["error"] = "vehicle, V or P_psi2 unknown"
+    ident, chart_id = None, None
+    rig_pts = [s for s in pts if s.get("analysis_mode") == "events" and s.get("events")]
+    if identify and theory_enabled and chart is not None and rig_pts:
+        ident, chart_id = _identified_chart(pf, tdir, key, rig_pts, rng_y, rng_1, tool, info)
+    info["identification"] = ident
+    if chart is not None:
+        info["agree"] = _theory_agreement(chart, pts)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 5.5))
+    title = "V = %g m/s, P_psi2 = %g, tau = %g s, T_f = %g s" % (V or 0, P2 or 0, tau, T_f)
+    if chart is not None:
+        report.draw_chart(ax, chart, title)
+    else:
+        ax.set_title(title + " (no theory)")
+        ax.set_xlabel("P_Y [rad/m]")
+        ax.set_ylabel("P_psi1 [-]")
+    _draw_group(ax, chart, chart_id, ident, pts, rig_pts, rng_y)
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(out_dir, info["png"]), dpi=110)
