@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The benchmark command: install what is missing, build (Release), run every benchmark of the
-# suite and print one table of figures with their targets. Raw outputs go to out/benchmarks/.
+# suite, print one table of figures with their targets and write it to doc/benchmarks.md (the
+# one home of the measured figures; commit it). Raw outputs go to out/benchmarks/. Arguments
+# are passed to scripts/run_benchmarks.py (--no-doc: print only; --doc FILE: write elsewhere).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$WS"
@@ -13,4 +15,4 @@ export ROS_HOME="$(mktemp -d /tmp/trailer_ws_bench.XXXXXX)"
 set +u  # ROS setup scripts read unset variables
 source "$DEVEL_DIR/setup.bash"
 set -u
-python3 "$WS/scripts/run_benchmarks.py" "$WS/out/benchmarks"
+/usr/bin/python3 "$WS/scripts/run_benchmarks.py" "$WS/out/benchmarks" "$@"

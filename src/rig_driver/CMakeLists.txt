@@ -73,7 +73,7 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_emulator_node ${PROJECT_NAM
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config doc launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # Benchmarks (Google Benchmark): decoder throughput; loopback round trip. Installed with the
 # package; scripts/run_benchmarks.sh runs them.

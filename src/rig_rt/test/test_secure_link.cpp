@@ -1,5 +1,5 @@
 // Protocol v2: the MAC test vectors (bytes and tags computed independently with Python's
-// struct/hmac/hashlib, written in rig_driver/doc/protocol.md), every single-byte flip rejected,
+// struct/hmac/hashlib, written in rig_rt/doc/protocol.md), every single-byte flip rejected,
 // the counter window's edges, session changes and their freshness proof (a replay of an earlier
 // session cannot open a session), v1/v2 mixing, and the endpoint handshake after restarts.
 #include <gtest/gtest.h>

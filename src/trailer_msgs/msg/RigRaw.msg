@@ -1,5 +1,5 @@
-# Raw readings of the 1:10 treadmill rig as its real-time controller sent them (rig_driver
-# protocol, doc/protocol.md of rig_driver), for bags that can be re-calibrated afterwards.
+# Raw readings of the 1:10 treadmill rig as its real-time controller sent them (rig link
+# protocol, rig_rt/doc/protocol.md), for bags that can be re-calibrated afterwards.
 Header header                  # stamp: the controller's sample time mapped to the ROS clock
 uint32 sequence                # measurement packet sequence number
 uint64 controller_time_us      # controller clock at the sample [us]

@@ -1,8 +1,9 @@
 // The rig_driver node: the ROS side of the treadmill rig. Publishes what the simulation plant
 // publishes (state, joint_states, odom, tf) plus rig_raw, subscribes steering_cmd, and talks to
 // the rig's real-time controller over UDP (protocol v2 with the key of ~key_file, or v1 with
-// ~allow_unauthenticated; doc/protocol.md). All decisions are made by RigDriverCore; this class
-// wires sockets, topics, services, diagnostics and reconfigure. Its main is nodes/rig_driver.cpp.
+// ~allow_unauthenticated; rig_rt/doc/protocol.md). All decisions are made by RigDriverCore;
+// this class wires sockets, topics, services, diagnostics and reconfigure. Its main is
+// nodes/rig_driver.cpp.
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>

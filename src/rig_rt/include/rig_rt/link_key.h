@@ -1,4 +1,4 @@
-// The rig link's shared secret (protocol v2, doc/protocol.md of rig_driver): 32 random bytes in
+// The rig link's shared secret (protocol v2, rig_rt/doc/protocol.md): 32 random bytes in
 // a file of their own, mode 0600. The key id, the first 4 bytes of SHA-256(key), names the key
 // on the wire and in diagnostics; the key itself is never printed or logged. libsodium.
 #pragma once

@@ -1,5 +1,5 @@
 // Wire protocol between the rig's real-time controller (rig_rt on the NI cRIO, or with its
-// simulated rig) and the ROS computer. Specification: doc/protocol.md of rig_driver (keep the
+// simulated rig) and the ROS computer. Specification: rig_rt/doc/protocol.md (keep the
 // two in step).
 //
 // UDP datagrams, one packet per datagram, little-endian, fixed layout, no padding.

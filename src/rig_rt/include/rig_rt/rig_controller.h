@@ -1,5 +1,5 @@
 // The rig's real-time controller logic (protocol v2, or v1 when allowed: rig_rt/protocol.h,
-// secure_link.h, doc/protocol.md of rig_driver). Pure logic: time [s] is passed in, no clock, no
+// secure_link.h, rig_rt/doc/protocol.md). Pure logic: time [s] is passed in, no clock, no
 // socket, no allocation after construction. Rules (the table in doc/rig_rt.md):
 // - Commands go through the link endpoint (LinkEndpoint): only an authentic command (MAC under
 //   the key) that is the newest of the PC's accepted session, or that opens a new PC session by

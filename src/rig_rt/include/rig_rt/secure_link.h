@@ -1,8 +1,8 @@
 // One end of the rig link (the driver's and the rig's, the same code): seals outgoing packets
 // and checks incoming ones, for protocol v2 (the default, with a key) or v1 (only with
 // allow_unauthenticated and no key). Counts every datagram it drops, by reason. Pure logic: no
-// clock, no socket, no allocation; randomness from libsodium. Rules (doc/protocol.md of
-// rig_driver, "Version 2"):
+// clock, no socket, no allocation; randomness from libsodium. Rules (rig_rt/doc/protocol.md,
+// "Version 2"):
 // - v2: a packet is accepted only with a valid MAC under our key and, in the peer session we
 //   accepted, a counter above the newest accepted one (SequenceTracker kMonotonic64; its
 //   64-packet history only classifies what is dropped: duplicate, late, lost).
