@@ -46,12 +46,19 @@ EXCEPTIONS = {
     # The D-subdivision boundary: split by the delay_stability change of issue 25.
     ("src/delay_stability/src/d_boundary.cpp", "assembleRegions"):
         "split by the delay_stability change",
-    # Same file, same change (d_boundary.cpp is theirs while they split it).
+    # Same file, same change (d_boundary.cpp is theirs while they split assembleRegions).
     ("src/delay_stability/src/d_boundary.cpp", "traceBoundary"):
+        "d_boundary.cpp belongs to the delay_stability change",
+    ("src/delay_stability/src/d_boundary.cpp", "arrange"):
         "d_boundary.cpp belongs to the delay_stability change",
     # trailer_batch's `submit` command: split with the CLI layer of issue 25.
     ("src/trailer_control/src/trailer_batch_cli.cpp", "batchSubmit"):
         "split by the trailer_batch CLI change",
+    # trailer_batch's flag handling and vsc_stability's command table: the hand-written
+    # parsers the CLI layer of issue 25 replaces (CLI11), in files that change is rewriting.
+    ("src/trailer_control/src/trailer_batch_cli.cpp", "runOptions"):
+        "replaced by the CLI layer change",
+    ("src/vsc_delay/src/vsc_stability_cli.cpp", "tool"): "replaced by the CLI layer change",
 }
 
 

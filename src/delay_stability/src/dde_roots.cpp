@@ -473,6 +473,31 @@ bool newtonRoot(const RankOneDde& sys, std::complex<double>& lambda, double tol,
   return o.converged;
 }
 
+namespace {
+
+// A complex estimate mu of a (near) double real root whose first root is in found: Newton,
+// deflated by found, for the partner (real, or a conjugate pair), added to found and total.
+// False when Newton does not converge.
+bool addDoubleRootPartner(const RankOneDde& sys, std::complex<double> mu, double tol,
+                          std::vector<std::complex<double>>& found, int& total, RootResult& res) {
+  NewtonOutcome o2 = newtonDeflated(sys, mu, found, tol, 60);
+  res.newton_steps += o2.steps;
+  if (!o2.converged) return false;
+  std::complex<double> l2 = o2.lambda;
+  if (std::abs(l2.imag()) <= 1e-9 * (1.0 + std::abs(l2))) {
+    l2.imag(0.0);
+    found.push_back(l2);
+    ++total;
+  } else {
+    found.push_back(l2);
+    found.push_back(std::conj(l2));
+    total += 2;
+  }
+  return true;
+}
+
+}  // namespace
+
 RootResult refineRoots(const RankOneDde& sys, const std::vector<std::complex<double>>& estimates,
                        const RootOptions& opt, int nodes) {
   // Candidates: upper half plane (conjugates follow), sorted rightmost first.
@@ -517,25 +542,9 @@ RootResult refineRoots(const RankOneDde& sys, const std::vector<std::complex<dou
     if (lam.imag() == 0.0) {
       found.push_back(lam);
       ++total;
-      if (mu.imag() != 0.0) {
-        // A complex estimate of a (near) double real root: look for the partner.
-        NewtonOutcome o2 = newtonDeflated(sys, mu, found, opt.tol, 60);
-        res.newton_steps += o2.steps;
-        if (o2.converged) {
-          cd l2 = o2.lambda;
-          if (std::abs(l2.imag()) <= 1e-9 * (1.0 + std::abs(l2))) {
-            l2.imag(0.0);
-            found.push_back(l2);
-            ++total;
-          } else {
-            found.push_back(l2);
-            found.push_back(std::conj(l2));
-            total += 2;
-          }
-        } else if (rightmostPart) {
-          ok = false;
-        }
-      }
+      if (mu.imag() != 0.0 && !addDoubleRootPartner(sys, mu, opt.tol, found, total, res) &&
+          rightmostPart)
+        ok = false;
     } else {
       if (lam.imag() < 0.0) lam = std::conj(lam);
       found.push_back(lam);

@@ -178,6 +178,12 @@ class ClosedLoop : public ::testing::Test {
     EXPECT_EQ(rec_.lockstep_timeouts, 0) << "the plant stepped on without a command";
   }
 
+  // ~check reconfigure: P_psi1 changed mid-run (and tau = 50 refused); the commands follow.
+  void checkReconfigure(double end, double P_Y, double P_psi1, double P_psi2);
+  // ~check decay: the fitted decay rate of the recorded states (rec_.m held) against the
+  // rightmost root of the linearised loop.
+  void checkDecay(double end);
+
   ros::NodeHandle nh_, pnh_;
   Recorder rec_;
   ros::Subscriber state_sub_, cmd_sub_, log_sub_, reference_sub_;
@@ -245,6 +251,63 @@ double expectedRightmost() {
   return r.max_re;
 }
 
+void ClosedLoop::checkReconfigure(double end, double P_Y, double P_psi1, double P_psi2) {
+  const double t_switch = param("~switch_time", 5.0), new_P1 = param("~new_P_psi1", 20.0);
+  runUntil(t_switch);
+  ASSERT_FALSE(rec_.jackknifed);
+  double amp_before;
+  {
+    std::lock_guard<std::mutex> l(rec_.m);
+    amp_before = std::fabs(rec_.states.back().psi2);
+  }
+  dynamic_reconfigure::Config c;
+  ASSERT_TRUE(setDouble("tau", 50.0, &c));  // > tau_max: refused, the old value stays
+  EXPECT_DOUBLE_EQ(configDouble(c, "tau"), 0.0);
+  ASSERT_TRUE(setDouble("P_psi1", new_P1, &c));
+  EXPECT_DOUBLE_EQ(configDouble(c, "P_psi1"), new_P1);
+  double t_changed;
+  {
+    std::lock_guard<std::mutex> l(rec_.m);
+    t_changed = rec_.newest;
+  }
+  runUntil(end);
+  checkAnswers(P_Y, P_psi1, P_psi2, false);
+  // Commands after the switch follow the new gains (applied before the next state).
+  std::lock_guard<std::mutex> l(rec_.m);
+  std::size_t after = 0, wrong = 0;
+  for (const auto& s : rec_.states) {
+    if (s.header.stamp.toSec() <= t_changed + 1e-9) continue;
+    const auto it = rec_.commands.find(s.header.stamp);
+    if (it == rec_.commands.end()) continue;
+    double d = -(new_P1 * s.psi1 + P_psi2 * s.psi2 + P_Y * s.Y);
+    d = std::max(-0.6, std::min(0.6, d));
+    ++after;
+    if (std::fabs(it->second.front() - d) > 1e-9) ++wrong;
+  }
+  EXPECT_GT(after, 100u);
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_TRUE(rec_.jackknifed) << "the unstable gains did not change the response; |psi2| was "
+                               << amp_before << " rad at the switch";
+}
+
+void ClosedLoop::checkDecay(double end) {
+  EXPECT_FALSE(rec_.jackknifed);
+  std::vector<double> t, psi2, Y, psi1;
+  for (const auto& s : rec_.states) {
+    t.push_back(s.header.stamp.toSec());
+    psi2.push_back(s.psi2);
+    Y.push_back(s.Y);
+    psi1.push_back(s.psi1);
+  }
+  const trailer_control::test::DecayFit f =
+      trailer_control::test::fitDecay(t, {psi2, Y, psi1}, param("~fit_from", 10.0), end, 0.5);
+  const double re = expectedRightmost();
+  ASSERT_LT(re, 0.0);
+  std::printf("decay: fitted %.5f 1/s, rightmost root %.5f 1/s (tau = %g s)\n", f.sigma, re,
+              param("trailer_controller/tau", 0.0));
+  EXPECT_NEAR(f.sigma, re, 0.05 * std::fabs(re));
+}
+
 TEST_F(ClosedLoop, Contract) {
   std::string check;
   pnh_.param<std::string>("check", check, "converge");
@@ -260,42 +323,7 @@ TEST_F(ClosedLoop, Contract) {
   const bool straight = ref_type == "straight";
 
   if (check == "reconfigure") {
-    const double t_switch = param("~switch_time", 5.0), new_P1 = param("~new_P_psi1", 20.0);
-    runUntil(t_switch);
-    ASSERT_FALSE(rec_.jackknifed);
-    double amp_before;
-    {
-      std::lock_guard<std::mutex> l(rec_.m);
-      amp_before = std::fabs(rec_.states.back().psi2);
-    }
-    dynamic_reconfigure::Config c;
-    ASSERT_TRUE(setDouble("tau", 50.0, &c));  // > tau_max: refused, the old value stays
-    EXPECT_DOUBLE_EQ(configDouble(c, "tau"), 0.0);
-    ASSERT_TRUE(setDouble("P_psi1", new_P1, &c));
-    EXPECT_DOUBLE_EQ(configDouble(c, "P_psi1"), new_P1);
-    double t_changed;
-    {
-      std::lock_guard<std::mutex> l(rec_.m);
-      t_changed = rec_.newest;
-    }
-    runUntil(end);
-    checkAnswers(P_Y, P_psi1, P_psi2, false);
-    // Commands after the switch follow the new gains (applied before the next state).
-    std::lock_guard<std::mutex> l(rec_.m);
-    std::size_t after = 0, wrong = 0;
-    for (const auto& s : rec_.states) {
-      if (s.header.stamp.toSec() <= t_changed + 1e-9) continue;
-      const auto it = rec_.commands.find(s.header.stamp);
-      if (it == rec_.commands.end()) continue;
-      double d = -(new_P1 * s.psi1 + P_psi2 * s.psi2 + P_Y * s.Y);
-      d = std::max(-0.6, std::min(0.6, d));
-      ++after;
-      if (std::fabs(it->second.front() - d) > 1e-9) ++wrong;
-    }
-    EXPECT_GT(after, 100u);
-    EXPECT_EQ(wrong, 0u);
-    EXPECT_TRUE(rec_.jackknifed) << "the unstable gains did not change the response; |psi2| was "
-                                 << amp_before << " rad at the switch";
+    checkReconfigure(end, P_Y, P_psi1, P_psi2);
     return;
   }
 
@@ -319,21 +347,7 @@ TEST_F(ClosedLoop, Contract) {
     EXPECT_TRUE(rec_.jackknifed) << "no jackknife by t = " << last.header.stamp.toSec();
     EXPECT_GT(std::fabs(last.psi2), param("trailer_plant/jackknife_limit", 1.2));
   } else if (check == "decay") {
-    EXPECT_FALSE(rec_.jackknifed);
-    std::vector<double> t, psi2, Y, psi1;
-    for (const auto& s : rec_.states) {
-      t.push_back(s.header.stamp.toSec());
-      psi2.push_back(s.psi2);
-      Y.push_back(s.Y);
-      psi1.push_back(s.psi1);
-    }
-    const trailer_control::test::DecayFit f =
-        trailer_control::test::fitDecay(t, {psi2, Y, psi1}, param("~fit_from", 10.0), end, 0.5);
-    const double re = expectedRightmost();
-    ASSERT_LT(re, 0.0);
-    std::printf("decay: fitted %.5f 1/s, rightmost root %.5f 1/s (tau = %g s)\n", f.sigma, re,
-                param("trailer_controller/tau", 0.0));
-    EXPECT_NEAR(f.sigma, re, 0.05 * std::fabs(re));
+    checkDecay(end);
   } else if (check == "lane_change") {
     const double target = param("trailer_controller/reference/Y0", 0.0) +
                           param("trailer_controller/reference/width", NAN);

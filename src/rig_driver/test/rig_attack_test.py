@@ -182,96 +182,112 @@ class RigAttack(unittest.TestCase):
             t0 = time.time()
             with self.m.lock:
                 baseline = window_max(self.m.truth_hist, t0 - 1.0, t0, lambda x: abs(x.psi2))
-            end = t0 + 8.0
-            late = list(meas_a[:200]) + [None] + list(cmds_a[:200])
-            seq = 1 << 30
-            while time.time() < end:
-                seq += 1
-                # As the rig, to the driver.
-                raw_send(rig_port, drv_port, v1_measurement(seq, 300000, 13700))
-                raw_send(rig_port, drv_port,
-                         v2_forged(b"TRGM", os.urandom(4), MEAS_V2, forged_meas_payload()))
-                raw_send(rig_port, drv_port,
-                         v2_forged(b"TRGM", key_id, MEAS_V2, forged_meas_payload()))
-                for p in sniff.between(rig_port, drv_port, MEAS_V2, n=3):
-                    raw_send(rig_port, drv_port, p)  # replayed at once
-                    raw_send(rig_port, drv_port, flipped(p))
-                # As the driver, to the rig.
-                raw_send(drv_port, rig_port, v1_command(seq, 20000))
-                raw_send(drv_port, rig_port,
-                         v2_forged(b"TRGC", key_id, CMD_V2, forged_cmd_payload()))
-                for p in sniff.between(drv_port, rig_port, CMD_V2, n=3):
-                    raw_send(drv_port, rig_port, p)
-                    raw_send(drv_port, rig_port, flipped(p))
-                if late and time.time() > t0 + 3.0:  # seconds later, 10 per round
-                    for _ in range(min(10, len(late))):
-                        p = late.pop(0)
-                        if p is None:
-                            continue
-                        if len(p) == MEAS_V2:
-                            raw_send(rig_port, drv_port, p)
-                        else:
-                            raw_send(drv_port, rig_port, p)
-                time.sleep(0.004)
+            late = self.flood(sniff, rig_port, drv_port, key_id, meas_a, cmds_a, t0)
             t1 = time.time()
             time.sleep(1.5)  # a diagnostics period after the attack
-            with self.m.lock:
-                states = [s for (t, s) in self.m.state_hist if t0 <= t <= t1]
-                diags = [d for (t, d) in self.m.diag_hist if t0 + 0.5 <= t <= t1]
-                truth_psi2 = window_max(self.m.truth_hist, t0, t1, lambda x: abs(x.psi2))
-                truth_Y = window_max(self.m.truth_hist, t0, t1, lambda x: abs(x.Y))
-                target = max(abs(v) for (t, v) in self.m.target_hist if t0 <= t <= t1)
-            print("truth |psi2| max: %.4f rad in the second before the attack, %.4f during it; "
-                  "|Y| max %.4f m; servo target max %.4f rad" % (baseline, truth_psi2, truth_Y,
-                                                                target))
-            self.assertFalse(late, "the late replay was sent")
-            self.assertGreater(len(states), 500, "the genuine state kept coming")
-            self.assertLess(max(abs(s.Y) for s in states), 0.05, "a forged Y reached state")
-            self.assertLess(max(abs(s.psi2) for s in states), 0.1, "a forged psi2 reached state")
-            self.assertLess(truth_psi2, 0.015, "the rig left the genuine loop's hold")
-            self.assertLess(truth_Y, 0.01)
-            self.assertLess(target, 0.1, "the servo followed a forged command")
-            self.assertGreater(len(diags), 3)
-            for d in diags:
-                self.assertNotEqual(d.level, DiagnosticStatus.ERROR, d.message)
-            self.assertEqual(self.m.diag_value("link up"), "True")
-            self.assertEqual(self.m.diag_value("armed"), "True")
-            self.assertEqual(diag_int(self.m, "link loss events"), before["link loss events"])
-            for k in ("bad MAC", "wrong key id", "unauthenticated (v1) packets",
-                      "replayed or old packets"):
-                self.assertGreater(diag_int(self.m, k), before[k] + 100, k)
-            self.assertEqual(diag_int(self.m, "rig sessions"), before["rig sessions"])
-
-            # Session A captured; rig_rt restarts (session B); A replayed from B's address.
-            pid = own_rig_rt_pid(self.port_file)
-            self.assertIsNotNone(pid)
-            os.kill(pid, signal.SIGKILL)
-            self.m.wait(lambda m: m.diag_value("link up") == "False", 5.0, "link lost")
-            self.m.wait(lambda m: m.diag_value("link up") == "True", 20.0, "session B")
-            with open(self.port_file) as f:
-                new_port = int(f.read())
-            time.sleep(1.2)
-            stale0 = diag_int(self.m, "stale session packets")
-            sessions0 = diag_int(self.m, "rig sessions")
-            t2 = time.time()
-            for p in meas_a:
-                raw_send(new_port, drv_port, p)
-            for p in cmds_a:  # armed commands of session A, to the new rig
-                raw_send(drv_port, new_port, p)
-            time.sleep(1.5)
-            t3 = time.time()
-            with self.m.lock:
-                seqs = [r.sequence for (t, r) in self.m.raw_hist if t >= t2]
-                target = max(abs(v) for (t, v) in self.m.target_hist if t2 <= t <= t3)
-            self.assertGreater(diag_int(self.m, "stale session packets"),
-                               stale0 + len(meas_a) // 2)
-            self.assertEqual(diag_int(self.m, "rig sessions"), sessions0)
-            self.assertEqual(self.m.diag_value("link up"), "True")
-            self.assertTrue(all(b > a for a, b in zip(seqs, seqs[1:])),
-                            "a replayed packet of session A reached rig_raw")
-            self.assertEqual(target, 0.0, "session A's armed commands moved the new rig")
+            self.check_attack_outcome(t0, t1, baseline, late, before)
+            self.replay_session_a(drv_port, meas_a, cmds_a)
         finally:
             sniff.close()
+
+    def flood(self, sniff, rig_port, drv_port, key_id, meas_a, cmds_a, t0):
+        """8 s of forged, replayed and flipped packets both ways (v1, v2 under another key id
+        and under ours, replays at once and, from 3 s on, the captured ones seconds later).
+        Returns what is left of the late replays (nothing when all were sent)."""
+        end = t0 + 8.0
+        late = list(meas_a[:200]) + [None] + list(cmds_a[:200])
+        seq = 1 << 30
+        while time.time() < end:
+            seq += 1
+            # As the rig, to the driver.
+            raw_send(rig_port, drv_port, v1_measurement(seq, 300000, 13700))
+            raw_send(rig_port, drv_port,
+                     v2_forged(b"TRGM", os.urandom(4), MEAS_V2, forged_meas_payload()))
+            raw_send(rig_port, drv_port,
+                     v2_forged(b"TRGM", key_id, MEAS_V2, forged_meas_payload()))
+            for p in sniff.between(rig_port, drv_port, MEAS_V2, n=3):
+                raw_send(rig_port, drv_port, p)  # replayed at once
+                raw_send(rig_port, drv_port, flipped(p))
+            # As the driver, to the rig.
+            raw_send(drv_port, rig_port, v1_command(seq, 20000))
+            raw_send(drv_port, rig_port,
+                     v2_forged(b"TRGC", key_id, CMD_V2, forged_cmd_payload()))
+            for p in sniff.between(drv_port, rig_port, CMD_V2, n=3):
+                raw_send(drv_port, rig_port, p)
+                raw_send(drv_port, rig_port, flipped(p))
+            if late and time.time() > t0 + 3.0:  # seconds later, 10 per round
+                for _ in range(min(10, len(late))):
+                    p = late.pop(0)
+                    if p is None:
+                        continue
+                    if len(p) == MEAS_V2:
+                        raw_send(rig_port, drv_port, p)
+                    else:
+                        raw_send(drv_port, rig_port, p)
+            time.sleep(0.004)
+        return late
+
+    def check_attack_outcome(self, t0, t1, baseline, late, before):
+        """Nothing forged reached state or the servo, the genuine link stayed up, and the
+        driver counted the attack by reason (before: its counters before the attack)."""
+        with self.m.lock:
+            states = [s for (t, s) in self.m.state_hist if t0 <= t <= t1]
+            diags = [d for (t, d) in self.m.diag_hist if t0 + 0.5 <= t <= t1]
+            truth_psi2 = window_max(self.m.truth_hist, t0, t1, lambda x: abs(x.psi2))
+            truth_Y = window_max(self.m.truth_hist, t0, t1, lambda x: abs(x.Y))
+            target = max(abs(v) for (t, v) in self.m.target_hist if t0 <= t <= t1)
+        print("truth |psi2| max: %.4f rad in the second before the attack, %.4f during it; "
+              "|Y| max %.4f m; servo target max %.4f rad" % (baseline, truth_psi2, truth_Y,
+                                                            target))
+        self.assertFalse(late, "the late replay was sent")
+        self.assertGreater(len(states), 500, "the genuine state kept coming")
+        self.assertLess(max(abs(s.Y) for s in states), 0.05, "a forged Y reached state")
+        self.assertLess(max(abs(s.psi2) for s in states), 0.1, "a forged psi2 reached state")
+        self.assertLess(truth_psi2, 0.015, "the rig left the genuine loop's hold")
+        self.assertLess(truth_Y, 0.01)
+        self.assertLess(target, 0.1, "the servo followed a forged command")
+        self.assertGreater(len(diags), 3)
+        for d in diags:
+            self.assertNotEqual(d.level, DiagnosticStatus.ERROR, d.message)
+        self.assertEqual(self.m.diag_value("link up"), "True")
+        self.assertEqual(self.m.diag_value("armed"), "True")
+        self.assertEqual(diag_int(self.m, "link loss events"), before["link loss events"])
+        for k in ("bad MAC", "wrong key id", "unauthenticated (v1) packets",
+                  "replayed or old packets"):
+            self.assertGreater(diag_int(self.m, k), before[k] + 100, k)
+        self.assertEqual(diag_int(self.m, "rig sessions"), before["rig sessions"])
+
+    def replay_session_a(self, drv_port, meas_a, cmds_a):
+        """Session A (meas_a, cmds_a captured) replayed after a rig_rt restart (session B),
+        from B's address: dropped as stale, the new rig does not move."""
+        # Session A captured; rig_rt restarts (session B); A replayed from B's address.
+        pid = own_rig_rt_pid(self.port_file)
+        self.assertIsNotNone(pid)
+        os.kill(pid, signal.SIGKILL)
+        self.m.wait(lambda m: m.diag_value("link up") == "False", 5.0, "link lost")
+        self.m.wait(lambda m: m.diag_value("link up") == "True", 20.0, "session B")
+        with open(self.port_file) as f:
+            new_port = int(f.read())
+        time.sleep(1.2)
+        stale0 = diag_int(self.m, "stale session packets")
+        sessions0 = diag_int(self.m, "rig sessions")
+        t2 = time.time()
+        for p in meas_a:
+            raw_send(new_port, drv_port, p)
+        for p in cmds_a:  # armed commands of session A, to the new rig
+            raw_send(drv_port, new_port, p)
+        time.sleep(1.5)
+        t3 = time.time()
+        with self.m.lock:
+            seqs = [r.sequence for (t, r) in self.m.raw_hist if t >= t2]
+            target = max(abs(v) for (t, v) in self.m.target_hist if t2 <= t <= t3)
+        self.assertGreater(diag_int(self.m, "stale session packets"),
+                           stale0 + len(meas_a) // 2)
+        self.assertEqual(diag_int(self.m, "rig sessions"), sessions0)
+        self.assertEqual(self.m.diag_value("link up"), "True")
+        self.assertTrue(all(b > a for a, b in zip(seqs, seqs[1:])),
+                        "a replayed packet of session A reached rig_raw")
+        self.assertEqual(target, 0.0, "session A's armed commands moved the new rig")
 
     def wrong_key(self):
         other = rospy.get_param("/other_key_id").strip()  # rig_keygen's line

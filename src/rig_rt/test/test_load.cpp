@@ -49,6 +49,41 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& err) {
   }
   return pid;
 }
+// Every measurement: the pulse in [servo_min, servo_max] (sim.conf: 1000 .. 2000 us), moving at
+// most rate [us/s] (or via neutral), neutral when not armed, and neutral with the watchdog bit
+// from timeout [s] after the echo of the last command (last_seq). e: rig_rt's stderr.
+void checkMeasurements(const std::vector<MeasurementPacket>& got, std::uint32_t last_seq,
+                       double timeout, double rate, const std::string& e) {
+  int armed = 0;
+  double t_echo = -1.0;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    const MeasurementPacket& m = got[i];
+    const double t = 1e-6 * static_cast<double>(m.controller_time_us);
+    EXPECT_GE(m.servo_pulse, 10000) << i;
+    EXPECT_LE(m.servo_pulse, 20000) << i;
+    if (!(m.status & kStatusArmed)) {
+      EXPECT_EQ(m.servo_pulse, 15000) << i;
+    }
+    if (m.status & kStatusArmed) ++armed;
+    if (i > 0 && got[i - 1].controller_time_us < m.controller_time_us) {
+      const double dt = t - 1e-6 * static_cast<double>(got[i - 1].controller_time_us);
+      const double step = 0.1 * std::abs(double(m.servo_pulse) - double(got[i - 1].servo_pulse));
+      const double from_neutral = 0.1 * std::abs(double(m.servo_pulse) - 15000.0);
+      // Allowed: the rate over dt, dt's rounding to the 1 us stamps, the 0.1 us pulse unit.
+      const double bound = rate * (dt + 1e-6) + 0.1 + 1e-9;
+      EXPECT_TRUE(step <= bound || from_neutral <= bound)
+          << i << ": " << step << " us in " << dt << " s";
+    }
+    if (t_echo < 0.0 && m.last_command_sequence == last_seq) t_echo = t;
+    if (t_echo >= 0.0 && t >= t_echo + timeout) {
+      EXPECT_EQ(m.servo_pulse, 15000) << "not neutral " << (t - t_echo) << " s after the echo";
+      EXPECT_TRUE(m.status & kStatusCmdWatchdog);
+    }
+  }
+  EXPECT_GT(armed, 100) << e;  // the loop really followed the PC under load
+  ASSERT_GE(t_echo, 0.0) << "the last command was never echoed";
+  EXPECT_GE(1e-6 * got.back().controller_time_us, t_echo + timeout + 0.2) << "ran long enough";
+}
 }  // namespace
 
 TEST(Load, ServoStaysSafeUnderCpuHog) {
@@ -119,35 +154,7 @@ TEST(Load, ServoStaysSafeUnderCpuHog) {
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << e;
   ASSERT_GT(got.size(), 500u) << e;
 
-  int armed = 0;
-  double t_echo = -1.0;
-  for (std::size_t i = 0; i < got.size(); ++i) {
-    const MeasurementPacket& m = got[i];
-    const double t = 1e-6 * static_cast<double>(m.controller_time_us);
-    EXPECT_GE(m.servo_pulse, 10000) << i;
-    EXPECT_LE(m.servo_pulse, 20000) << i;
-    if (!(m.status & kStatusArmed)) {
-      EXPECT_EQ(m.servo_pulse, 15000) << i;
-    }
-    if (m.status & kStatusArmed) ++armed;
-    if (i > 0 && got[i - 1].controller_time_us < m.controller_time_us) {
-      const double dt = t - 1e-6 * static_cast<double>(got[i - 1].controller_time_us);
-      const double step = 0.1 * std::abs(double(m.servo_pulse) - double(got[i - 1].servo_pulse));
-      const double from_neutral = 0.1 * std::abs(double(m.servo_pulse) - 15000.0);
-      // Allowed: the rate over dt, dt's rounding to the 1 us stamps, the 0.1 us pulse unit.
-      const double bound = rate * (dt + 1e-6) + 0.1 + 1e-9;
-      EXPECT_TRUE(step <= bound || from_neutral <= bound)
-          << i << ": " << step << " us in " << dt << " s";
-    }
-    if (t_echo < 0.0 && m.last_command_sequence == last_seq) t_echo = t;
-    if (t_echo >= 0.0 && t >= t_echo + timeout) {
-      EXPECT_EQ(m.servo_pulse, 15000) << "not neutral " << (t - t_echo) << " s after the echo";
-      EXPECT_TRUE(m.status & kStatusCmdWatchdog);
-    }
-  }
-  EXPECT_GT(armed, 100) << e;  // the loop really followed the PC under load
-  ASSERT_GE(t_echo, 0.0) << "the last command was never echoed";
-  EXPECT_GE(1e-6 * got.back().controller_time_us, t_echo + timeout + 0.2) << "ran long enough";
+  ASSERT_NO_FATAL_FAILURE(checkMeasurements(got, last_seq, timeout, rate, e));
   const std::size_t at = e.find("at exit (signal): ");
   ASSERT_NE(at, std::string::npos) << e;
   std::cout << "loaded (stress-ng --cpu 0, rig_rt --rt-priority 80): " << e.substr(at) << std::endl;

@@ -143,6 +143,13 @@ class Contract : public ::testing::Test {
     return "<missing>";
   }
 
+  // Steps of NodeContract, each with its own assertions (run under ASSERT_NO_FATAL_FAILURE).
+  // Reconfigure at state time t: out of range refused, in range applied (then reset).
+  void checkReconfigure(double t);
+  // After a jump back in time the controller answers, and with fresh states the diagnostics
+  // are OK with the measured delays.
+  void checkTimeJumpBack();
+
   ros::NodeHandle nh_;
   ros::Publisher clock_pub_, state_pub_;
   ros::Subscriber cmd_sub_, diag_sub_;
@@ -155,6 +162,51 @@ class Contract : public ::testing::Test {
 const double kPY = -0.5, kP1 = 2.0, kP2 = 10.0;
 double law(double Y, double psi1, double psi2, double PY = kPY) {
   return -(kP1 * psi1 + kP2 * psi2 + PY * Y);
+}
+
+void Contract::checkReconfigure(double t) {
+  // Out of range refused (the answer keeps the old value); in range applied.
+  double answered = NAN;
+  ASSERT_TRUE(reconfigure("steering_limit", 5.0, &answered));
+  EXPECT_DOUBLE_EQ(answered, 0.6);
+  ASSERT_TRUE(reconfigure("tau", 3.0, &answered));  // tau_max = 0.5 in the .test file
+  EXPECT_DOUBLE_EQ(answered, 0.0);
+  ASSERT_TRUE(reconfigure("P_Y", -1.0, &answered));
+  EXPECT_DOUBLE_EQ(answered, -1.0);
+  {
+    const auto a = send(t, 0.1, 0.0, 0.0);
+    ASSERT_EQ(a.size(), 1u);
+    EXPECT_NEAR(a[0].steering_angle, law(0.1, 0.0, 0.0, -1.0), 1e-12);
+  }
+  ASSERT_TRUE(reconfigure("P_Y", kPY, &answered));
+}
+
+void Contract::checkTimeJumpBack() {
+  // Time jumps back (a plant reset restarts at 0): the controller restarts and answers.
+  {
+    const auto a = send(0.5, 0.0, 0.0, 0.01);
+    ASSERT_EQ(a.size(), 1u);
+    EXPECT_NEAR(a[0].steering_angle, law(0.0, 0.0, 0.01), 1e-12);
+  }
+  // Keep states coming while the clock passes the diagnostics period.
+  double tt = 0.5;
+  {
+    std::lock_guard<std::mutex> l(m_);
+    diags_.clear();
+  }
+  diagnostic_msgs::DiagnosticStatus d;
+  for (int i = 0; i < 60 && d.name.empty(); ++i) {
+    tt += 0.05;
+    send(tt, 0.0, 0.0, 0.0);
+    std::lock_guard<std::mutex> l(m_);
+    for (const auto& s : diags_) {
+      if (s.level == diagnostic_msgs::DiagnosticStatus::OK) d = s;
+    }
+  }
+  ASSERT_FALSE(d.name.empty()) << "no OK diagnostics while states are fresh";
+  EXPECT_NE(value(d, "measured total delay mean [s]"), "<missing>");
+  EXPECT_NE(value(d, "loop period mean [s]"), "<missing>");
+  EXPECT_EQ(value(d, "time jumps back"), "1");
 }
 
 TEST_F(Contract, NodeContract) {
@@ -194,21 +246,8 @@ TEST_F(Contract, NodeContract) {
     ASSERT_EQ(a.size(), 1u);
     EXPECT_NEAR(a[0].steering_angle, law(0.1, 0.0, 0.0), 1e-12);
   }
-  // Reconfigure: out of range refused (the answer keeps the old value); in range applied.
-  double answered = NAN;
-  ASSERT_TRUE(reconfigure("steering_limit", 5.0, &answered));
-  EXPECT_DOUBLE_EQ(answered, 0.6);
-  ASSERT_TRUE(reconfigure("tau", 3.0, &answered));  // tau_max = 0.5 in the .test file
-  EXPECT_DOUBLE_EQ(answered, 0.0);
-  ASSERT_TRUE(reconfigure("P_Y", -1.0, &answered));
-  EXPECT_DOUBLE_EQ(answered, -1.0);
   t += 0.01;
-  {
-    const auto a = send(t, 0.1, 0.0, 0.0);
-    ASSERT_EQ(a.size(), 1u);
-    EXPECT_NEAR(a[0].steering_angle, law(0.1, 0.0, 0.0, -1.0), 1e-12);
-  }
-  ASSERT_TRUE(reconfigure("P_Y", kPY, &answered));
+  ASSERT_NO_FATAL_FAILURE(checkReconfigure(t));
   // Diagnostics while running.
   {
     const auto d = diagnostics(t);
@@ -237,34 +276,7 @@ TEST_F(Contract, NodeContract) {
     ASSERT_EQ(a.size(), 1u);
     EXPECT_NEAR(a[0].steering_angle, law(0.2, 0.0, 0.0), 1e-12);
   }
-  // Time jumps back (a plant reset restarts at 0): the controller restarts and answers.
-  {
-    const auto a = send(0.5, 0.0, 0.0, 0.01);
-    ASSERT_EQ(a.size(), 1u);
-    EXPECT_NEAR(a[0].steering_angle, law(0.0, 0.0, 0.01), 1e-12);
-  }
-  {
-    // Keep states coming while the clock passes the diagnostics period.
-    std::vector<double> ts;
-    double tt = 0.5;
-    {
-      std::lock_guard<std::mutex> l(m_);
-      diags_.clear();
-    }
-    diagnostic_msgs::DiagnosticStatus d;
-    for (int i = 0; i < 60 && d.name.empty(); ++i) {
-      tt += 0.05;
-      send(tt, 0.0, 0.0, 0.0);
-      std::lock_guard<std::mutex> l(m_);
-      for (const auto& s : diags_) {
-        if (s.level == diagnostic_msgs::DiagnosticStatus::OK) d = s;
-      }
-    }
-    ASSERT_FALSE(d.name.empty()) << "no OK diagnostics while states are fresh";
-    EXPECT_NE(value(d, "measured total delay mean [s]"), "<missing>");
-    EXPECT_NE(value(d, "loop period mean [s]"), "<missing>");
-    EXPECT_EQ(value(d, "time jumps back"), "1");
-  }
+  ASSERT_NO_FATAL_FAILURE(checkTimeJumpBack());
 }
 
 // Timer mode (controller_contract_timer.test, control_rate 50 Hz): commands come at the control

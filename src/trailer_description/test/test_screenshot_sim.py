@@ -38,6 +38,27 @@ PKG = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ARGS = None
 
 
+def text_window(car_centre, psi1):
+    """(x, y, half width, half height) [px] of the window where viz_markers puts the hitch-angle
+    text: (text_x, text_y) of base_link, from the car blob's centre (car_centre, px) and the car
+    body's geometry, at yaw psi1 [rad]."""
+    with open(os.path.join(PKG, "config", "visual_full.yaml")) as f:
+        vis = yaml.safe_load(f)
+    with open(os.path.join(rospkg.RosPack().get_path("trailer_dynamics"), "config",
+                           "car_trailer_full.yaml")) as f:
+        veh = yaml.safe_load(f)
+    with open(os.path.join(PKG, "config", "viz_car_trailer_full.yaml")) as f:
+        viz = yaml.safe_load(f)
+    scale = 100.0  # rviz/car_trailer_full.rviz, TopDownOrtho
+    body_cx = (veh["e_f"] + vis["body_front_overhang"] - veh["e_r"] -
+               vis["body_rear_overhang"]) / 2.0  # car body centre ahead of C1 [m]
+    c, s_ = math.cos(psi1), math.sin(psi1)
+    dx, dy = viz["text_x"] - body_cx, viz["text_y"]
+    tx = car_centre[0] + scale * (c * dx - s_ * dy)
+    ty = car_centre[1] - scale * (s_ * dx + c * dy)
+    return tx, ty, 200, int(0.6 * viz["text_height"] * scale)
+
+
 class SimScreenshotTest(unittest.TestCase):
 
     def test_running_plant_is_drawn(self):
@@ -102,21 +123,7 @@ class SimScreenshotTest(unittest.TestCase):
         self.assertGreater(lane_px, 0.5 * (c1 - c0) * 3, "reference lane centre line not drawn")
         self.assertGreater(white_px, 2 * 0.8 * (c1 - c0) * 3, "lane edges not drawn")
         # Text: white pixels around (text_x, text_y) of base_link.
-        with open(os.path.join(PKG, "config", "visual_full.yaml")) as f:
-            vis = yaml.safe_load(f)
-        with open(os.path.join(rospkg.RosPack().get_path("trailer_dynamics"), "config",
-                               "car_trailer_full.yaml")) as f:
-            veh = yaml.safe_load(f)
-        with open(os.path.join(PKG, "config", "viz_car_trailer_full.yaml")) as f:
-            viz = yaml.safe_load(f)
-        scale = 100.0  # rviz/car_trailer_full.rviz, TopDownOrtho
-        body_cx = (veh["e_f"] + vis["body_front_overhang"] - veh["e_r"] -
-                   vis["body_rear_overhang"]) / 2.0  # car body centre ahead of C1 [m]
-        c, s_ = math.cos(state.psi1), math.sin(state.psi1)
-        dx, dy = viz["text_x"] - body_cx, viz["text_y"]
-        tx = car[1][0] + scale * (c * dx - s_ * dy)
-        ty = car[1][1] - scale * (s_ * dx + c * dy)
-        half_w, half_h = 200, int(0.6 * viz["text_height"] * scale)
+        tx, ty, half_w, half_h = text_window(car[1], state.psi1)
         window = view[max(0, int(ty) - half_h):int(ty) + half_h,
                       max(0, int(tx) - half_w):int(tx) + half_w]
         text_px = count(window, (255, 255, 255), tol=60.0)

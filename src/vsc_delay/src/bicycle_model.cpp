@@ -138,15 +138,71 @@ EquilibriumFinder::EquilibriumFinder(const BicycleModel& model, double delta, do
   }
 }
 
+namespace {
+
+// The closed loop of EquilibriumFinder::find: the model at steering delta and speed u with the
+// feedback M_z = kv (v - v0) - kr (r - r0) (per unit yaw inertia) added to the yaw equation.
+struct FeedbackLoop {
+  const BicycleModel& model;
+  double delta, u, kv, kr, v0, r0;
+
+  Eigen::Vector2d rhs(const Eigen::Vector2d& x) const {
+    Eigen::Vector2d f = model.rhs(x, delta, u);
+    f[1] += kv * (x[0] - v0) - kr * (x[1] - r0);
+    return f;
+  }
+  Eigen::Matrix2d jacobian(const Eigen::Vector2d& x) const {
+    Eigen::Matrix2d J = model.jacobian(x, delta, u);
+    J(1, 0) += kv;
+    J(1, 1) -= kr;
+    return J;
+  }
+};
+
+// Damped Newton from x (steps limited to a few cells of size cell = (v, r)); true when it
+// converged or ends on a residual that small. scale: (v, r) scales of the tolerances.
+bool newtonEquilibrium(const FeedbackLoop& loop, Eigen::Vector2d& x, const Eigen::Vector2d& cell,
+                       const Eigen::Vector2d& scale) {
+  const double vscale = scale[0], rscale = scale[1];
+  for (int it = 0; it < 30; ++it) {
+    const Eigen::Vector2d f = loop.rhs(x);
+    const Eigen::Matrix2d J = loop.jacobian(x);
+    if (std::abs(J.determinant()) < 1e-300) break;
+    Eigen::Vector2d dx = -J.inverse() * f;
+    // damp steps larger than a few cells
+    const double lim = 3.0;
+    const double sv = std::abs(dx[0]) / (lim * cell[0] + 1e-9 * vscale);
+    const double sr = std::abs(dx[1]) / (lim * cell[1] + 1e-9 * rscale);
+    const double s = std::max({1.0, sv, sr});
+    x += dx / s;
+    if (std::abs(dx[0]) < 1e-12 * vscale && std::abs(dx[1]) < 1e-12 * rscale) return true;
+  }
+  const Eigen::Vector2d f = loop.rhs(x);
+  return std::abs(f[0]) < 1e-9 * loop.u * rscale && std::abs(f[1]) < 1e-9 * rscale * rscale;
+}
+
+// The equilibrium at x = (v, r) with its Jacobian, type and slip angles.
+Equilibrium makeEquilibrium(const FeedbackLoop& loop, const Eigen::Vector2d& x) {
+  Equilibrium e;
+  e.v = x[0];
+  e.r = x[1];
+  e.beta = std::atan(x[0] / loop.u);
+  e.J = loop.jacobian(x);
+  e.b0 = e.J.trace();
+  e.c0 = e.J.determinant();
+  e.type = classifyEquilibrium(e.J);
+  const AxleForces af = loop.model.forces(e.v, e.r, loop.delta, loop.u);
+  e.alpha_f = af.alpha_f;
+  e.alpha_r = af.alpha_r;
+  return e;
+}
+
+}  // namespace
+
 std::vector<Equilibrium> EquilibriumFinder::find(double kv, double kr, double v0, double r0) const {
   const int n = n_;
   const VscParams& p = model_.params();
   auto g = [&](int k) { return G_[k] + kv * (v_[k] - v0) - kr * (r_[k] - r0); };
-  auto full = [&](const Eigen::Vector2d& x) {
-    Eigen::Vector2d f = model_.rhs(x, delta_, u_);
-    f[1] += kv * (x[0] - v0) - kr * (x[1] - r0);
-    return f;
-  };
   std::vector<Equilibrium> out;
   const double vscale = u_, rscale = std::max(u_ / p.l(), 1e-3);
   for (int k : cells_) {
@@ -181,29 +237,8 @@ std::vector<Equilibrium> EquilibriumFinder::find(double kv, double kr, double v0
     const double cell_r = std::max({r_[k], r_[k + 1], r_[k + n], r_[k + n + 1]}) -
                           std::min({r_[k], r_[k + 1], r_[k + n], r_[k + n + 1]});
     const Eigen::Vector2d x_start = x;
-    bool ok = false;
-    for (int it = 0; it < 30; ++it) {
-      const Eigen::Vector2d f = full(x);
-      Eigen::Matrix2d J = model_.jacobian(x, delta_, u_);
-      J(1, 0) += kv;
-      J(1, 1) -= kr;
-      if (std::abs(J.determinant()) < 1e-300) break;
-      Eigen::Vector2d dx = -J.inverse() * f;
-      // damp steps larger than a few cells
-      const double lim = 3.0;
-      const double sv = std::abs(dx[0]) / (lim * cell_v + 1e-9 * vscale);
-      const double sr = std::abs(dx[1]) / (lim * cell_r + 1e-9 * rscale);
-      const double s = std::max({1.0, sv, sr});
-      x += dx / s;
-      if (std::abs(dx[0]) < 1e-12 * vscale && std::abs(dx[1]) < 1e-12 * rscale) {
-        ok = true;
-        break;
-      }
-    }
-    if (!ok) {
-      const Eigen::Vector2d f = full(x);
-      ok = std::abs(f[0]) < 1e-9 * u_ * rscale && std::abs(f[1]) < 1e-9 * rscale * rscale;
-    }
+    const FeedbackLoop loop{model_, delta_, u_, kv, kr, v0, r0};
+    const bool ok = newtonEquilibrium(loop, x, {cell_v, cell_r}, {vscale, rscale});
     if (!ok || !x.allFinite()) continue;
     // keep it only when it belongs to this neighbourhood (another cell finds the others)
     if (std::abs(x[0] - x_start[0]) > 4 * cell_v + 1e-9 * vscale ||
@@ -214,20 +249,7 @@ std::vector<Equilibrium> EquilibriumFinder::find(double kv, double kr, double v0
       if (std::abs(e.v - x[0]) < 1e-7 * vscale && std::abs(e.r - x[1]) < 1e-7 * rscale) dup = true;
     }
     if (dup) continue;
-    Equilibrium e;
-    e.v = x[0];
-    e.r = x[1];
-    e.beta = std::atan(x[0] / u_);
-    e.J = model_.jacobian(x, delta_, u_);
-    e.J(1, 0) += kv;
-    e.J(1, 1) -= kr;
-    e.b0 = e.J.trace();
-    e.c0 = e.J.determinant();
-    e.type = classifyEquilibrium(e.J);
-    const AxleForces af = model_.forces(e.v, e.r, delta_, u_);
-    e.alpha_f = af.alpha_f;
-    e.alpha_r = af.alpha_r;
-    out.push_back(e);
+    out.push_back(makeEquilibrium(loop, x));
   }
   std::sort(out.begin(), out.end(), [](const Equilibrium& x, const Equilibrium& y) {
     return x.r != y.r ? x.r < y.r : x.v < y.v;

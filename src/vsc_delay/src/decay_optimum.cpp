@@ -141,19 +141,17 @@ std::vector<DoublePair> solveDoublePair(const PlantMatrix& M, double tau, double
   return out;
 }
 
-DecayOptimum optimiseDecay(const PlantMatrix& M, double tau) {
-  if (!(tau > 0.0) || !std::isfinite(tau)) {
-    throw std::invalid_argument(
-        "optimiseDecay: the delay must be > 0 (without delay the decay rate is unbounded)");
-  }
-  DecayOptimum r;
-  r.tau_star = tauStar(M.b0(), M.c0());
-  r.formula41 = zetaMaxTripleRoot(M.b0(), M.c0(), tau);
-  auto obj = [&](const Eigen::Vector2d& k) {
-    if (!k.allFinite()) return std::numeric_limits<double>::infinity();
-    return rightmostRe(M, k[0], k[1], tau);
-  };
-  // box: the first lobe of the D-curve (zeta = 0) bounds the stable region
+namespace {
+
+// The objective of optimiseDecay: the rightmost real part at the gains k = (kv, kr).
+double decayObjective(const PlantMatrix& M, double tau, const Eigen::Vector2d& k) {
+  if (!k.allFinite()) return std::numeric_limits<double>::infinity();
+  return rightmostRe(M, k[0], k[1], tau);
+}
+
+// The best point of a 24 x 24 grid over the box of the D-curve's first lobe (zeta = 0, which
+// bounds the stable region); step: the grid's cell size.
+Eigen::Vector2d gridStart(const PlantMatrix& M, double tau, Eigen::Vector2d& step) {
   double kv_lo = 1e300, kv_hi = -1e300, kr_lo = 1e300, kr_hi = -1e300;
   for (int i = 1; i <= 400; ++i) {
     const Eigen::Vector2d k = dCurvePoint(M, tau, 1.5 * M_PI / tau * i / 400.0, 0.0);
@@ -169,14 +167,30 @@ DecayOptimum optimiseDecay(const PlantMatrix& M, double tau) {
     for (int j = 0; j < ng; ++j) {
       const Eigen::Vector2d k(kv_lo + (kv_hi - kv_lo) * (i + 0.5) / ng,
                               kr_lo + (kr_hi - kr_lo) * (j + 0.5) / ng);
-      const double f = obj(k);
+      const double f = decayObjective(M, tau, k);
       if (f < fbest) {
         fbest = f;
         best = k;
       }
     }
   }
-  const Eigen::Vector2d step((kv_hi - kv_lo) / ng, (kr_hi - kr_lo) / ng);
+  step = Eigen::Vector2d((kv_hi - kv_lo) / ng, (kr_hi - kr_lo) / ng);
+  return best;
+}
+
+}  // namespace
+
+DecayOptimum optimiseDecay(const PlantMatrix& M, double tau) {
+  if (!(tau > 0.0) || !std::isfinite(tau)) {
+    throw std::invalid_argument(
+        "optimiseDecay: the delay must be > 0 (without delay the decay rate is unbounded)");
+  }
+  DecayOptimum r;
+  r.tau_star = tauStar(M.b0(), M.c0());
+  r.formula41 = zetaMaxTripleRoot(M.b0(), M.c0(), tau);
+  auto obj = [&](const Eigen::Vector2d& k) { return decayObjective(M, tau, k); };
+  Eigen::Vector2d step;
+  const Eigen::Vector2d best = gridStart(M, tau, step);
   // Nelder-Mead (delay_stability's), restarted once with a smaller simplex: it stalls on kinks.
   auto search = [&](const Eigen::Vector2d& x0, const Eigen::Vector2d& h) {
     auto f = [&](double kv, double kr) { return obj(Eigen::Vector2d(kv, kr)); };

@@ -174,18 +174,7 @@ def fit_decay_rate(t, x, t_start=None, t_end=None, floor=None, skip_fraction=0.5
     noise = noise_level(x)
     if floor is None:
         floor = max(1e-7 * amax, 20.0 * noise)
-    peaks = find_peaks_abs(t, x, floor)
-    # start at the largest peak (before it the response is still building up), unless the
-    # largest peak is in the last third of the peaks: then the response grows, keep them all
-    if peaks:
-        k0 = int(np.argmax([p[1] for p in peaks]))
-        if k0 < (2 * len(peaks)) // 3 or len(peaks) < 3:
-            peaks = peaks[k0:]
-    # drop the leading peaks dominated by the faster roots when enough peaks remain
-    if len(peaks) >= 6:
-        lead = [p for p in peaks if p[1] > skip_fraction * peaks[0][1]]
-        if len(peaks) - len(lead) >= 3:
-            peaks = peaks[len(lead):]
+    peaks = _fit_peaks(find_peaks_abs(t, x, floor), skip_fraction)
     if len(peaks) >= 3:
         tp = np.array([p[0] for p in peaks])
         ap = np.array([p[1] for p in peaks])
@@ -202,7 +191,30 @@ def fit_decay_rate(t, x, t_start=None, t_end=None, floor=None, skip_fraction=0.5
         out["message"] = ("%s oscillates but has only %d usable peaks in the window; a longer "
                           "window is needed" % (name, len(peaks)))
         return out
-    # non-oscillatory: log-linear tail after the maximum, away from the floor and the start
+    return _fit_log_linear(t, x, floor, skip_fraction, name, out)
+
+
+def _fit_peaks(peaks, skip_fraction):
+    """The peaks the peak fit uses: from the largest one (before it the response is still
+    building up), unless the largest is in the last third of the peaks: then the response
+    grows, keep them all; then without the leading peaks dominated by the faster roots when
+    enough peaks remain."""
+    if peaks:
+        k0 = int(np.argmax([p[1] for p in peaks]))
+        if k0 < (2 * len(peaks)) // 3 or len(peaks) < 3:
+            peaks = peaks[k0:]
+    if len(peaks) >= 6:
+        lead = [p for p in peaks if p[1] > skip_fraction * peaks[0][1]]
+        if len(peaks) - len(lead) >= 3:
+            peaks = peaks[len(lead):]
+    return peaks
+
+
+def _fit_log_linear(t, x, floor, skip_fraction, name, out):
+    """fit_decay_rate of a non-oscillatory x: log-linear tail after the maximum, away from the
+    floor and the start (a growing response: from the start to the maximum)."""
+    a = np.abs(x)
+    amax = float(np.max(a))
     imax = int(np.argmax(a))
     tail = np.arange(t.size) >= imax
     use = tail & (a > floor) & (a < skip_fraction * amax)

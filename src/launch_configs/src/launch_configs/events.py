@@ -156,17 +156,45 @@ def noise_floors(t, signals, iterations=4, exclude=None):
     return floors, quiet
 
 
-def detect_onsets(t, signals, floors, t_end_limit=None):
-    """Onsets: list of dicts {t, index, kind ('start' | 'departure' | 'jump'), signal, size}
-    (size: the departure's or jump's size in floors)."""
-    t = np.asarray(t, dtype=float)
+def _jump_sizes(t, x, f):
+    """Size of the step at each sample of psi2 x (t [s]) in floors f (3-sample steps, against
+    the signal's own motion and the amplitude of the last 0.5 s)."""
+    n = t.size
+    # steps over 3 samples: the rig's filter spreads a reset over a few samples
+    d = np.zeros(n - 1)
+    d[:-2] = np.abs(x[3:] - x[:-3])
+    dt = np.diff(t)
+    dt3 = np.zeros(n - 1)
+    dt3[:-2] = t[3:] - t[:-3]
+    dt3[-2:] = dt[-2:]
+    rate = np.abs(np.diff(x)) / dt
+    # the signal's own motion: the median rate of change of the neighbours (a response
+    # moves little per sample, a reset a lot in one; a gap of lost samples is a longer
+    # step at the same rate)
+    # (41 samples: the filtered step of a reset, a few samples long, does not move it)
+    pad = np.concatenate([np.full(20, rate[0]), rate, np.full(20, rate[-1])])
+    win = np.lib.stride_tricks.sliding_window_view(pad, 41)
+    loc = np.median(win, axis=1)
+    # and against the amplitude of the last 0.5 s: a push is a sizeable step
+    amp = np.abs(x - f["base"])
+    k_back = max(1, int(round(0.5 / max(float(np.median(dt)), 1e-6))))
+    recent = np.maximum.accumulate(amp)  # placeholder replaced below
+    recent = np.array([amp[max(0, i - k_back):i + 1].max() for i in range(n)]) \
+        if n < 200000 else recent
+    j = np.zeros(n)
+    j[1:] = d / np.maximum(f["floor"] + 1.5 * loc * dt3, 0.02 * recent[:-1])
+    return j
+
+
+def _activity(t, signals, floors):
+    """(act, act_sig, jumps, jump_sig): per sample the largest deviation in floors and its
+    signal's index, and the largest jump (psi2 only) and its signal's index."""
     n = t.size
     act = np.zeros(n)  # activity: largest deviation in floors
     act_sig = np.zeros(n, dtype=int)
-    names = list(signals)
     jumps = np.zeros(n)
     jump_sig = np.zeros(n, dtype=int)
-    for k, name in enumerate(names):
+    for k, name in enumerate(signals):
         x = np.asarray(signals[name], dtype=float)
         f = floors[name]
         a = np.abs(x - f["base"]) / f["floor"]
@@ -177,32 +205,20 @@ def detect_onsets(t, signals, floors, t_end_limit=None):
         act[better] = a[better]
         act_sig[better] = k
         if n > 12 and name == "psi2":  # a push acts on the hitch angle
-            # steps over 3 samples: the rig's filter spreads a reset over a few samples
-            d = np.zeros(n - 1)
-            d[:-2] = np.abs(x[3:] - x[:-3])
-            dt = np.diff(t)
-            dt3 = np.zeros(n - 1)
-            dt3[:-2] = t[3:] - t[:-3]
-            dt3[-2:] = dt[-2:]
-            rate = np.abs(np.diff(x)) / dt
-            # the signal's own motion: the median rate of change of the neighbours (a response
-            # moves little per sample, a reset a lot in one; a gap of lost samples is a longer
-            # step at the same rate)
-            # (41 samples: the filtered step of a reset, a few samples long, does not move it)
-            pad = np.concatenate([np.full(20, rate[0]), rate, np.full(20, rate[-1])])
-            win = np.lib.stride_tricks.sliding_window_view(pad, 41)
-            loc = np.median(win, axis=1)
-            # and against the amplitude of the last 0.5 s: a push is a sizeable step
-            amp = np.abs(x - f["base"])
-            k_back = max(1, int(round(0.5 / max(float(np.median(dt)), 1e-6))))
-            recent = np.maximum.accumulate(amp)  # placeholder replaced below
-            recent = np.array([amp[max(0, i - k_back):i + 1].max() for i in range(n)]) \
-                if n < 200000 else recent
-            j = np.zeros(n)
-            j[1:] = d / np.maximum(f["floor"] + 1.5 * loc * dt3, 0.02 * recent[:-1])
+            j = _jump_sizes(t, x, f)
             better = j > jumps
             jumps[better] = j[better]
             jump_sig[better] = k
+    return act, act_sig, jumps, jump_sig
+
+
+def detect_onsets(t, signals, floors, t_end_limit=None):
+    """Onsets: list of dicts {t, index, kind ('start' | 'departure' | 'jump'), signal, size}
+    (size: the departure's or jump's size in floors)."""
+    t = np.asarray(t, dtype=float)
+    n = t.size
+    names = list(signals)
+    act, act_sig, jumps, jump_sig = _activity(t, signals, floors)
     onsets = []
     quiet_since = t[0]
     inside = False
@@ -271,8 +287,9 @@ def _decayed_end(t, x, floor, i0, i1, hold=0.5):
     return i1
 
 
-def analyse_event(t, run, floors, i0, i1, jackknife_limit=1.2, number=0, onset=None):
-    """Free response of one event on samples [i0, i1). Returns the event dict."""
+def _new_event(t, run, floors, i0, i1, number, onset):
+    """The event dict of samples [i0, i1) with its psi2 peak filled in; and the deviations from
+    the floors' bases per signal."""
     tt = t[i0:i1]
     ev = {"number": number, "onset": float(t[i0]), "kind": (onset or {}).get("kind", "start"),
           "trigger": (onset or {}).get("signal", ""), "window": [float(tt[0]), float(tt[-1])],
@@ -281,49 +298,40 @@ def analyse_event(t, run, floors, i0, i1, jackknife_limit=1.2, number=0, onset=N
           "jackknife": None, "fit_window": None, "peak_fit": None, "modal": None,
           "mode_fit": None, "peak_floors": None}
     sig = {s: run[s][i0:i1] - floors[s]["base"] for s in SIGNALS}
-    fl = floors["psi2"]["floor"]
     a2 = np.abs(sig["psi2"])
     ipk = int(np.argmax(a2))
     ev["peak_psi2"] = float(run["psi2"][i0 + ipk])
     ev["peak_time"] = float(tt[ipk] - tt[0])
-    ev["peak_floors"] = float(a2[ipk] / fl)
-    flag = run["jackknifed"][i0:i1]
-    if flag.size and flag[0]:
-        flag = None  # the flag is still set from before this event (latched): |psi2| decides
-    jk = analysis.jackknife_events(tt, run["psi2"][i0:i1], flag, jackknife_limit)
-    span = float(tt[-1] - tt[0])
-    if jk:
-        ev["jackknife"] = jk[0]
-        ev["verdict"] = "jackknife"
-        ev["reason"] = "jackknife %.2f s after the onset (%s)" % (jk[0]["t"] - tt[0],
-                                                                  jk[0]["source"])
-    # fit window: onset to the jackknife or to where the response has reached the floor
+    ev["peak_floors"] = float(a2[ipk] / floors["psi2"]["floor"])
+    return ev, sig
+
+
+def _event_windows(ev, tt, sig, floors, jk):
+    """The fit window's end index (onset to the jackknife or to where the response has reached
+    the floor); sets ev's fit_window and settling_time."""
     j_end = len(tt)
     if jk:
         j_end = max(2, int(np.searchsorted(tt, jk[0]["t"])))
-    floors_sig = {s: floors[s]["floor"] for s in SIGNALS}
-    ends = [_decayed_end(tt, sig[s], floors_sig[s], 0, j_end) for s in SIGNALS]
+    ends = [_decayed_end(tt, sig[s], floors[s]["floor"], 0, j_end) for s in SIGNALS]
     j_fit = max(ends) if not jk else j_end
     j_fit = max(j_fit, min(j_end, 10))
-    tf0, tf1 = float(tt[0]), float(tt[j_fit - 1])
-    ev["fit_window"] = [tf0, tf1]
+    ev["fit_window"] = [float(tt[0]), float(tt[j_fit - 1])]
     # settling: into max(2 % of the peak, floor), from the onset
-    band = max(analysis.SETTLING_BAND * a2[ipk], fl)
+    a2 = np.abs(sig["psi2"])
+    band = max(analysis.SETTLING_BAND * a2.max(), floors["psi2"]["floor"])
     out = np.where(a2 > band)[0]
     if out.size and out[-1] < a2.size - 1:
         ev["settling_time"] = float(tt[out[-1] + 1] - tt[0])
     elif not out.size:
         ev["settling_time"] = 0.0
-    if a2[ipk] < MIN_PEAK_FLOORS * fl and not jk:
-        ev["reason"] = ("the response peaks at |psi2| = %.3g rad, only %.1f x the noise floor "
-                        "%.3g rad: push harder (at least %.3g rad) to get a decay rate"
-                        % (a2[ipk], a2[ipk] / fl, fl, 2 * MIN_PEAK_FLOORS * fl))
-        return ev
-    if span < MIN_WINDOW and not jk:
-        ev["reason"] = ("only %.2f s recorded after this onset (until the next push or the end "
-                        "of the recording): leave at least %.1f s after each push"
-                        % (span, 2 * MIN_WINDOW))
-        return ev
+    return j_fit
+
+
+def _event_rate(ev, tt, sig, floors, j_fit):
+    """The decay rate of the event (mode fit, matrix pencil or peaks, the first good one), set
+    in ev; returns (peak fit, modal fit or None) for the verdict's reasons."""
+    fl = floors["psi2"]["floor"]
+    tf0, tf1 = ev["fit_window"]
     # peak fit on psi2: floor = the noise floor, so peaks in the noise are not fitted
     pf = analysis.fit_decay_rate(tt[:j_fit], sig["psi2"][:j_fit], floor=fl, name="psi2") \
         if j_fit >= 10 else {"rate": None, "message": "window too short"}
@@ -347,7 +355,7 @@ def analyse_event(t, run, floors, i0, i1, jackknife_limit=1.2, number=0, onset=N
             guesses.append((modal["rate"], modal["omega"] or 0.0))
         ts = tt[j_skip:j_fit] - tt[j_skip]
         mf = free_response.fit_modes(ts, [sig[s][j_skip:j_fit] for s in SIGNALS],
-                                     [floors_sig[s] for s in SIGNALS], guesses)
+                                     [floors[s]["floor"] for s in SIGNALS], guesses)
         if mf is not None:
             mf["t_from"], mf["t_to"] = float(tt[j_skip]), tf1
             ev["mode_fit"] = mf
@@ -358,13 +366,17 @@ def analyse_event(t, run, floors, i0, i1, jackknife_limit=1.2, number=0, onset=N
         ev.update(decay_rate=modal["rate"], omega=modal["omega"], rate_method="matrix pencil")
     elif pf.get("rate") is not None and (pf.get("r2") or 0) > 0.9:
         ev.update(decay_rate=pf["rate"], omega=pf.get("omega"), rate_method="peaks")
-    if jk:
-        return ev
+    return pf, modal
+
+
+def _event_verdict(ev, a2, fl, pf, modal):
+    """The verdict and its reason from the rate and the amplitudes: the peak against the end of
+    the window, both compared above the floor fl."""
     rate = ev["decay_rate"]
-    # amplitudes: the peak against the end of the window, both compared above the floor
+    tf0, tf1 = ev["fit_window"]
     tail = a2[max(0, int(0.9 * a2.size)):]
     a_end = float(np.max(tail)) if tail.size else 0.0
-    a_pk = float(a2[ipk])
+    a_pk = float(a2.max())
     if rate is not None and rate > 1e-3:
         if a_end > a_pk and a_end > fl:
             ev["verdict"], ev["reason"] = "inconclusive", (
@@ -393,6 +405,39 @@ def analyse_event(t, run, floors, i0, i1, jackknife_limit=1.2, number=0, onset=N
                             tf1 - tf0, pf.get("message") or "r^2 %.3f" % (pf.get("r2") or 0),
                             "n/a" if modal is None or modal["residual"] is None
                             else "%.3g" % modal["residual"]))
+
+
+def analyse_event(t, run, floors, i0, i1, jackknife_limit=1.2, number=0, onset=None):
+    """Free response of one event on samples [i0, i1). Returns the event dict."""
+    tt = t[i0:i1]
+    ev, sig = _new_event(t, run, floors, i0, i1, number, onset)
+    fl = floors["psi2"]["floor"]
+    a2 = np.abs(sig["psi2"])
+    flag = run["jackknifed"][i0:i1]
+    if flag.size and flag[0]:
+        flag = None  # the flag is still set from before this event (latched): |psi2| decides
+    jk = analysis.jackknife_events(tt, run["psi2"][i0:i1], flag, jackknife_limit)
+    span = float(tt[-1] - tt[0])
+    if jk:
+        ev["jackknife"] = jk[0]
+        ev["verdict"] = "jackknife"
+        ev["reason"] = "jackknife %.2f s after the onset (%s)" % (jk[0]["t"] - tt[0],
+                                                                  jk[0]["source"])
+    j_fit = _event_windows(ev, tt, sig, floors, jk)
+    a_pk = a2.max()
+    if a_pk < MIN_PEAK_FLOORS * fl and not jk:
+        ev["reason"] = ("the response peaks at |psi2| = %.3g rad, only %.1f x the noise floor "
+                        "%.3g rad: push harder (at least %.3g rad) to get a decay rate"
+                        % (a_pk, a_pk / fl, fl, 2 * MIN_PEAK_FLOORS * fl))
+        return ev
+    if span < MIN_WINDOW and not jk:
+        ev["reason"] = ("only %.2f s recorded after this onset (until the next push or the end "
+                        "of the recording): leave at least %.1f s after each push"
+                        % (span, 2 * MIN_WINDOW))
+        return ev
+    pf, modal = _event_rate(ev, tt, sig, floors, j_fit)
+    if not jk:
+        _event_verdict(ev, a2, fl, pf, modal)
     return ev
 
 

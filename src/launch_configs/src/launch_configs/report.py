@@ -46,6 +46,45 @@ def apply_overrides(params, overrides):
     return params
 
 
+def _peak_fits(run, lane, events, t_fit_end):
+    """(fits per signal, headline signal, window): the peak fits of psi2, psi1, Y on the initial
+    perturbation, or after the lane change when the perturbation gives no rate."""
+    t = run["t"]
+    t0, t1 = float(t[0]), float(t[-1])
+    fits = {}
+    for s in ("psi2", "psi1", "Y"):
+        fits[s] = analysis.fit_decay_rate(t, run[s], t_start=t0, t_end=t_fit_end, name=s)
+    head = next((s for s in ("psi2", "Y", "psi1") if fits[s]["rate"] is not None), "psi2")
+    window = "perturbation"
+    post = None
+    if lane and lane.get("duration") and fits[head]["rate"] is None:
+        # no initial perturbation: use the decay after the manoeuvre
+        tp = lane["start"] + lane["duration"]
+        if tp < t1:
+            post = {s: analysis.fit_decay_rate(t, run[s] - (lane["width"] if s == "Y" else 0.0),
+                                               t_start=tp, t_end=t1 if not events
+                                               else min(t1, events[0]["t"]), name=s)
+                    for s in ("psi2", "psi1", "Y")}
+            h2 = next((s for s in ("psi2", "Y", "psi1") if post[s]["rate"] is not None), None)
+            if h2:
+                fits, head, window = post, h2, "after the lane change"
+    return fits, head, window
+
+
+def _headline_modal(run, lane, events, t_fit_end, window):
+    """The headline rate: poles of the free response by the matrix pencil (all three signals),
+    cross-checked by the peak fits; the peak fit stands in when the pencil finds nothing."""
+    t = run["t"]
+    t0, t1 = float(t[0]), float(t[-1])
+    if window == "perturbation":
+        mw = (t0, t_fit_end)
+        sig = [run[s] for s in ("psi2", "psi1", "Y")]
+    else:
+        mw = (lane["start"] + lane["duration"], t1 if not events else min(t1, events[0]["t"]))
+        sig = [run["psi2"], run["psi1"], run["Y"] - lane["width"]]
+    return analysis.modal_fit_auto(t, sig, mw[0], mw[1])
+
+
 def analyse(run, params):
     """Decay-rate fits, settling times, jackknife events, verdict. Returns a summary dict."""
     t = run["t"]
@@ -65,32 +104,8 @@ def analyse(run, params):
     t_fit_end = t_pert_end
     if events:
         t_fit_end = min(t_fit_end, events[0]["t"])
-    fits = {}
-    for s in ("psi2", "psi1", "Y"):
-        fits[s] = analysis.fit_decay_rate(t, run[s], t_start=t0, t_end=t_fit_end, name=s)
-    head = next((s for s in ("psi2", "Y", "psi1") if fits[s]["rate"] is not None), "psi2")
-    window = "perturbation"
-    post = None
-    if lane and lane.get("duration") and fits[head]["rate"] is None:
-        # no initial perturbation: use the decay after the manoeuvre
-        tp = lane["start"] + lane["duration"]
-        if tp < t1:
-            post = {s: analysis.fit_decay_rate(t, run[s] - (lane["width"] if s == "Y" else 0.0),
-                                               t_start=tp, t_end=t1 if not events
-                                               else min(t1, events[0]["t"]), name=s)
-                    for s in ("psi2", "psi1", "Y")}
-            h2 = next((s for s in ("psi2", "Y", "psi1") if post[s]["rate"] is not None), None)
-            if h2:
-                fits, head, window = post, h2, "after the lane change"
-    # the headline rate: poles of the free response by the matrix pencil (all three signals),
-    # cross-checked by the peak fits; the peak fit stands in when the pencil finds nothing
-    if window == "perturbation":
-        mw = (t0, t_fit_end)
-        sig = [run[s] for s in ("psi2", "psi1", "Y")]
-    else:
-        mw = (lane["start"] + lane["duration"], t1 if not events else min(t1, events[0]["t"]))
-        sig = [run["psi2"], run["psi1"], run["Y"] - lane["width"]]
-    modal = analysis.modal_fit_auto(t, sig, mw[0], mw[1])
+    fits, head, window = _peak_fits(run, lane, events, t_fit_end)
+    modal = _headline_modal(run, lane, events, t_fit_end, window)
     use_modal = modal["rate"] is not None and modal["residual"] is not None and \
         modal["residual"] < 0.05
     head_fit = fits[head]
@@ -332,7 +347,8 @@ def _f(v, fmt="%.4g"):
     return "n/a" if v is None else fmt % v
 
 
-def write_markdown(summary, path, figures):
+def _md_header(summary):
+    """The report's title and its table of the run (bag, vehicle, parameters)."""
     p = summary["parameters"]
     L = []
     L.append("# Run report: %s\n" % os.path.basename(summary["bag"]))
@@ -353,7 +369,13 @@ def write_markdown(summary, path, figures):
     L.append("| delay tau, filter T_f, sample T_s | %s s, %s s, %s s |" % (
         _f(p["tau"]), _f(p["T_f"]), _f(p["T_s"])))
     L.append("")
-    L.append("## Result\n")
+    return L
+
+
+def _md_result(summary):
+    """The Result section: verdict, rate, settling, peak, jackknifes, lane change, poles, the rig
+    events and the peak fits."""
+    L = ["## Result\n"]
     L.append("**Verdict: %s** (%s).\n" % (summary["verdict"], summary["verdict_reason"]))
     L.append("- fitted decay rate (%s, %s window): %s 1/s" % (
         summary["fit_signal"], summary["fit_window"], _f(summary["decay_rate"])))
@@ -397,7 +419,12 @@ def write_markdown(summary, path, figures):
             s, _f(f["rate"]), f["method"] or f["message"], f["points"], _f(f["r2"], "%.6f"),
             "n/a" if f["t_from"] is None else "%.2f ... %.2f" % (f["t_from"], f["t_to"]),
             _f(f["omega"])))
-    L.append("\n## Theory (linearised closed loop, same parameters)\n")
+    return L
+
+
+def _md_theory(summary):
+    """The Theory section: rightmost roots and the comparison with the measured rate."""
+    L = ["\n## Theory (linearised closed loop, same parameters)\n"]
     th = summary.get("theory")
     if th:
         L.append("- rightmost root real part: %.6g 1/s -> %s; theoretical decay rate %.6g 1/s"
@@ -413,6 +440,11 @@ def write_markdown(summary, path, figures):
             L.append("\nchart not drawn: %s" % th["chart_error"])
     else:
         L.append(summary.get("theory_error", "theory not computed"))
+    return L
+
+
+def write_markdown(summary, path, figures):
+    L = _md_header(summary) + _md_result(summary) + _md_theory(summary)
     L.append("\n## Figures\n")
     for title, fname in figures:
         L.append("### %s\n\n![%s](%s)\n" % (title, title, fname))

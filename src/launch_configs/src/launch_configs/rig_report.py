@@ -135,7 +135,6 @@ def markdown(summary):
                  _f(es["median_rate"]), _f(es["rate_min"]), _f(es["rate_max"]),
                  _f(es["rate_spread"]), _f(es["median_peak_psi2"], "%.3g"),
                  _f(es["median_settling_time"], "%.2f")))
-    thi = summary.get("theory_identified")
     th = summary.get("theory")
     L.append("| # | onset [s] | kind | verdict | decay rate [1/s] | omega [rad/s] | method | "
              "vs theory (ideal) | vs theory (identified) | peak psi2 [rad] | settling [s] | "
@@ -151,6 +150,14 @@ def markdown(summary):
             e["number"], e["onset"] - t0, e["kind"], e["verdict"], _f(e["decay_rate"]),
             _f(e["omega"], "%.3g"), e["rate_method"] or "-", ideal, ident, e["peak_psi2"],
             _f(e["settling_time"], "%.2f"), e["reason"]))
+    L.extend(_md_latency(summary))
+    L.extend(_md_identification(summary))
+    return L
+
+
+def _md_latency(summary):
+    """Lines of the loop latency section."""
+    L = []
     lat = summary.get("latency") or {}
     L.append("\n## Loop latency (from the bag)\n")
     c = lat.get("controller")
@@ -166,6 +173,14 @@ def markdown(summary):
     if a:
         L.append("- state stamp -> recorder: median %.3f ms, p99 %.3f ms" % (
             1e3 * a["median"], 1e3 * a["p99"]))
+    return L
+
+
+def _md_identification(summary):
+    """Lines of the identified delay and lag section."""
+    L = []
+    thi = summary.get("theory_identified")
+    th = summary.get("theory")
     idf = summary.get("identification")
     L.append("\n## Effective delay and actuator lag (identified)\n")
     if not idf or idf.get("tau") is None:

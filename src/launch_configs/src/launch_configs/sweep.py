@@ -146,6 +146,12 @@ def run_sweep(out_dir, py_range, ppsi1_range, fixed, jobs=1, timeout=600, keep_b
         n = max(61, 4 * max(int(py_range[2]), int(ppsi1_range[2])))
         info = batch._group_chart(0, key, groups[key], out_dir, tool, theory_enabled, min(n, 201),
                                   ranges=(py_range, ppsi1_range), png="sweep.png")
+    _write_sweep(out_dir, points, results, failures, fixed, py_range, ppsi1_range, info, t0)
+    return {"points": len(points), "results": results, "failures": failures, "chart": info}
+
+
+def _write_sweep(out_dir, points, results, failures, fixed, py_range, ppsi1_range, info, t0):
+    """sweep.csv (one row per simulated point) and sweep.md (summary, chart, failures)."""
     with open(os.path.join(out_dir, "sweep.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["P_Y", "P_psi1", "verdict", "decay_rate", "peak_hitch_angle", "jackknife",
@@ -171,7 +177,6 @@ def run_sweep(out_dir, py_range, ppsi1_range, fixed, jobs=1, timeout=600, keep_b
         L.append("- %s failed: %s" % (name, msg))
     with open(os.path.join(out_dir, "sweep.md"), "w") as f:
         f.write("\n".join(L) + "\n")
-    return {"points": len(points), "results": results, "failures": failures, "chart": info}
 
 
 def batch_tool():
