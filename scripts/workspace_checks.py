@@ -16,6 +16,8 @@
 - core_ros_free (with --build): no `*_core` library and no library of sim_core, delay_stability
   or trailer_model links ${catkin_LIBRARIES} or a ROS library or includes ros/...; each
   violation names the target (scripts/check_core_ros_free.py; the rule: doc/architecture.md).
+- function_length: no C++ or Python function under src/ or scripts/ is over 80 lines, tables
+  and the listed exceptions aside (scripts/check_function_length.py says how).
 """
 import argparse
 import os
@@ -288,6 +290,14 @@ def check_core_ros_free(ws, build):
         msg = ("%d violations of 'core means ROS-free' (doc/architecture.md):\n" % len(bad) +
                "\n".join("%s: %s" % v for v in bad))
     return [("core_libraries_ros_free", msg)]
+def check_function_length(ws):
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import check_function_length as cfl
+    long_, _, errors = cfl.check(ws)
+    bad = ["%s:%d: %s has %d lines" % (rel, first, name, n) for rel, first, name, n in long_]
+    return [("functions_at_most_%d_lines" % cfl.LIMIT,
+             ("over %d lines (split them; see scripts/check_function_length.py):\n" % cfl.LIMIT +
+              "\n".join(bad + errors)) if bad or errors else None)]
 
 
 def main():
@@ -304,6 +314,7 @@ def main():
                       ("outside_references", check_no_outside_references),
                       ("launch_param_types", check_launch_param_types),
                       ("core_ros_free", lambda ws: check_core_ros_free(ws, a.build)),
+                      ("function_length", check_function_length),
                       ("compiler_warnings", lambda ws: check_warnings(a.build_log))):
         cases = fn(a.ws)
         for name, msg in cases:
