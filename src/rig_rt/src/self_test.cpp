@@ -110,6 +110,11 @@ std::vector<SelfTest::Check> SelfTest::checks() const {
     v.push_back({"inputs", false, "no successful read: nothing to check"});
     return v;
   }
+  inputChecks(v);
+  return v;
+}
+
+void SelfTest::inputChecks(std::vector<Check>& v) const {
   // Rotary sensors.
   const char* names[2] = {"psi1 (car yaw)", "psi2 (hitch angle)"};
   const long cpr = std::lround(c_.angle_counts_per_rev);
@@ -162,7 +167,6 @@ std::vector<SelfTest::Check> SelfTest::checks() const {
   bit("servo fault", servo_fault_, "the servo driver reports a fault");
   bit("encoder fault", encoder_fault_, "the encoder reports an error");
   bit("angle fault", angle_fault_, "a rotary sensor reports an error");
-  return v;
 }
 
 bool SelfTest::passed() const {

@@ -629,6 +629,7 @@ int cmdMarginChartTool(const Args& a, std::ostream& out, std::ostream& err) {
   return cmdMarginChart(a, setup(a), out, err);
 }
 
+// function-length: table -- one entry per vsc_stability command (name, usage, flags, function)
 const sim_core::cli::Tool& tool() {
   static const sim_core::cli::Tool t = [] {
     sim_core::cli::Tool t;

@@ -52,6 +52,8 @@ class SelfTest {
   std::string report(const std::string& hal_name, bool servo_limp) const;
 
  private:
+  void inputChecks(std::vector<Check>& v) const;  // angles, belt, encoder, fault bits
+
   SelfTestConfig c_;
   long reads_ = 0, failed_ = 0, stale_ = 0;
   std::int32_t first_error_ = 0;
