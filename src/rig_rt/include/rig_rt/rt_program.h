@@ -16,7 +16,7 @@ struct ProgramOptions {
   int cpu = -1;                      // pin to this CPU, -1 = any
   std::string port_file;             // write the bound UDP port here
   double duration = 0.0;             // stop after this many seconds, 0 = run until a signal
-  bool selftest = false;  // --selftest: read the inputs with the servo limp, report
+  bool selftest = false;             // --selftest: read the inputs with the servo limp, report
 };
 
 // The usage text (--help).
