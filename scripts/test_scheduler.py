@@ -255,7 +255,10 @@ def main():
     sys.stderr.write("test_scheduler: tier %s, %d tests (%d parallel, %d at a time; %d serial)"
                      "\n" % (a.tier, len(jobs), n_par, a.jobs, len(jobs) - n_par))
     t0 = time.monotonic()
-    run_all(jobs, a.jobs, log_dir, a.results, dict(os.environ))
+    # One BLAS thread per test process: the tests already fill the cores, and OpenBLAS threads
+    # that spin beside other tests only burn CPU (numpy, scipy in bag_report and the checks).
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
+    run_all(jobs, a.jobs, log_dir, a.results, env)
     write_timing(jobs, os.path.join(a.results, "timing.tsv"))
     print_slowest(jobs, time.monotonic() - t0)
     return 1 if any(j["rc"] != 0 for j in jobs) else 0
