@@ -28,6 +28,7 @@ add_library(${PROJECT_NAME}
   src/eigenvalues.cpp
   src/grid_axis.cpp
   src/max_re_minimiser.cpp
+  src/multi_delay_analysis.cpp
   src/multi_delay_dde.cpp
   src/parallel_for.cpp
   src/sampled_spectrum.cpp
@@ -63,4 +64,6 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_d_subdivision ${PROJECT_NAME} gtest_main)
   catkin_add_gtest(test_multi_delay_dde test/test_multi_delay_dde.cpp)
   target_link_libraries(test_multi_delay_dde ${PROJECT_NAME} gtest_main)
+  catkin_add_gtest(test_multi_delay_analysis test/test_multi_delay_analysis.cpp)
+  target_link_libraries(test_multi_delay_analysis ${PROJECT_NAME} gtest_main)
 endif()
