@@ -64,6 +64,48 @@ std::string where(const CurvePoint& p) {
   return s.str();
 }
 
+// Segments p-q and a-b cross (proper or touching).
+bool crosses(double px, double py, double qx, double qy, const CurvePoint& a,
+             const CurvePoint& b) {
+  const auto orient = [](double ax, double ay, double bx, double by, double cx, double cy) {
+    const double v = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+    return (v > 0.0) - (v < 0.0);
+  };
+  const int o1 = orient(px, py, qx, qy, a.x, a.y), o2 = orient(px, py, qx, qy, b.x, b.y);
+  const int o3 = orient(a.x, a.y, b.x, b.y, px, py), o4 = orient(a.x, a.y, b.x, b.y, qx, qy);
+  return o1 != o2 && o3 != o4;
+}
+
+// Completeness against the chart: wherever two neighbouring chart cells differ in unstable
+// roots, some traced curve crosses the segment between them. Returns the edges checked.
+int expectChartAgrees(const DdeFamily& f, const GainWindow& w,
+                      const std::vector<BoundaryCurve>& curves, int n) {
+  // cells strictly inside the window (the curves end on its edges)
+  const double ex = 1e-3 * (w.x_hi - w.x_lo), ey = 1e-3 * (w.y_hi - w.y_lo);
+  const GridAxis ax{w.x_lo + ex, w.x_hi - ex, n}, ay{w.y_lo + ey, w.y_hi - ey, n};
+  FamilyChartOptions o;
+  o.threads = 2;
+  const auto cells = familyChart(f, ax, ay, o);
+  int checked = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int d = 0; d < 2; ++d) {
+        const int i2 = i + (d == 0), j2 = j + (d == 1);
+        if (i2 >= n || j2 >= n) continue;
+        const FamilyChartCell &p = cells[i * n + j], &q = cells[i2 * n + j2];
+        if (p.unstable_roots == q.unstable_roots) continue;
+        ++checked;
+        bool hit = false;
+        for (const BoundaryCurve& c : curves)
+          for (std::size_t k = 1; k < c.points.size() && !hit; ++k)
+            hit = crosses(p.x, p.y, q.x, q.y, c.points[k - 1], c.points[k]);
+        EXPECT_TRUE(hit) << "no traced curve between (" << p.x << ", " << p.y << ") with "
+                         << p.unstable_roots << " and (" << q.x << ", " << q.y << ") with "
+                         << q.unstable_roots << " unstable roots";
+      }
+  return checked;
+}
+
 }  // namespace
 
 // ------------------------------------------------------------------ chart
@@ -177,9 +219,8 @@ TEST(FamilyBoundary, ScalarHopfCurveAndStaticLineInTheGainPlane) {
                                        GridAxis{p.y - ny, p.y + ny, 2});
         const int right = cells[0].unstable_roots, left = cells[3].unstable_roots;
         EXPECT_EQ(std::abs(left - right), 2) << where(p);
-        if (c.unstable_side != 0) {
-          EXPECT_EQ(left > right, c.unstable_side > 0) << where(p);
-        }
+        ASSERT_NE(c.unstable_side, 0);
+        EXPECT_EQ(left > right, c.unstable_side > 0) << where(p);
       }
     } else {
       ++stat;
@@ -242,6 +283,7 @@ TEST(FamilyBoundary, ClosedCurveFromTheSeedScan) {
   }
   EXPECT_EQ(hopf, 1);
   EXPECT_EQ(arcs, 4);
+  EXPECT_GT(expectChartAgrees(f, w, curves, 16), 10);
 }
 
 // (a, tau) plane, b = -2: Hopf points at w = sqrt(b^2 - a^2), w tau = arccos(-a / b) + 2 pi k.
@@ -272,6 +314,82 @@ TEST(FamilyBoundary, DelayAxisCopies) {
     EXPECT_EQ(ks.count(1), copies ? 1u : 0u);
     EXPECT_EQ(st.copies, copies ? 1 : 0);
   }
+}
+
+// Two delays on the axes: x' = -x(t - tau1) - x(t - tau2). At lambda = i w,
+// e^{-i w tau1} + e^{-i w tau2} = -i w: the real parts give w tau2 = pi -+ w tau1 (mod 2 pi); only
+// w tau2 = pi - w tau1 leaves sin(w tau1) + sin(w tau2) = 2 sin(w tau1) = w. So every Hopf point
+// has w = 2 sin(w tau1) = 2 sin(w tau2) and w (tau1 + tau2) = pi (mod 2 pi); there is no static
+// branch (D(0) = 2).
+TEST(FamilyBoundary, TwoDelayAxes) {
+  const DdeFamily f = [](double t1, double t2) {
+    MultiDelayDde s;
+    s.A0 = Eigen::MatrixXd::Zero(1, 1);
+    DelayTerm a, b;
+    a.tau = t1;
+    a.A = Eigen::MatrixXd::Constant(1, 1, -1.0);
+    b.tau = t2;
+    b.A = Eigen::MatrixXd::Constant(1, 1, -1.0);
+    s.terms = {a, b};
+    return s;
+  };
+  const GainWindow w{0.1, 6.0, 0.1, 6.0};
+  FamilyBoundaryOptions o;
+  o.scan = 10;
+  o.x_is_delay = o.y_is_delay = true;
+  const auto curves = familyBoundary(f, w, o);
+  ASSERT_GE(curves.size(), 2u);
+  long n = 0;
+  for (const BoundaryCurve& c : curves) {
+    EXPECT_EQ(c.kind, CrossingKind::kHopf);
+    for (const CurvePoint& p : c.points) {
+      ++n;
+      EXPECT_NEAR(p.omega, 2.0 * std::sin(p.omega * p.x), 1e-9) << where(p);
+      EXPECT_NEAR(p.omega, 2.0 * std::sin(p.omega * p.y), 1e-9) << where(p);
+      const double k = (p.omega * (p.x + p.y) - M_PI) / (2.0 * M_PI);
+      EXPECT_NEAR(k, std::round(k), 1e-9) << where(p);
+    }
+  }
+  EXPECT_GT(n, 50);
+  EXPECT_GT(expectChartAgrees(f, w, curves, 20), 10);
+}
+
+// A 2-state system, the parameters inside the delayed matrix and the undelayed one:
+// x1' = x2, x2' = -c x2 - k x1(t - tau), D = lambda^2 + c lambda + k e^{-lambda tau}. At i w:
+// k cos(w tau) = w^2, k sin(w tau) = c w, so k = w^2 / cos(w tau), c = w tan(w tau); static:
+// k = 0.
+TEST(FamilyBoundary, TwoStateClosedForm) {
+  const double tau = 0.5;
+  const DdeFamily f = [&](double k, double c) {
+    MultiDelayDde s;
+    s.A0 = (Eigen::MatrixXd(2, 2) << 0.0, 1.0, 0.0, -c).finished();
+    DelayTerm t;
+    t.tau = tau;
+    t.B = (Eigen::MatrixXd(2, 1) << 0.0, -k).finished();
+    t.C = (Eigen::MatrixXd(1, 2) << 1.0, 0.0).finished();
+    s.terms = {t};
+    return s;
+  };
+  const GainWindow w{-1.0, 3.0, 0.1, 3.0};
+  FamilyBoundaryOptions o;
+  o.scan = 10;
+  const auto curves = familyBoundary(f, w, o);
+  int hopf = 0, stat = 0;
+  for (const BoundaryCurve& c : curves) {
+    for (const CurvePoint& p : c.points) {
+      if (c.kind == CrossingKind::kStatic) {
+        EXPECT_NEAR(p.x, 0.0, 1e-12) << where(p);
+        continue;
+      }
+      const double wt = p.omega * tau;
+      EXPECT_NEAR(p.x, p.omega * p.omega / std::cos(wt), 1e-9 * (1.0 + p.x)) << where(p);
+      EXPECT_NEAR(p.y, p.omega * std::tan(wt), 1e-9 * (1.0 + p.y)) << where(p);
+    }
+    (c.kind == CrossingKind::kStatic ? stat : hopf) += 1;
+  }
+  EXPECT_EQ(hopf, 1);
+  EXPECT_EQ(stat, 1);
+  EXPECT_GT(expectChartAgrees(f, w, curves, 16), 10);
 }
 
 TEST(FamilyBoundary, RejectsBadInput) {
