@@ -368,12 +368,14 @@ std::vector<BoundaryCurve> familyBoundary(const DdeFamily& f, const GainWindow& 
   validateWindow(w);
   if (!f) fail("familyBoundary: no system family given");
   if (opt.scan < 2 || opt.scan > 1000)
-    fail("familyBoundary: scan = " + std::to_string(opt.scan) + " points per axis, allowed 2..1000");
+    fail("familyBoundary: scan = " + std::to_string(opt.scan) +
+         " points per axis, allowed 2..1000");
   if (!(opt.step > 0.0) || !(opt.max_step >= opt.step) || !(opt.min_step > 0.0) ||
       !(opt.min_step <= opt.step) || !(opt.max_turn > 0.0) || !(opt.residual_tol > 0.0) ||
       opt.max_points < 2 || !(opt.omega_max >= 0.0))
-    fail("familyBoundary: bad options (need 0 < min_step <= step <= max_step, max_turn > 0, "
-         "residual_tol > 0, max_points >= 2, omega_max >= 0)");
+    fail(
+        "familyBoundary: bad options (need 0 < min_step <= step <= max_step, max_turn > 0, "
+        "residual_tol > 0, max_points >= 2, omega_max >= 0)");
   FamilyBoundaryStats local;
   FamilyBoundaryStats& st = stats ? *stats : local;
   st = FamilyBoundaryStats();
@@ -507,10 +509,10 @@ std::vector<BoundaryCurve> familyBoundary(const DdeFamily& f, const GainWindow& 
     // Copies tau + 2 pi k / omega: the first point of every run of shifted points inside.
     double om_hi = 0.0;
     for (const auto& v : pts) om_hi = std::max(om_hi, tr.pw(v));
-    const int kx = opt.x_is_delay ? static_cast<int>(std::ceil((w.x_hi - w.x_lo) * om_hi / kTwoPi))
-                                  : 0;
-    const int ky = opt.y_is_delay ? static_cast<int>(std::ceil((w.y_hi - w.y_lo) * om_hi / kTwoPi))
-                                  : 0;
+    const int kx =
+        opt.x_is_delay ? static_cast<int>(std::ceil((w.x_hi - w.x_lo) * om_hi / kTwoPi)) : 0;
+    const int ky =
+        opt.y_is_delay ? static_cast<int>(std::ceil((w.y_hi - w.y_lo) * om_hi / kTwoPi)) : 0;
     for (int a = -kx; a <= kx; ++a)
       for (int b = -ky; b <= ky; ++b) {
         if (a == 0 && b == 0) continue;
@@ -719,7 +721,8 @@ FamilyMarginResult familyDelayMargin(const MultiDelayDde& sys, const std::vector
   res.omega = res.crossings.front().omega;
   res.method = "crossing (unverified)";
   if (!opt.verify) return res;
-  const MultiDelayResult below = rightmostRoots(m.withTau(res.tau_margin * (1.0 - 1e-4)), opt.roots);
+  const MultiDelayResult below =
+      rightmostRoots(m.withTau(res.tau_margin * (1.0 - 1e-4)), opt.roots);
   const MultiDelayResult on = rightmostRoots(m.withTau(res.tau_margin), opt.roots);
   bool hit = false;
   for (const cd& z : on.roots)

@@ -65,8 +65,7 @@ std::string where(const CurvePoint& p) {
 }
 
 // Segments p-q and a-b cross (proper or touching).
-bool crosses(double px, double py, double qx, double qy, const CurvePoint& a,
-             const CurvePoint& b) {
+bool crosses(double px, double py, double qx, double qy, const CurvePoint& a, const CurvePoint& b) {
   const auto orient = [](double ax, double ay, double bx, double by, double cx, double cy) {
     const double v = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
     return (v > 0.0) - (v < 0.0);
@@ -215,8 +214,8 @@ TEST(FamilyBoundary, ScalarHopfCurveAndStaticLineInTheGainPlane) {
         const double tx = c.points[i + 1].x - c.points[i - 1].x,
                      ty = c.points[i + 1].y - c.points[i - 1].y, tn = std::hypot(tx, ty);
         const double nx = -ty / tn * 1e-3, ny = tx / tn * 1e-3;
-        const auto cells = familyChart(f, GridAxis{p.x - nx, p.x + nx, 2},
-                                       GridAxis{p.y - ny, p.y + ny, 2});
+        const auto cells =
+            familyChart(f, GridAxis{p.x - nx, p.x + nx, 2}, GridAxis{p.y - ny, p.y + ny, 2});
         const int right = cells[0].unstable_roots, left = cells[3].unstable_roots;
         EXPECT_EQ(std::abs(left - right), 2) << where(p);
         ASSERT_NE(c.unstable_side, 0);

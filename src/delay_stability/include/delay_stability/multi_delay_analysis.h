@@ -55,9 +55,9 @@ using DdeFamily = std::function<MultiDelayDde(double x, double y)>;
 // ---------------------------------------------------------------- chart
 struct FamilyChartCell {
   double x = 0.0, y = 0.0;
-  double max_re = 0.0;    // real part of the rightmost root [1/s]
+  double max_re = 0.0;     // real part of the rightmost root [1/s]
   int unstable_roots = 0;  // roots with Re > 1e-9 (all of them: count is raised until one is not)
-  double omega = 0.0;     // |imaginary part| of the rightmost root [rad/s], >= 0
+  double omega = 0.0;      // |imaginary part| of the rightmost root [rad/s], >= 0
   bool converged = false;  // rightmostRoots' convergence flag
 };
 
@@ -78,28 +78,28 @@ void writeFamilyChartCsv(const std::string& path, const std::vector<FamilyChartC
 
 // ---------------------------------------------------------------- boundary
 struct FamilyBoundaryOptions {
-  int scan = 24;             // seed scan: scan x scan points over the window (>= 2)
-  bool x_is_delay = false;   // D is 2 pi / omega-periodic in x: add the copies x + 2 pi k / omega
-  bool y_is_delay = false;   // the same for y
-  double step = 0.01;        // first continuation step, relative to the window (scaled units)
-  double max_step = 0.04;    // largest step
-  double min_step = 1e-6;    // smallest step before a branch is given up
-  double max_turn = 0.15;    // largest tangent turn per step [rad] (else the step is halved)
+  int scan = 24;            // seed scan: scan x scan points over the window (>= 2)
+  bool x_is_delay = false;  // D is 2 pi / omega-periodic in x: add the copies x + 2 pi k / omega
+  bool y_is_delay = false;  // the same for y
+  double step = 0.01;       // first continuation step, relative to the window (scaled units)
+  double max_step = 0.04;   // largest step
+  double min_step = 1e-6;   // smallest step before a branch is given up
+  double max_turn = 0.15;   // largest tangent turn per step [rad] (else the step is halved)
   double residual_tol = 1e-10;  // largest relativeResidual of a returned point
   int max_points = 4000;        // per branch (each direction)
-  double omega_max = 0.0;   // 0: ||A_0|| + sum ||A_k|| at the scan's points (times 1.5)
-  int threads = 1;          // the seed scan's rightmostRoots
-  ProgressFn progress;      // seed scan progress (points)
-  MultiDelayOptions roots;  // for the seed scan
+  double omega_max = 0.0;       // 0: ||A_0|| + sum ||A_k|| at the scan's points (times 1.5)
+  int threads = 1;              // the seed scan's rightmostRoots
+  ProgressFn progress;          // seed scan progress (points)
+  MultiDelayOptions roots;      // for the seed scan
 };
 
 struct FamilyBoundaryStats {
-  long evaluations = 0;      // determinant evaluations
+  long evaluations = 0;                  // determinant evaluations
   int seeds_static = 0, seeds_hopf = 0;  // seeds found by the scan
   int curves_static = 0, curves_hopf = 0, copies = 0;
-  int rejected_points = 0;   // Newton failures or residual above residual_tol
+  int rejected_points = 0;               // Newton failures or residual above residual_tol
   bool static_identically_zero = false;  // lambda = 0 is a root at every scan point
-  double omega_max = 0.0;    // [rad/s]
+  double omega_max = 0.0;                // [rad/s]
 };
 
 // Curves clipped to the window (BoundaryCurve of d_boundary.h: kind kStatic (omega 0) or kHopf,
@@ -147,7 +147,7 @@ FamilyMarginResult familyDelayMargin(const MultiDelayDde& sys, const std::vector
 
 struct FamilyMarginChartOptions {
   int threads = 1;
-  ProgressFn progress;  // points
+  ProgressFn progress;         // points
   FamilyMarginOptions margin;  // verify defaults to false here (see familyMarginChart)
   FamilyMarginChartOptions() { margin.verify = false; }
 };
