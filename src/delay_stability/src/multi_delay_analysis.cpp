@@ -362,11 +362,9 @@ cd normalisedCharacteristic(const MultiDelayDde& sys, cd lambda) {
   return Eigen::PartialPivLU<Eigen::MatrixXcd>(M).determinant() / scale;
 }
 
-std::vector<BoundaryCurve> familyBoundary(const DdeFamily& f, const GainWindow& w,
-                                          const FamilyBoundaryOptions& opt,
-                                          FamilyBoundaryStats* stats) {
-  validateWindow(w);
-  if (!f) fail("familyBoundary: no system family given");
+namespace {
+
+void validateBoundaryOptions(const FamilyBoundaryOptions& opt) {
   if (opt.scan < 2 || opt.scan > 1000)
     fail("familyBoundary: scan = " + std::to_string(opt.scan) +
          " points per axis, allowed 2..1000");
@@ -376,157 +374,207 @@ std::vector<BoundaryCurve> familyBoundary(const DdeFamily& f, const GainWindow& 
     fail(
         "familyBoundary: bad options (need 0 < min_step <= step <= max_step, max_turn > 0, "
         "residual_tol > 0, max_points >= 2, omega_max >= 0)");
-  FamilyBoundaryStats local;
-  FamilyBoundaryStats& st = stats ? *stats : local;
-  st = FamilyBoundaryStats();
-  Tracer tr{f, w, opt, st};
+}
 
-  // Seed scan: roots and D(0) at the scan points (x outermost).
-  const int n = opt.scan;
-  const GridAxis ax{w.x_lo, w.x_hi, n}, ay{w.y_lo, w.y_hi, n};
-  std::vector<MultiDelayResult> roots(static_cast<std::size_t>(n) * n);
-  std::vector<double> d0(roots.size());
-  std::vector<double> bound(roots.size());
+int unstableCount(const MultiDelayResult& r) {
+  int c = 0;
+  for (const cd& z : r.roots) c += z.real() > kUnstable;
+  return c;
+}
+
+// The seed scan: roots, D(0) and the frequency bound at the scan points (x outermost).
+struct Scan {
+  int n = 0;
+  GridAxis ax, ay;
+  std::vector<MultiDelayResult> roots;
+  std::vector<double> d0, bound;
+  std::size_t index(int i, int j) const { return static_cast<std::size_t>(i) * n + j; }
+};
+
+Scan seedScan(const DdeFamily& f, const GainWindow& w, const FamilyBoundaryOptions& opt) {
+  Scan sc;
+  sc.n = opt.scan;
+  sc.ax = GridAxis{w.x_lo, w.x_hi, sc.n};
+  sc.ay = GridAxis{w.y_lo, w.y_hi, sc.n};
+  sc.roots.resize(static_cast<std::size_t>(sc.n) * sc.n);
+  sc.d0.resize(sc.roots.size());
+  sc.bound.resize(sc.roots.size());
   parallelFor(
-      n, opt.threads,
+      sc.n, opt.threads,
       [&](long i) {
-        for (int j = 0; j < n; ++j) {
-          const std::size_t k = static_cast<std::size_t>(i) * n + j;
-          const MultiDelayDde s = at(f, ax.at(static_cast<int>(i)), ay.at(j));
-          roots[k] = allUnstable(s, opt.roots);
-          d0[k] = normalisedCharacteristic(s, 0.0).real();
+        for (int j = 0; j < sc.n; ++j) {
+          const std::size_t k = sc.index(static_cast<int>(i), j);
+          const MultiDelayDde s = at(f, sc.ax.at(static_cast<int>(i)), sc.ay.at(j));
+          sc.roots[k] = allUnstable(s, opt.roots);
+          sc.d0[k] = normalisedCharacteristic(s, 0.0).real();
           double b = s.A0.norm();
           for (const DelayTerm& t : s.terms) b += termMatrix(t).norm();
-          bound[k] = b;
+          sc.bound[k] = b;
         }
       },
-      opt.progress, n);
-  st.omega_max =
-      opt.omega_max > 0.0 ? opt.omega_max : 1.5 * *std::max_element(bound.begin(), bound.end());
-  if (!(st.omega_max > 0.0)) st.omega_max = 1.0;
-  tr.Ws = st.omega_max;
-  const auto count = [&](std::size_t k) {
-    int c = 0;
-    for (const cd& z : roots[k].roots) c += z.real() > kUnstable;
-    return c;
-  };
-  st.static_identically_zero =
-      std::all_of(d0.begin(), d0.end(), [](double v) { return std::abs(v) < 1e-14; });
+      opt.progress, sc.n);
+  return sc;
+}
 
-  const auto scaled = [&](double x, double y, double om) {
-    return Eigen::Vector3d(om / tr.Ws, (x - w.x_lo) / (w.x_hi - w.x_lo),
-                           (y - w.y_lo) / (w.y_hi - w.y_lo));
-  };
+// The scan edge (i, j) -> (i + 1, j) (dir 0, y fixed) or (i, j) -> (i, j + 1) (dir 1, x fixed).
+struct Edge {
+  std::size_t ka = 0, kb = 0;
+  double xa = 0.0, ya = 0.0, xb = 0.0, yb = 0.0;
+  int fixed = 1;  // scaled coordinate held on the edge
+  double x(double s) const { return xa + s * (xb - xa); }
+  double y(double s) const { return ya + s * (yb - ya); }
+};
+
+Eigen::Vector3d scaled(const Tracer& tr, double x, double y, double om) {
+  return Eigen::Vector3d(om / tr.Ws, (x - tr.w.x_lo) / (tr.w.x_hi - tr.w.x_lo),
+                         (y - tr.w.y_lo) / (tr.w.y_hi - tr.w.y_lo));
+}
+
+// Static seed: a sign change of D(0) along the edge.
+void staticSeed(const Tracer& tr, const Scan& sc, const Edge& e, std::vector<Seed>& seeds) {
+  const double da = sc.d0[e.ka], db = sc.d0[e.kb];
+  if (!(da == 0.0 || da * db < 0.0)) return;
+  const double s = da == 0.0 ? 0.0 : da / (da - db);
+  Eigen::Vector3d v = scaled(tr, e.x(s), e.y(s), 0.0);
+  if (!tr.solveFixed(v, e.fixed, v[e.fixed], false)) return;
+  v[0] = 0.0;
+  seeds.push_back({v, false, false});
+  ++tr.st.seeds_static;
+}
+
+// Hopf seed: the unstable count differs along the edge; 7 bisections on the count, then Newton
+// from the complex roots nearest the axis.
+void hopfSeed(const Tracer& tr, const Scan& sc, const Edge& e, std::vector<Seed>& seeds) {
+  const int ca = unstableCount(sc.roots[e.ka]);
+  if (ca == unstableCount(sc.roots[e.kb])) return;
+  double sa = 0.0, sb = 1.0;
+  MultiDelayResult rb = sc.roots[e.kb];
+  for (int b = 0; b < 7; ++b) {
+    const double sm = 0.5 * (sa + sb);
+    MultiDelayResult r = allUnstable(at(tr.f, e.x(sm), e.y(sm)), tr.opt.roots);
+    if (unstableCount(r) == ca) {
+      sa = sm;
+    } else {
+      sb = sm;
+      rb = std::move(r);
+    }
+  }
+  std::vector<cd> cand;
+  for (const cd& z : rb.roots)
+    if (z.imag() > 1e-6 * (1.0 + std::abs(z))) cand.push_back(z);
+  std::sort(cand.begin(), cand.end(),
+            [](const cd& p, const cd& q) { return std::abs(p.real()) < std::abs(q.real()); });
+  if (cand.size() > 3) cand.resize(3);
+  const double sm = 0.5 * (sa + sb);
+  for (const cd& z : cand) {
+    Eigen::Vector3d v = scaled(tr, e.x(sm), e.y(sm), z.imag());
+    if (tr.solveFixed(v, e.fixed, v[e.fixed], true) && v[0] > 0.0) {
+      seeds.push_back({v, true, false});
+      ++tr.st.seeds_hopf;
+      return;
+    }
+  }
+}
+
+std::vector<Seed> scanSeeds(const Tracer& tr, const Scan& sc) {
   std::vector<Seed> seeds;
-  // Edges of the scan grid: (i, j) -> (i + 1, j) (y fixed) and (i, j) -> (i, j + 1) (x fixed).
+  const int n = sc.n;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
       for (int dir = 0; dir < 2; ++dir) {
         const int i2 = i + (dir == 0), j2 = j + (dir == 1);
         if (i2 >= n || j2 >= n) continue;
-        const std::size_t ka = static_cast<std::size_t>(i) * n + j,
-                          kb = static_cast<std::size_t>(i2) * n + j2;
-        const double xa = ax.at(i), ya = ay.at(j), xb = ax.at(i2), yb = ay.at(j2);
-        const int fixed = dir == 0 ? 2 : 1;  // scaled coordinate held on this edge
-        // static: a sign change of D(0)
-        if (!st.static_identically_zero && (d0[ka] == 0.0 || d0[ka] * d0[kb] < 0.0)) {
-          double s = d0[ka] == 0.0 ? 0.0 : d0[ka] / (d0[ka] - d0[kb]);
-          Eigen::Vector3d v = scaled(xa + s * (xb - xa), ya + s * (yb - ya), 0.0);
-          if (tr.solveFixed(v, fixed, v[fixed], false)) {
-            v[0] = 0.0;
-            seeds.push_back({v, false, false});
-            ++st.seeds_static;
-          }
-        }
-        // Hopf: the unstable count differs; bisect on the count, then start at the root
-        // nearest the axis
-        const int ca = count(ka);
-        if (ca == count(kb)) continue;
-        double sa = 0.0, sb = 1.0;
-        MultiDelayResult rb = roots[kb];
-        for (int b = 0; b < 7; ++b) {
-          const double sm = 0.5 * (sa + sb);
-          const MultiDelayResult r =
-              allUnstable(at(f, xa + sm * (xb - xa), ya + sm * (yb - ya)), opt.roots);
-          int cm = 0;
-          for (const cd& z : r.roots) cm += z.real() > kUnstable;
-          if (cm == ca) {
-            sa = sm;
-          } else {
-            sb = sm;
-            rb = r;
-          }
-        }
-        std::vector<cd> cand;
-        for (const cd& z : rb.roots)
-          if (z.imag() > 1e-6 * (1.0 + std::abs(z))) cand.push_back(z);
-        std::sort(cand.begin(), cand.end(),
-                  [](const cd& p, const cd& q) { return std::abs(p.real()) < std::abs(q.real()); });
-        if (cand.size() > 3) cand.resize(3);
-        const double sm = 0.5 * (sa + sb);
-        for (const cd& z : cand) {
-          Eigen::Vector3d v = scaled(xa + sm * (xb - xa), ya + sm * (yb - ya), z.imag());
-          if (tr.solveFixed(v, fixed, v[fixed], true) && v[0] > 0.0) {
-            seeds.push_back({v, true, false});
-            ++st.seeds_hopf;
-            break;
-          }
-        }
+        const Edge e{sc.index(i, j), sc.index(i2, j2), sc.ax.at(i),     sc.ay.at(j),
+                     sc.ax.at(i2),   sc.ay.at(j2),     dir == 0 ? 2 : 1};
+        if (!tr.st.static_identically_zero) staticSeed(tr, sc, e, seeds);
+        hopfSeed(tr, sc, e, seeds);
       }
+  return seeds;
+}
 
-  // Trace the seeds (and the copies of delay axes, which are added as seeds).
+BoundaryCurve toCurve(const Tracer& tr, const std::vector<Eigen::Vector3d>& pts, bool hopf) {
+  BoundaryCurve c;
+  c.kind = hopf ? CrossingKind::kHopf : CrossingKind::kStatic;
+  c.crossing_roots = hopf ? 2 : 1;
+  for (const Eigen::Vector3d& v : pts)
+    c.points.push_back({hopf ? tr.pw(v) : 0.0, tr.px(v), tr.py(v)});
+  // unstable side from a few points
+  int plus = 0, minus = 0;
+  const std::size_t stride = std::max<std::size_t>(1, pts.size() / 4);
+  for (std::size_t i = 0; i + 1 < pts.size(); i += stride) {
+    const int s = tr.side(pts[i], pts[i + 1], hopf);
+    plus += s > 0;
+    minus += s < 0;
+  }
+  c.unstable_side = plus > 0 && minus == 0 ? 1 : (minus > 0 && plus == 0 ? -1 : 0);
+  return c;
+}
+
+// Copies tau + 2 pi k / omega of a Hopf curve on the delay axes: the first point of every run of
+// shifted points inside the window becomes a seed.
+void copySeeds(const Tracer& tr, const std::vector<Eigen::Vector3d>& pts,
+               std::vector<Seed>& seeds) {
+  const GainWindow& w = tr.w;
+  double om_hi = 0.0;
+  for (const auto& v : pts) om_hi = std::max(om_hi, tr.pw(v));
+  const int kx =
+      tr.opt.x_is_delay ? static_cast<int>(std::ceil((w.x_hi - w.x_lo) * om_hi / kTwoPi)) : 0;
+  const int ky =
+      tr.opt.y_is_delay ? static_cast<int>(std::ceil((w.y_hi - w.y_lo) * om_hi / kTwoPi)) : 0;
+  for (int a = -kx; a <= kx; ++a)
+    for (int b = -ky; b <= ky; ++b) {
+      if (a == 0 && b == 0) continue;
+      bool prev = false;
+      for (const auto& v : pts) {
+        const double om = tr.pw(v);
+        Eigen::Vector3d s = v;
+        s[1] += a * kTwoPi / om / (w.x_hi - w.x_lo);
+        s[2] += b * kTwoPi / om / (w.y_hi - w.y_lo);
+        const bool in = Tracer::inside(s);
+        if (in && !prev && tr.residualOk(s, true)) seeds.push_back({s, true, true});
+        prev = in;
+      }
+    }
+}
+
+}  // namespace
+
+std::vector<BoundaryCurve> familyBoundary(const DdeFamily& f, const GainWindow& w,
+                                          const FamilyBoundaryOptions& opt,
+                                          FamilyBoundaryStats* stats) {
+  validateWindow(w);
+  if (!f) fail("familyBoundary: no system family given");
+  validateBoundaryOptions(opt);
+  FamilyBoundaryStats local;
+  FamilyBoundaryStats& st = stats ? *stats : local;
+  st = FamilyBoundaryStats();
+  Tracer tr{f, w, opt, st};
+  const Scan sc = seedScan(f, w, opt);
+  st.omega_max = opt.omega_max > 0.0 ? opt.omega_max
+                                     : 1.5 * *std::max_element(sc.bound.begin(), sc.bound.end());
+  if (!(st.omega_max > 0.0)) st.omega_max = 1.0;
+  tr.Ws = st.omega_max;
+  st.static_identically_zero =
+      std::all_of(sc.d0.begin(), sc.d0.end(), [](double v) { return std::abs(v) < 1e-14; });
+  std::vector<Seed> seeds = scanSeeds(tr, sc);
+  // Trace the seeds (the copies on delay axes are added as seeds).
   std::vector<BoundaryCurve> out;
   std::vector<std::vector<Eigen::Vector3d>> traced;
-  const double dup = 3e-3;
+  const double dup = 3e-3;  // a seed this close (scaled) to a traced curve lies on it
   for (std::size_t q = 0; q < seeds.size(); ++q) {
     const Seed sd = seeds[q];
     if (!Tracer::inside(sd.v) || onTraced(traced, sd.v, dup)) continue;
     std::vector<Eigen::Vector3d> pts = tr.curve(sd.v, sd.hopf);
     traced.push_back(pts);
     if (pts.size() < 2) continue;
-    BoundaryCurve c;
-    c.kind = sd.hopf ? CrossingKind::kHopf : CrossingKind::kStatic;
-    c.crossing_roots = sd.hopf ? 2 : 1;
-    for (const Eigen::Vector3d& v : pts)
-      c.points.push_back({sd.hopf ? tr.pw(v) : 0.0, tr.px(v), tr.py(v)});
-    // unstable side from a few points
-    int plus = 0, minus = 0;
-    const std::size_t stride = std::max<std::size_t>(1, pts.size() / 4);
-    for (std::size_t i = 0; i + 1 < pts.size(); i += stride) {
-      const int s = tr.side(pts[i], pts[i + 1], sd.hopf);
-      plus += s > 0;
-      minus += s < 0;
-    }
-    c.unstable_side = plus > 0 && minus == 0 ? 1 : (minus > 0 && plus == 0 ? -1 : 0);
+    out.push_back(toCurve(tr, pts, sd.hopf));
     if (sd.hopf) {
       ++st.curves_hopf;
-      if (sd.copy) ++st.copies;
+      st.copies += sd.copy;
     } else {
       ++st.curves_static;
     }
-    out.push_back(std::move(c));
-    if (!sd.hopf || !(opt.x_is_delay || opt.y_is_delay)) continue;
-    // Copies tau + 2 pi k / omega: the first point of every run of shifted points inside.
-    double om_hi = 0.0;
-    for (const auto& v : pts) om_hi = std::max(om_hi, tr.pw(v));
-    const int kx =
-        opt.x_is_delay ? static_cast<int>(std::ceil((w.x_hi - w.x_lo) * om_hi / kTwoPi)) : 0;
-    const int ky =
-        opt.y_is_delay ? static_cast<int>(std::ceil((w.y_hi - w.y_lo) * om_hi / kTwoPi)) : 0;
-    for (int a = -kx; a <= kx; ++a)
-      for (int b = -ky; b <= ky; ++b) {
-        if (a == 0 && b == 0) continue;
-        bool prev = false;
-        for (const auto& v : pts) {
-          const double om = tr.pw(v);
-          Eigen::Vector3d s = v;
-          s[1] += a * kTwoPi / om / (w.x_hi - w.x_lo);
-          s[2] += b * kTwoPi / om / (w.y_hi - w.y_lo);
-          const bool in = Tracer::inside(s);
-          if (in && !prev && tr.residualOk(s, true)) seeds.push_back({s, true, true});
-          prev = in;
-        }
-      }
+    if (sd.hopf && (opt.x_is_delay || opt.y_is_delay)) copySeeds(tr, pts, seeds);
   }
   return out;
 }
@@ -660,20 +708,11 @@ double bisectMargin(const MarginSetup& m, double hi, const MultiDelayOptions& ro
 
 }  // namespace
 
-FamilyMarginResult familyDelayMargin(const MultiDelayDde& sys, const std::vector<int>& terms,
-                                     const FamilyMarginOptions& opt) {
-  if (opt.omega_samples < 10) fail("delay margin: omega_samples must be >= 10");
-  if (!(opt.tau_max > 0.0)) fail("delay margin: tau_max must be > 0");
-  const MarginSetup m = marginSetup(sys, terms);
-  FamilyMarginResult res;
-  const MultiDelayResult r0 = allUnstable(m.atZero(), opt.roots);
-  res.max_re_0 = r0.roots.empty() ? -INFINITY : r0.roots.front().real();
-  if (!(res.max_re_0 < -kUnstable)) {
-    res.tau_margin = 0.0;
-    res.method = "unstable at tau = 0";
-    return res;
-  }
-  // Crossing frequencies: |mu| = 1 only below the bound (|mu| <= ||Q|| / (omega - ||rest||)).
+namespace {
+
+// Every crossing frequency (|mu| = 1) below the bound, with its first delay, ascending in tau.
+std::vector<DelayCrossing> crossingsOf(const MarginSetup& m, int omega_samples) {
+  // |mu| <= ||Q|| / (omega - ||A0|| - sum_fixed ||A_k||): no crossing above the bound
   double wmax = spectralNorm(m.fixed.A0) + spectralNorm(m.Q);
   double tfix = 0.0;
   for (const DelayTerm& t : m.fixed.terms) {
@@ -681,9 +720,10 @@ FamilyMarginResult familyDelayMargin(const MultiDelayDde& sys, const std::vector
     tfix = std::max(tfix, t.tau);
   }
   wmax = 1.01 * wmax + 1e-12;
-  double dw = wmax / opt.omega_samples;
+  double dw = wmax / omega_samples;
   if (tfix > 0.0) dw = std::min(dw, kTwoPi / (16.0 * tfix));
   const long ns = static_cast<long>(std::ceil(wmax / dw));
+  std::vector<DelayCrossing> out;
   double wa = 1e-9 * wmax;
   int ca = outside(muOf(m, wa));
   for (long k = 1; k <= ns; ++k) {
@@ -699,28 +739,19 @@ FamilyMarginResult familyDelayMargin(const MultiDelayDde& sys, const std::vector
       double om = 0.5 * (a + b);
       double tau = firstTau(muOf(m, om), om);
       polish(m, om, tau);
-      res.crossings.push_back({om, tau});
+      out.push_back({om, tau});
     }
     wa = wb;
     ca = cb;
   }
-  std::sort(res.crossings.begin(), res.crossings.end(),
+  std::sort(out.begin(), out.end(),
             [](const DelayCrossing& p, const DelayCrossing& q) { return p.tau < q.tau; });
-  // delay_helps: stable at 0 and a small delay moves the rightmost root left.
-  {
-    const double l0 = r0.roots.empty() ? 1.0 : std::abs(r0.roots.front());
-    const double d = 1e-4 / (1.0 + l0);
-    res.delay_helps = rightmostRe(m.withTau(d), opt.roots) < res.max_re_0 - 1e-12;
-  }
-  if (res.crossings.empty()) {
-    res.tau_margin = INFINITY;
-    res.method = "no crossing (stable for every tau)";
-    return res;
-  }
-  res.tau_margin = res.crossings.front().tau;
-  res.omega = res.crossings.front().omega;
-  res.method = "crossing (unverified)";
-  if (!opt.verify) return res;
+  return out;
+}
+
+// rightmostRoots just below the margin is stable and at the margin has the root i omega; else
+// the margin by bisection on max_re.
+void verifyMargin(const MarginSetup& m, const FamilyMarginOptions& opt, FamilyMarginResult& res) {
   const MultiDelayResult below =
       rightmostRoots(m.withTau(res.tau_margin * (1.0 - 1e-4)), opt.roots);
   const MultiDelayResult on = rightmostRoots(m.withTau(res.tau_margin), opt.roots);
@@ -730,7 +761,7 @@ FamilyMarginResult familyDelayMargin(const MultiDelayDde& sys, const std::vector
   const bool stable_below = !below.roots.empty() && below.roots.front().real() < 0.0;
   if (hit && stable_below) {
     res.method = "crossing";
-    return res;
+    return;
   }
   const double tb = bisectMargin(m, std::min(opt.tau_max, 2.0 * res.tau_margin), opt.roots);
   res.tau_margin = tb;
@@ -740,6 +771,36 @@ FamilyMarginResult familyDelayMargin(const MultiDelayDde& sys, const std::vector
     if (!r.roots.empty()) res.omega = std::abs(r.roots.front().imag());
   }
   res.method = "bisection";
+}
+
+}  // namespace
+
+FamilyMarginResult familyDelayMargin(const MultiDelayDde& sys, const std::vector<int>& terms,
+                                     const FamilyMarginOptions& opt) {
+  if (opt.omega_samples < 10) fail("delay margin: omega_samples must be >= 10");
+  if (!(opt.tau_max > 0.0)) fail("delay margin: tau_max must be > 0");
+  const MarginSetup m = marginSetup(sys, terms);
+  FamilyMarginResult res;
+  const MultiDelayResult r0 = allUnstable(m.atZero(), opt.roots);
+  res.max_re_0 = r0.roots.empty() ? -INFINITY : r0.roots.front().real();
+  if (!(res.max_re_0 < -kUnstable)) {
+    res.tau_margin = 0.0;
+    res.method = "unstable at tau = 0";
+    return res;
+  }
+  res.crossings = crossingsOf(m, opt.omega_samples);
+  // delay_helps: stable at 0 and a small delay moves the rightmost root left.
+  const double l0 = r0.roots.empty() ? 1.0 : std::abs(r0.roots.front());
+  res.delay_helps = rightmostRe(m.withTau(1e-4 / (1.0 + l0)), opt.roots) < res.max_re_0 - 1e-12;
+  if (res.crossings.empty()) {
+    res.tau_margin = INFINITY;
+    res.method = "no crossing (stable for every tau)";
+    return res;
+  }
+  res.tau_margin = res.crossings.front().tau;
+  res.omega = res.crossings.front().omega;
+  res.method = "crossing (unverified)";
+  if (opt.verify) verifyMargin(m, opt, res);
   return res;
 }
 

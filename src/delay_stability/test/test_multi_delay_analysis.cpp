@@ -105,6 +105,23 @@ int expectChartAgrees(const DdeFamily& f, const GainWindow& w,
   return checked;
 }
 
+// Points 1e-3 either side of a traced Hopf curve differ by 2 unstable roots in the chart, the
+// more unstable one on the curve's unstable_side.
+void expectSidesDiffer(const DdeFamily& f, const BoundaryCurve& c) {
+  ASSERT_NE(c.unstable_side, 0);
+  for (std::size_t i = 1; i + 1 < c.points.size(); i += c.points.size() / 5) {
+    const CurvePoint& p = c.points[i];
+    const double tx = c.points[i + 1].x - c.points[i - 1].x,
+                 ty = c.points[i + 1].y - c.points[i - 1].y, tn = std::hypot(tx, ty);
+    const double nx = -ty / tn * 1e-3, ny = tx / tn * 1e-3;
+    const auto cells =
+        familyChart(f, GridAxis{p.x - nx, p.x + nx, 2}, GridAxis{p.y - ny, p.y + ny, 2});
+    const int right = cells[0].unstable_roots, left = cells[3].unstable_roots;
+    EXPECT_EQ(std::abs(left - right), 2) << where(p);
+    EXPECT_EQ(left > right, c.unstable_side > 0) << where(p);
+  }
+}
+
 }  // namespace
 
 // ------------------------------------------------------------------ chart
@@ -186,6 +203,7 @@ TEST(FamilyBoundary, ScalarHopfCurveAndStaticLineInTheGainPlane) {
         EXPECT_NEAR(p.x + p.y, 0.0, 1e-10) << where(p);
       } else {
         ASSERT_GT(p.omega, 0.0) << where(p);
+        EXPECT_LE(relativeResidual(f(p.x, p.y), cd(0.0, p.omega)), 1e-13) << where(p);
         const double wt = p.omega * tau;
         EXPECT_NEAR(p.x, p.omega * std::cos(wt) / std::sin(wt), 1e-9 * (1.0 + std::abs(p.x)))
             << where(p);
@@ -207,20 +225,7 @@ TEST(FamilyBoundary, ScalarHopfCurveAndStaticLineInTheGainPlane) {
       EXPECT_LT(wmin, 0.1);
       const double wedge = bisect([](double x) { return x / std::sin(x) - 3.0; }, 1.0, 3.0);
       EXPECT_NEAR(wmax, wedge, 1e-9);
-      // crossing to the left of the Hopf curve (towards b < 0 large) is unstable: the chart
-      // agrees on both sides (points on either side differ by 2 unstable roots)
-      for (std::size_t i = 1; i + 1 < c.points.size(); i += c.points.size() / 5) {
-        const CurvePoint& p = c.points[i];
-        const double tx = c.points[i + 1].x - c.points[i - 1].x,
-                     ty = c.points[i + 1].y - c.points[i - 1].y, tn = std::hypot(tx, ty);
-        const double nx = -ty / tn * 1e-3, ny = tx / tn * 1e-3;
-        const auto cells =
-            familyChart(f, GridAxis{p.x - nx, p.x + nx, 2}, GridAxis{p.y - ny, p.y + ny, 2});
-        const int right = cells[0].unstable_roots, left = cells[3].unstable_roots;
-        EXPECT_EQ(std::abs(left - right), 2) << where(p);
-        ASSERT_NE(c.unstable_side, 0);
-        EXPECT_EQ(left > right, c.unstable_side > 0) << where(p);
-      }
+      expectSidesDiffer(f, c);
     } else {
       ++stat;
       EXPECT_EQ(c.crossing_roots, 1);
@@ -385,6 +390,7 @@ TEST(FamilyBoundary, TwoStateClosedForm) {
       EXPECT_NEAR(p.y, p.omega * std::tan(wt), 1e-9 * (1.0 + p.y)) << where(p);
     }
     (c.kind == CrossingKind::kStatic ? stat : hopf) += 1;
+    if (c.kind == CrossingKind::kHopf) expectSidesDiffer(f, c);
   }
   EXPECT_EQ(hopf, 1);
   EXPECT_EQ(stat, 1);

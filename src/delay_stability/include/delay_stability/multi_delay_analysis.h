@@ -82,9 +82,9 @@ struct FamilyBoundaryOptions {
   bool x_is_delay = false;  // D is 2 pi / omega-periodic in x: add the copies x + 2 pi k / omega
   bool y_is_delay = false;  // the same for y
   double step = 0.01;       // first continuation step, relative to the window (scaled units)
-  double max_step = 0.04;   // largest step
+  double max_step = 0.02;   // largest step
   double min_step = 1e-6;   // smallest step before a branch is given up
-  double max_turn = 0.15;   // largest tangent turn per step [rad] (else the step is halved)
+  double max_turn = 0.1;    // largest tangent turn per step [rad] (else the step is halved)
   double residual_tol = 1e-10;  // largest relativeResidual of a returned point
   int max_points = 4000;        // per branch (each direction)
   double omega_max = 0.0;       // 0: ||A_0|| + sum ||A_k|| at the scan's points (times 1.5)
