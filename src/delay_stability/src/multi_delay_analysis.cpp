@@ -313,27 +313,33 @@ struct Seed {
   bool copy = false;
 };
 
+// The grid loop of the charts: cell(x, y) at every point, x outermost, rows of x on the threads.
+template <class Cell, class F>
+std::vector<Cell> gridOf(const GridAxis& x, const GridAxis& y, int threads,
+                         const ProgressFn& progress, const F& cell) {
+  checkAxis(x, "x");
+  checkAxis(y, "y");
+  std::vector<Cell> out(static_cast<std::size_t>(x.n) * y.n);
+  parallelFor(
+      x.n, threads,
+      [&](long i) {
+        for (int j = 0; j < y.n; ++j)
+          out[static_cast<std::size_t>(i) * y.n + j] = cell(x.at(static_cast<int>(i)), y.at(j));
+      },
+      progress, y.n);
+  return out;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- chart
 
 std::vector<FamilyChartCell> familyChart(const DdeFamily& f, const GridAxis& x, const GridAxis& y,
                                          const FamilyChartOptions& opt) {
-  checkAxis(x, "x");
-  checkAxis(y, "y");
   if (!f) fail("familyChart: no system family given");
-  std::vector<FamilyChartCell> out(static_cast<std::size_t>(x.n) * y.n);
-  parallelFor(
-      x.n, opt.threads,
-      [&](long i) {
-        for (int j = 0; j < y.n; ++j) {
-          const double xv = x.at(static_cast<int>(i)), yv = y.at(j);
-          out[static_cast<std::size_t>(i) * y.n + j] =
-              cellOf(xv, yv, allUnstable(at(f, xv, yv), opt.roots));
-        }
-      },
-      opt.progress, y.n);
-  return out;
+  return gridOf<FamilyChartCell>(x, y, opt.threads, opt.progress, [&](double xv, double yv) {
+    return cellOf(xv, yv, allUnstable(at(f, xv, yv), opt.roots));
+  });
 }
 
 void writeFamilyChartCsv(const std::string& path, const std::vector<FamilyChartCell>& cells,
@@ -807,32 +813,23 @@ FamilyMarginResult familyDelayMargin(const MultiDelayDde& sys, const std::vector
 std::vector<MarginPoint> familyMarginChart(const DdeFamily& f, const std::vector<int>& terms,
                                            const GridAxis& x, const GridAxis& y,
                                            const FamilyMarginChartOptions& opt) {
-  checkAxis(x, "x");
-  checkAxis(y, "y");
   if (!f) fail("familyMarginChart: no system family given");
-  std::vector<MarginPoint> out(static_cast<std::size_t>(x.n) * y.n);
-  parallelFor(
-      x.n, opt.threads,
-      [&](long i) {
-        for (int j = 0; j < y.n; ++j) {
-          const double xv = x.at(static_cast<int>(i)), yv = y.at(j);
-          FamilyMarginResult r;
-          try {
-            r = familyDelayMargin(f(xv, yv), terms, opt.margin);
-          } catch (const std::invalid_argument& e) {
-            fail(std::string(e.what()) + " (at x = " + num(xv) + ", y = " + num(yv) + ")");
-          }
-          MarginPoint& p = out[static_cast<std::size_t>(i) * y.n + j];
-          p.x = xv;
-          p.y = yv;
-          p.tau_margin = r.tau_margin;
-          p.omega = r.omega;
-          p.max_re_0 = r.max_re_0;
-          p.delay_helps = r.delay_helps;
-        }
-      },
-      opt.progress, y.n);
-  return out;
+  return gridOf<MarginPoint>(x, y, opt.threads, opt.progress, [&](double xv, double yv) {
+    FamilyMarginResult r;
+    try {
+      r = familyDelayMargin(f(xv, yv), terms, opt.margin);
+    } catch (const std::invalid_argument& e) {
+      fail(std::string(e.what()) + " (at x = " + num(xv) + ", y = " + num(yv) + ")");
+    }
+    MarginPoint p;
+    p.x = xv;
+    p.y = yv;
+    p.tau_margin = r.tau_margin;
+    p.omega = r.omega;
+    p.max_re_0 = r.max_re_0;
+    p.delay_helps = r.delay_helps;
+    return p;
+  });
 }
 
 }  // namespace delay_stability

@@ -179,6 +179,23 @@ TEST(FamilyChart, WritesTheCsvHeaderAndRows) {
   EXPECT_EQ(rows, 2);
 }
 
+TEST(FamilyChart, RejectsBadAxesAndNamesThePoint) {
+  const DdeFamily f = [](double a, double b) { return scalar(a, b, 1.0); };
+  try {
+    familyChart(f, GridAxis{0.0, 1.0, 0}, GridAxis{0.0, 1.0, 2});
+    ADD_FAILURE() << "n = 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("chart axis x"), std::string::npos) << e.what();
+  }
+  const DdeFamily bad = [](double a, double b) { return scalar(a, b, b < 0.5 ? 1.0 : -1.0); };
+  try {
+    familyChart(bad, GridAxis{0.0, 1.0, 2}, GridAxis{0.0, 1.0, 2});
+    ADD_FAILURE() << "negative delay accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("y = 1"), std::string::npos) << e.what();
+  }
+}
+
 // ------------------------------------------------------------------ boundary
 
 TEST(FamilyBoundary, ScalarHopfCurveAndStaticLineInTheGainPlane) {
