@@ -450,6 +450,8 @@ TEST(FamilyDelayMargin, ScalarClosedForm) {
       EXPECT_EQ(r.method, "crossing") << a << " " << b;
       EXPECT_NEAR(r.omega, std::sqrt(b * b - a * a), 1e-10) << a << " " << b;
       ASSERT_EQ(r.crossings.size(), 1u);
+      // the root lambda_0 = a + b moves by d lambda / d tau = -b lambda_0 at tau = 0
+      EXPECT_EQ(r.delay_helps, -b * (a + b) < 0.0) << a << " " << b;
     } else {
       EXPECT_EQ(r.method, "unstable at tau = 0");
       EXPECT_EQ(r.tau_margin, 0.0);
@@ -460,6 +462,7 @@ TEST(FamilyDelayMargin, ScalarClosedForm) {
   EXPECT_EQ(inf.method, "no crossing (stable for every tau)");
   EXPECT_TRUE(inf.crossings.empty());
   EXPECT_NEAR(inf.max_re_0, -1.0, 1e-12);
+  EXPECT_FALSE(inf.delay_helps);  // -b (a + b) = 1 > 0: the root moves right
 }
 
 // Two decoupled states in one delayed term: two crossing frequencies, the margin is the smaller
