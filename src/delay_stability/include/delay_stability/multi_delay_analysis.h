@@ -87,7 +87,7 @@ struct FamilyBoundaryOptions {
   double max_turn = 0.1;    // largest tangent turn per step [rad] (else the step is halved)
   double residual_tol = 1e-10;  // largest relativeResidual of a returned point
   int max_points = 4000;        // per branch (each direction)
-  double omega_max = 0.0;       // 0: ||A_0|| + sum ||A_k|| at the scan's points (times 1.5)
+  double omega_max = 0.0;       // [rad/s]; 0: 1.5 max(||A_0||_F + sum ||A_k||_F) over the scan
   int threads = 1;              // the seed scan's rightmostRoots
   ProgressFn progress;          // seed scan progress (points)
   MultiDelayOptions roots;      // for the seed scan
@@ -130,7 +130,8 @@ struct FamilyMarginResult {
   std::string method;
   std::vector<DelayCrossing> crossings;  // every crossing frequency, ascending in tau
   double max_re_0 = 0.0;                 // rightmost real part at tau = 0 [1/s]
-  bool delay_helps = false;  // stable at 0 and max_re decreases for a small delay (see .cpp)
+  // stable at 0 and max_re at tau = 1e-4 / (1 + |lambda_0|) is below max_re_0
+  bool delay_helps = false;
 };
 
 struct FamilyMarginOptions {
@@ -140,8 +141,9 @@ struct FamilyMarginOptions {
   MultiDelayOptions roots;
 };
 
-// Delay margin of the delay shared by sys.terms[terms[i]] (their tau is ignored). Throws
-// std::invalid_argument on an empty or out-of-range index list, or a bad system.
+// Delay margin of the delay shared by sys.terms[terms[i]] (their tau is ignored; the other terms
+// keep theirs). Throws std::invalid_argument on an empty, repeated or out-of-range index list,
+// or a bad system.
 FamilyMarginResult familyDelayMargin(const MultiDelayDde& sys, const std::vector<int>& terms,
                                      const FamilyMarginOptions& opt = {});
 
@@ -153,7 +155,8 @@ struct FamilyMarginChartOptions {
 };
 
 // Margins over a grid, x outermost (MarginPoint of delay_margin.h; write with writeMarginCsv /
-// marginJson of boundary_io.h).
+// marginJson of boundary_io.h). Without verify by default (it costs two more rightmostRoots per
+// point). The family's tau of the varied terms is ignored (it may be 0). Errors name the point.
 std::vector<MarginPoint> familyMarginChart(const DdeFamily& f, const std::vector<int>& terms,
                                            const GridAxis& x, const GridAxis& y,
                                            const FamilyMarginChartOptions& opt = {});
