@@ -810,6 +810,24 @@ FamilyMarginResult familyDelayMargin(const MultiDelayDde& sys, const std::vector
   return res;
 }
 
+sim_core::json::Json familyMarginJson(const FamilyMarginResult& r) {
+  using sim_core::json::Json;
+  using sim_core::json::number;
+  Json omegas = Json::array(), crossings = Json::array();
+  for (const DelayCrossing& c : r.crossings) {
+    omegas.push_back(number(c.omega));
+    crossings.push_back(Json{{"omega", number(c.omega)}, {"tau", number(c.tau)}});
+  }
+  return Json{{"tau_margin", number(r.tau_margin)},
+              {"omega", number(r.omega)},
+              {"method", r.method},
+              {"crossing_omegas", omegas},
+              {"crossings", crossings},
+              {"max_re_0", number(r.max_re_0)},
+              {"stable_without_delay", r.max_re_0 < 0.0},
+              {"delay_helps", r.delay_helps}};
+}
+
 std::vector<MarginPoint> familyMarginChart(const DdeFamily& f, const std::vector<int>& terms,
                                            const GridAxis& x, const GridAxis& y,
                                            const FamilyMarginChartOptions& opt) {

@@ -133,8 +133,8 @@ TEST(FamilyChart, CellsMatchLambertW) {
   FamilyChartOptions o;
   o.threads = 2;
   long last_done = 0, last_total = 0;
-  o.progress = [&](long d, long t) {
-    last_done = d;
+  o.progress = [&](long d, long t) {  // serialised, not necessarily in order
+    last_done = std::max(last_done, d);
     last_total = t;
   };
   const auto cells = familyChart(f, ax, ay, o);
@@ -463,6 +463,14 @@ TEST(FamilyDelayMargin, ScalarClosedForm) {
   EXPECT_TRUE(inf.crossings.empty());
   EXPECT_NEAR(inf.max_re_0, -1.0, 1e-12);
   EXPECT_FALSE(inf.delay_helps);  // -b (a + b) = 1 > 0: the root moves right
+  const auto j = familyMarginJson(inf);
+  EXPECT_TRUE(j["tau_margin"].is_null());
+  EXPECT_EQ(j["method"], "no crossing (stable for every tau)");
+  EXPECT_EQ(j["stable_without_delay"], true);
+  const auto k = familyMarginJson(familyDelayMargin(scalar(-1.0, -2.0, 1.0), {0}));
+  EXPECT_NEAR(k["tau_margin"].get<double>(), closedMargin(-1.0, -2.0), 1e-10);
+  ASSERT_EQ(k["crossings"].size(), 1u);
+  EXPECT_NEAR(k["crossings"][0]["omega"].get<double>(), std::sqrt(3.0), 1e-10);
 }
 
 // Two decoupled states in one delayed term: two crossing frequencies, the margin is the smaller

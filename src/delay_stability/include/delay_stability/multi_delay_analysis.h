@@ -147,6 +147,11 @@ struct FamilyMarginOptions {
 FamilyMarginResult familyDelayMargin(const MultiDelayDde& sys, const std::vector<int>& terms,
                                      const FamilyMarginOptions& opt = {});
 
+// The delay-margin JSON, with the vehicle tools' field names: "tau_margin" (null when +inf),
+// "omega", "method", "crossing_omegas", "crossings" [{omega, tau}], "max_re_0",
+// "stable_without_delay", "delay_helps".
+sim_core::json::Json familyMarginJson(const FamilyMarginResult& r);
+
 struct FamilyMarginChartOptions {
   int threads = 1;
   ProgressFn progress;         // points
