@@ -5,14 +5,20 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 # ROS-free: Eigen, the standard library (POSIX for the helper processes) and sim_core
-# (ParamError).
+# (ParamError). The system file (library delay_stability_system) adds yaml-cpp, GiNaC and
+# muparser, in its .cpp only; the dde_stability tool (library delay_stability_cli) sim_core's
+# command-line and JSON layers.
 find_package(catkin REQUIRED COMPONENTS sim_core)
 find_package(Eigen3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GINAC REQUIRED ginac)
+pkg_check_modules(MUPARSER REQUIRED muparser)
+pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}
+  LIBRARIES ${PROJECT_NAME} ${PROJECT_NAME}_system
   CATKIN_DEPENDS sim_core
   DEPENDS EIGEN3
 )
@@ -36,7 +42,24 @@ add_library(${PROJECT_NAME}
 add_dependencies(${PROJECT_NAME} ${catkin_EXPORTED_TARGETS})
 target_link_libraries(${PROJECT_NAME} ${sim_core_LIBRARIES} Threads::Threads)
 
-install(TARGETS ${PROJECT_NAME}
+# The YAML system file: GiNaC derives, muparser evaluates (src/system_file.cpp).
+add_library(${PROJECT_NAME}_system src/system_file.cpp)
+target_include_directories(${PROJECT_NAME}_system SYSTEM PRIVATE ${GINAC_INCLUDE_DIRS}
+  ${MUPARSER_INCLUDE_DIRS} ${YAMLCPP_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_system ${PROJECT_NAME} ${GINAC_LIBRARIES}
+  ${MUPARSER_LIBRARIES} ${YAMLCPP_LIBRARIES})
+
+# The dde_stability tool as library functions (one file per command, tested in-process) and its
+# main.
+add_library(${PROJECT_NAME}_cli
+  src/dde_stability_cli.cpp
+  src/dde_cli_roots.cpp
+)
+target_link_libraries(${PROJECT_NAME}_cli ${PROJECT_NAME}_system ${sim_core_LIBRARIES})
+add_executable(dde_stability tools/dde_stability.cpp)
+target_link_libraries(dde_stability ${PROJECT_NAME}_cli)
+
+install(TARGETS ${PROJECT_NAME} ${PROJECT_NAME}_system ${PROJECT_NAME}_cli
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
@@ -45,6 +68,9 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 # The margin-map plot of trailer_stability and vsc_stability (found through findToolScript).
 catkin_install_python(PROGRAMS scripts/plot_margin.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS dde_stability RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# The example system files (rosrun delay_stability dde_stability roots --system ...).
+install(DIRECTORY systems DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # Benchmark (Google Benchmark): the low-rank multi-delay engine against the full collocation.
 find_package(benchmark QUIET)
@@ -63,4 +89,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_d_subdivision ${PROJECT_NAME} gtest_main)
   catkin_add_gtest(test_multi_delay_dde test/test_multi_delay_dde.cpp)
   target_link_libraries(test_multi_delay_dde ${PROJECT_NAME} gtest_main)
+  catkin_add_gtest(test_system_file test/test_system_file.cpp)
+  target_compile_definitions(test_system_file PRIVATE
+    SYSTEMS_DIR="${PROJECT_SOURCE_DIR}/systems")
+  target_link_libraries(test_system_file ${PROJECT_NAME}_system gtest_main)
+  catkin_add_gtest(test_dde_stability_cli test/test_dde_stability_cli.cpp)
+  target_compile_definitions(test_dde_stability_cli PRIVATE
+    SYSTEMS_DIR="${PROJECT_SOURCE_DIR}/systems")
+  target_link_libraries(test_dde_stability_cli ${PROJECT_NAME}_cli gtest_main)
 endif()
