@@ -45,7 +45,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_dde_roots_trailer ${PROJECT_NAME}_stability gtest_main)
   catkin_add_gtest(test_trailer_stability test/test_trailer_stability.cpp)
   target_compile_definitions(test_trailer_stability PRIVATE
-    VEHICLE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config")
+    VEHICLE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/../trailer_dynamics/config"
+    SYSTEMS_DIR="${PROJECT_SOURCE_DIR}/../delay_stability/systems")
   target_include_directories(test_trailer_stability SYSTEM PRIVATE ${sim_testing_INCLUDE_DIRS})
   target_link_libraries(test_trailer_stability ${PROJECT_NAME}_stability_cli gtest_main)
 endif()

@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include "delay_stability/multi_delay_dde.h"
+#include "delay_stability/system_file.h"
 #include "sim_core/json.h"
 #include "sim_testing/cli_run.h"
 #include "trailer_control/trailer_stability.h"
@@ -385,4 +387,47 @@ TEST(Cli, MisspeltVehicleKeysExitTwoWithTheNearestKey) {
   EXPECT_EQ(r.rc, 2) << r.err;
   EXPECT_NE(r.err.find("unknown parameter key 'wheelbase'"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("allowed: 'b', 'C_F', 'C_R', 'C_T', 'e_f'"), std::string::npos) << r.err;
+}
+
+// delay_stability's system file of paper 000's continuous loop (systems/car_trailer.yaml: M, D
+// and the rank-one delayed feedback written as expressions of Table 1) gives the roots of
+// TrailerStability::closedLoop, on the generic several-delay engine, to 1e-9.
+TEST(TrailerSystemFile, FileGivesTheVehicleToolsRoots) {
+  const delay_stability::SystemFile f =
+      delay_stability::SystemFile::load(std::string(SYSTEMS_DIR) + "/car_trailer.yaml");
+  const CarTrailerParams p = CarTrailerParams::table1();
+  const std::pair<const char*, double> table[] = {
+      {"m1", p.m1}, {"m2", p.m2},   {"J1", p.J1},   {"J2", p.J2},   {"e_f", p.e_f}, {"e_r", p.e_r},
+      {"b", p.b},   {"l_c", p.l_c}, {"l_2", p.l_2}, {"C_F", p.C_F}, {"C_R", p.C_R}, {"C_T", p.C_T}};
+  for (const auto& kv : table) EXPECT_EQ(f.defaults().at(kv.first), kv.second) << kv.first;
+  struct Case {
+    double V, P_Y, P_psi1, P_psi2, tau;
+  };
+  const Case cases[] = {{-1.0, -0.6566, 6.182, 10.0, 0.1},
+                        {-1.0, -0.3, 4.0, 10.0, 0.3},
+                        {-2.5, -0.5, 5.0, 8.0, 0.05},
+                        {3.0, 0.2, -1.0, 2.0, 0.2}};
+  for (const Case& c : cases) {
+    const std::string what = "V=" + std::to_string(c.V) + " tau=" + std::to_string(c.tau);
+    LoopOptions o;
+    o.tau = c.tau;
+    const delay_stability::Spectrum ref =
+        TrailerStability(p, c.V).spectrum({c.P_Y, c.P_psi1, c.P_psi2}, o, 6);
+    const delay_stability::MultiDelayResult r =
+        delay_stability::rightmostRoots(f.at({{"V", c.V},
+                                              {"P_Y", c.P_Y},
+                                              {"P_psi1", c.P_psi1},
+                                              {"P_psi2", c.P_psi2},
+                                              {"tau", c.tau}})
+                                            .dde);
+    ASSERT_TRUE(r.converged && ref.converged) << what;
+    ASSERT_EQ(r.roots.size(), 6u) << what;
+    EXPECT_NEAR(r.max_re, ref.max_re, 1e-9 * (1 + std::abs(ref.max_re))) << what;
+    EXPECT_EQ(r.unstable, ref.unstable) << what;
+    for (const cd& z : ref.roots) {  // the same set (conjugates may come in either order)
+      double best = INFINITY;
+      for (const cd& w : r.roots) best = std::min(best, std::abs(w - z));
+      EXPECT_LE(best, 1e-9 * (1 + std::abs(z))) << what << " root " << z;
+    }
+  }
 }

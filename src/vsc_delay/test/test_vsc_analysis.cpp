@@ -7,6 +7,8 @@
 #include <random>
 
 #include "delay_stability/dde_roots.h"
+#include "delay_stability/multi_delay_dde.h"
+#include "delay_stability/system_file.h"
 #include "sim_core/param_file.h"
 #include "vsc_delay/bicycle_model.h"
 #include "vsc_delay/d_subdivision.h"
@@ -145,5 +147,52 @@ TEST(Simulation, SmallPerturbationDecaysAtTheRightmostRoot) {
     const Trajectory tr = simulateDelayedLoop(model, s, Eigen::Vector2d(e.v, e.r), x0, o);
     const double rate = fittedExponent(tr, Eigen::Vector2d(e.v, e.r), 0.5, 2.0);
     EXPECT_NEAR(rate, roots.max_re, 0.05 * std::abs(roots.max_re)) << k.transpose();
+  }
+}
+
+// delay_stability's system file of paper 003's linear loop (systems/vsc_linear.yaml: eq. (13)
+// and B = [[0, 0], [k_v, -k_r]] as expressions) gives the roots of rankOne(linearMatrix(...)),
+// on the generic several-delay engine, to 1e-9; its defaults are the oversteer vehicle's.
+TEST(VscSystemFile, FileGivesTheVehicleToolsRoots) {
+  const delay_stability::SystemFile f =
+      delay_stability::SystemFile::load(std::string(SYSTEMS_DIR) + "/vsc_linear.yaml");
+  for (const char* file : {"vsc_oversteer.yaml", "vsc_understeer.yaml"}) {
+    const VscParams p = load(file);
+    if (std::string(file) == "vsc_oversteer.yaml") {
+      const std::pair<const char*, double> table[] = {{"m", p.m}, {"I_z", p.I_z}, {"a", p.a},
+                                                      {"b", p.b}, {"C_f", p.C_f}, {"C_r", p.C_r}};
+      for (const auto& kv : table) EXPECT_EQ(f.defaults().at(kv.first), kv.second) << kv.first;
+    }
+    const double cases[][4] = {{25.0, 0.5, 3.0, 0.1},
+                               {15.0, -0.2, 3.0, 0.2},
+                               {35.0, 1.0, 6.0, 0.3},
+                               {10.0, 0.3, 0.0, 0.5}};
+    for (const auto& c : cases) {
+      const std::string what = std::string(file) + " u=" + std::to_string(c[0]) +
+                               " kv=" + std::to_string(c[1]) + " tau=" + std::to_string(c[3]);
+      const auto ref =
+          delay_stability::rightmostRoots(rankOne(linearMatrix(p, c[0]), c[1], c[2], c[3]));
+      const delay_stability::MultiDelayResult r =
+          delay_stability::rightmostRoots(f.at({{"m", p.m},
+                                                {"I_z", p.I_z},
+                                                {"a", p.a},
+                                                {"b", p.b},
+                                                {"C_f", p.C_f},
+                                                {"C_r", p.C_r},
+                                                {"u", c[0]},
+                                                {"k_v", c[1]},
+                                                {"k_r", c[2]},
+                                                {"tau", c[3]}})
+                                              .dde);
+      ASSERT_TRUE(r.converged) << what;
+      ASSERT_TRUE(ref.converged) << what;
+      EXPECT_NEAR(r.max_re, ref.max_re, 1e-9 * (1 + std::abs(ref.max_re))) << what;
+      EXPECT_EQ(r.unstable, ref.unstable) << what;
+      for (const cd& z : ref.roots) {  // the same set (conjugates may come in either order)
+        double best = INFINITY;
+        for (const cd& w : r.roots) best = std::min(best, std::abs(w - z));
+        EXPECT_LE(best, 1e-9 * (1 + std::abs(z))) << what << " root " << z;
+      }
+    }
   }
 }
