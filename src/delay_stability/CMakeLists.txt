@@ -52,14 +52,14 @@ target_link_libraries(${PROJECT_NAME}_system ${PROJECT_NAME} ${GINAC_LIBRARIES}
 # The dde_stability tool as library functions (one file per command, tested in-process) and its
 # main.
 add_library(${PROJECT_NAME}_cli
-  src/dde_stability_cli.cpp
   src/dde_cli_roots.cpp
+  src/dde_stability_cli.cpp
 )
 target_link_libraries(${PROJECT_NAME}_cli ${PROJECT_NAME}_system ${sim_core_LIBRARIES})
 add_executable(dde_stability tools/dde_stability.cpp)
 target_link_libraries(dde_stability ${PROJECT_NAME}_cli)
 
-install(TARGETS ${PROJECT_NAME} ${PROJECT_NAME}_system ${PROJECT_NAME}_cli
+install(TARGETS ${PROJECT_NAME} ${PROJECT_NAME}_cli ${PROJECT_NAME}_system
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}

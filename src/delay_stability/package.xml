@@ -6,8 +6,10 @@
     rank-one Chebyshev collocation + Newton engine for the rightmost characteristic roots, the
     exact sampled-data spectrum, D-subdivision boundaries of a loop affine in two gains, delay
     margins and margin maps, their CSV/JSON writers and the margin plot, one grid axis, the
-    Nelder-Mead / max-Re minimiser with tie and triple-root refinement, and the helpers the
-    analysis tools use to run their plot scripts. No vehicle knowledge.</description>
+    Nelder-Mead / max-Re minimiser with tie and triple-root refinement, the helpers the
+    analysis tools use to run their plot scripts, the several-delay engine, YAML system files
+    (GiNaC derives, muparser evaluates) and the dde_stability tool on them. No vehicle
+    knowledge.</description>
   <maintainer email="maintainers@trailer-suite.org">Trailer suite maintainers</maintainer>
   <license>BSD-3-Clause</license>
 
