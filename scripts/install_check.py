@@ -15,6 +15,8 @@ nothing is written outside the temporary directory. Then, each a JUnit test case
   python3 without the ROS modules first on it (e.g. pyenv's; found on PATH or under
   ~/.pyenv, reported), each tool answers --help with exit 0;
 - `trailer_stability chart ... --png` and `vsc_stability zeta-curve ... --png` write their PNG;
+- `dde_stability roots --json` answers on the installed example systems (share/delay_stability/
+  systems: bench_10x3.yaml, neural_network.yaml);
 - `roslaunch launch_configs sim.launch record:=true duration:=...` runs against its own
   master, started here in-process on a port the OS chooses (as rostest does: rosmaster's
   Master(port=0)), and leaves a bag;
@@ -47,6 +49,8 @@ HELP_TOOLS = (
     ("trailer_description", "joint_sliders.py", []),
     ("trailer_description", "rviz_screenshot.py", []),
     ("trailer_description", "viz_markers.py", []),
+    ("delay_stability", "dde_stability", []),
+    ("delay_stability", "dde_stability", ["roots"]),
     ("trailer_control", "trailer_stability", []),
     ("trailer_control", "trailer_stability", ["chart"]),
     ("vsc_delay", "vsc_stability", []),
@@ -252,6 +256,29 @@ def check_pngs(sh, prefix, tmp, logs, cases):
         % (share, zeta, zeta), zeta + ".png", "vsc_stability_zeta_curve.log"), cases)
 
 
+def check_dde_roots(sh, prefix, logs, cases):
+    """dde_stability roots on the installed example system files (the share's systems/)."""
+    systems = os.path.join(prefix, "share", "delay_stability", "systems")
+
+    def roots_case(name):
+        cmd = "rosrun delay_stability dde_stability roots --system %s --json" % os.path.join(
+            systems, name)
+        r = sh.run(cmd, timeout=60, log_path=os.path.join(logs, "dde_roots_%s.log" % name))
+        if r.returncode != 0:
+            return "exit %d: %s\n%s" % (r.returncode, cmd, tail(r.stderr + r.stdout))
+        try:
+            j = json.loads(r.stdout)
+        except ValueError:
+            return "%s printed no JSON:\n%s" % (cmd, tail(r.stdout))
+        if not j.get("converged") or len(j.get("roots", [])) != 6:
+            return "%s: not converged or not 6 roots:\n%s" % (cmd, tail(r.stdout))
+        return None
+
+    for name in ("bench_10x3.yaml", "neural_network.yaml"):
+        check("dde_stability_roots_%s" % name.replace(".yaml", ""),
+              lambda name=name: roots_case(name), cases)
+
+
 def sim_launch_case(sh, bag, logs):
     """sim.launch with record:=true against a master of its own; the failure or None."""
     from rosmaster.master import Master
@@ -321,6 +348,7 @@ def main():
     os.makedirs(logs)
     check_help(sh, logs, cases)
     check_pngs(sh, prefix, tmp, logs, cases)
+    check_dde_roots(sh, prefix, logs, cases)
     bag = os.path.join(tmp, "run.bag")
     check("sim_launch_record_own_master", lambda: sim_launch_case(sh, bag, logs), cases)
     check("bag_report_on_the_bag", lambda: report_case(sh, bag, tmp, logs), cases)
