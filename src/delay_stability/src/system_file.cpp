@@ -20,10 +20,12 @@ namespace delay_stability {
 
 namespace {
 
-// GiNaC's objects are reference counted without atomics: every use of GiNaC after parse() (the
-// symbolic evaluations, the derivatives) holds this lock. at() does not use GiNaC.
-std::mutex& ginacMutex() {
-  static std::mutex m;
+// GiNaC's objects are reference counted without atomics and share global constants: every use
+// of GiNaC (parse(), the symbolic evaluations, the derivatives, the destruction of a SystemFile)
+// holds this lock, so that SystemFiles may be used from several threads. at() and rhs() do not
+// use GiNaC.
+std::recursive_mutex& ginacMutex() {
+  static std::recursive_mutex m;
   return m;
 }
 
@@ -268,7 +270,7 @@ Entry SystemFile::Impl::entry(const YAML::Node& node, const std::string& key,
       for (std::size_t i = 0; i < states.size(); ++i)
         table[delayedSymbolName(states[i], delays[k])] = xd[k][i];
   }
-  std::lock_guard<std::mutex> lock(ginacMutex());
+  std::lock_guard<std::recursive_mutex> lock(ginacMutex());
   GiNaC::parser reader(table);
   try {
     en.e = reader(text);
@@ -353,7 +355,7 @@ void SystemFile::Impl::compile() {
     for (const auto& x : v) k.push_back(x.key);
     return k;
   };
-  std::lock_guard<std::mutex> lock(ginacMutex());
+  std::lock_guard<std::recursive_mutex> lock(ginacMutex());
   delay_b.resize(delays.size());
   for (std::size_t k = 0; k < delays.size(); ++k)
     delay_b[k].build({delay_expr[k].e}, varptr, {delay_expr[k].key});
@@ -399,6 +401,7 @@ SystemFile SystemFile::load(const std::string& path) {
 }
 
 SystemFile SystemFile::parse(const std::string& yaml_text, const std::string& source) {
+  std::lock_guard<std::recursive_mutex> lock(ginacMutex());  // before im: held while it dies
   auto im = std::make_unique<Impl>();
   im->source = source;
   YAML::Node loaded;
@@ -786,7 +789,7 @@ SystemPoint SystemFile::atSymbolic(const ValueMap& overrides) const {
   const Impl& im = *impl_;
   // The values (and the equilibrium) as at() finds them; the matrices from GiNaC.
   SystemPoint fast = at(overrides);
-  std::lock_guard<std::mutex> lock(ginacMutex());
+  std::lock_guard<std::recursive_mutex> lock(ginacMutex());
   GiNaC::exmap values;
   for (const auto& kv : fast.values) values[im.sym.at(kv.first)] = GiNaC::numeric(kv.second);
   if (im.nonlinear)
@@ -876,7 +879,7 @@ Eigen::VectorXd SystemFile::directionalDerivative(const Eigen::VectorXd& x,
     std::lock_guard<std::mutex> lock(im.mu);
     values = im.setValues(overrides);
   }
-  std::lock_guard<std::mutex> lock(ginacMutex());
+  std::lock_guard<std::recursive_mutex> lock(ginacMutex());
   // The variables z = (x(t), x(t - tau_1), ...), shifted along s_m v_m.
   std::vector<GiNaC::realsymbol> s;
   for (std::size_t m = 0; m < directions.size(); ++m) s.emplace_back("s__" + std::to_string(m));
@@ -904,8 +907,16 @@ Eigen::VectorXd SystemFile::directionalDerivative(const Eigen::VectorXd& x,
 
 SystemFile::SystemFile(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 SystemFile::SystemFile(SystemFile&&) noexcept = default;
-SystemFile& SystemFile::operator=(SystemFile&&) noexcept = default;
-SystemFile::~SystemFile() = default;
+SystemFile& SystemFile::operator=(SystemFile&& o) noexcept {
+  std::lock_guard<std::recursive_mutex> lock(ginacMutex());  // the old Impl's GiNaC objects
+  impl_ = std::move(o.impl_);
+  return *this;
+}
+SystemFile::~SystemFile() {
+  if (!impl_) return;
+  std::lock_guard<std::recursive_mutex> lock(ginacMutex());
+  impl_.reset();
+}
 
 const std::string& SystemFile::source() const { return impl_->source; }
 const std::vector<std::string>& SystemFile::states() const { return impl_->states; }

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "delay_stability/dde_checks.h"
 #include "delay_stability/multi_delay_dde.h"
@@ -417,6 +418,26 @@ TEST(SystemFile, BenchFileHoldsTheBenchmarkNumbers) {
   t1 = std::chrono::steady_clock::now();
   std::printf("at() of bench_10x3 with 400 expression entries: %.2f us (sink %g)\n",
               std::chrono::duration<double, std::micro>(t1 - t0).count() / reps, sink);
+}
+
+// at() from two threads at once (and parsing beside it) gives what one thread gives.
+TEST(SystemFile, AtFromSeveralThreads) {
+  const SystemFile f = SystemFile::parse(nonlinearYaml("equilibrium_guess: [1.5, 0.2]"));
+  std::vector<double> c1(200), serial(200), parallel(200);
+  for (int i = 0; i < 200; ++i) {
+    c1[i] = 1.0 + 0.005 * i;
+    serial[i] = f.at({{"c1", c1[i]}}).dde.terms[0].A(0, 1);
+  }
+  auto work = [&](int start) {
+    for (int i = start; i < 200; i += 2) {
+      parallel[i] = f.at({{"c1", c1[i]}}).dde.terms[0].A(0, 1);
+      if (i % 50 == start) SystemFile::parse(kLinear);  // GiNaC in the other thread
+    }
+  };
+  std::thread a(work, 0), b(work, 1);
+  a.join();
+  b.join();
+  EXPECT_EQ(parallel, serial);
 }
 
 // ---------------------------------------------------------------------------------------------
