@@ -16,6 +16,8 @@
 #include <set>
 #include <sstream>
 
+#include "sim_core/cli.h"
+
 namespace delay_stability {
 
 namespace {
@@ -57,12 +59,11 @@ std::string delayedSymbolName(const std::string& state, const std::string& delay
   return "zz__" + state + "__" + delay;
 }
 
-// The whole text as a finite number (strtod), or nothing.
+// The whole text as a finite number (the suite's number syntax, strtod), or false.
 bool parseNumber(const std::string& t, double& v) {
-  if (t.empty() || std::isspace(static_cast<unsigned char>(t[0]))) return false;
-  char* end = nullptr;
-  v = std::strtod(t.c_str(), &end);
-  return *end == '\0' && std::isfinite(v);
+  const std::optional<double> x = sim_core::cli::parseNumber(t);
+  if (x) v = *x;
+  return x.has_value();
 }
 
 std::string fmt(double v) {

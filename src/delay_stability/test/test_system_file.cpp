@@ -189,6 +189,13 @@ TEST(SystemFile, NonlinearLinearisationIsExact) {
   EXPECT_LE((termOf(p, "tau1").A - Eigen::MatrixXd(m2(0, 1 - T * T, 0, 0))).norm(), 1e-15);
   EXPECT_LE((termOf(p, "tau2").A - Eigen::MatrixXd(m2(0, 0, 1, 0))).norm(), 1e-15);
   EXPECT_EQ(termOf(p, "tau2").tau, 1.2);
+  // With M = diag(2, 1) (M x' = f): the first rows halved.
+  const SystemFile g =
+      SystemFile::parse(nonlinearYaml("equilibrium: [2, 0.5]\nM: [[2, 0], [0, 1]]"));
+  const SystemPoint q = g.at();
+  EXPECT_LE((q.dde.A0 - m2(-0.5, 0, 1, -2)).norm(), 1e-15);
+  EXPECT_LE((termOf(q, "tau1").A - Eigen::MatrixXd(m2(0, (1 - T * T) / 2, 0, 0))).norm(), 1e-15);
+  EXPECT_EQ(q.equilibrium, p.equilibrium);  // f = 0 does not depend on M
 }
 
 TEST(SystemFile, NewtonFindsTheClosedFormEquilibrium) {
@@ -282,15 +289,12 @@ std::vector<cd> lambertRoots(double a, double b, double tau) {
   return all;
 }
 
-// Each of the first m expected roots has an engine root within tol (1 + |lambda|).
+// Each of the first m expected roots has an engine root within 1e-10 (1 + |lambda|).
 void expectRoots(const std::vector<cd>& got, const std::vector<cd>& want, std::size_t m,
                  const std::string& what) {
-  ASSERT_GE(got.size(), m) << what;
-  for (std::size_t i = 0; i < m; ++i) {
-    double best = INFINITY;
-    for (const cd& g : got) best = std::min(best, std::abs(g - want[i]));
-    EXPECT_LE(best, 1e-10 * (1 + std::abs(want[i]))) << what << " root " << want[i];
-  }
+  ASSERT_GE(want.size(), m) << what;
+  const std::vector<cd> first(want.begin(), want.begin() + m);
+  EXPECT_LE(ds::checks::rootSetMismatch(first, got), 1e-10) << what;
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "delay_stability/dde_checks.h"
 #include "delay_stability/multi_delay_dde.h"
 #include "delay_stability/system_file.h"
 #include "sim_core/json.h"
@@ -424,10 +425,6 @@ TEST(TrailerSystemFile, FileGivesTheVehicleToolsRoots) {
     ASSERT_EQ(r.roots.size(), 6u) << what;
     EXPECT_NEAR(r.max_re, ref.max_re, 1e-9 * (1 + std::abs(ref.max_re))) << what;
     EXPECT_EQ(r.unstable, ref.unstable) << what;
-    for (const cd& z : ref.roots) {  // the same set (conjugates may come in either order)
-      double best = INFINITY;
-      for (const cd& w : r.roots) best = std::min(best, std::abs(w - z));
-      EXPECT_LE(best, 1e-9 * (1 + std::abs(z))) << what << " root " << z;
-    }
+    EXPECT_LE(delay_stability::checks::rootSetMismatch(ref.roots, r.roots), 1e-9) << what;
   }
 }

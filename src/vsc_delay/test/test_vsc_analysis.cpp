@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "delay_stability/dde_checks.h"
 #include "delay_stability/dde_roots.h"
 #include "delay_stability/multi_delay_dde.h"
 #include "delay_stability/system_file.h"
@@ -188,11 +189,7 @@ TEST(VscSystemFile, FileGivesTheVehicleToolsRoots) {
       ASSERT_TRUE(ref.converged) << what;
       EXPECT_NEAR(r.max_re, ref.max_re, 1e-9 * (1 + std::abs(ref.max_re))) << what;
       EXPECT_EQ(r.unstable, ref.unstable) << what;
-      for (const cd& z : ref.roots) {  // the same set (conjugates may come in either order)
-        double best = INFINITY;
-        for (const cd& w : r.roots) best = std::min(best, std::abs(w - z));
-        EXPECT_LE(best, 1e-9 * (1 + std::abs(z))) << what << " root " << z;
-      }
+      EXPECT_LE(delay_stability::checks::rootSetMismatch(ref.roots, r.roots), 1e-9) << what;
     }
   }
 }

@@ -7,6 +7,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <complex>
+#include <limits>
+#include <vector>
 
 #include "delay_stability/dde_roots.h"
 
@@ -110,6 +112,18 @@ inline RankOneDde scalar(double a, double tau) {
   s.k = Eigen::VectorXd::Constant(1, -a);
   s.tau = tau;
   return s;
+}
+
+// How far the roots `want` are from the set `got`: max over want of min over got of
+// |g - w| / (1 + |w|) (infinity when got is empty). Conjugates may come in either order.
+inline double rootSetMismatch(const std::vector<cd>& want, const std::vector<cd>& got) {
+  double worst = 0.0;
+  for (const cd& w : want) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const cd& g : got) best = std::min(best, std::abs(g - w));
+    worst = std::max(worst, best / (1.0 + std::abs(w)));
+  }
+  return worst;
 }
 
 }  // namespace checks
