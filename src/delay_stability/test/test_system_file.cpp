@@ -316,6 +316,39 @@ TEST(SystemFile, ScalarFileRootsAreLambertW) {
   }
 }
 
+TEST(SystemFile, CoupledPairRootsAreBothLambertWFamilies) {
+  // D factors into x' = -c x +- beta x(t - tau): the union of the two Lambert W families.
+  const SystemFile f = SystemFile::load(kSystems + "/coupled_pair.yaml");
+  const double pts[][3] = {{1.0, 0.8, 2.0}, {0.5, 1.5, 1.0}, {2.0, -0.7, 5.0}, {0.2, 0.1, 20.0}};
+  for (const auto& q : pts) {
+    const std::string what = "c=" + num(q[0]) + " beta=" + num(q[1]) + " tau=" + num(q[2]);
+    std::vector<cd> all = lambertRoots(-q[0], q[1], q[2]), minus = lambertRoots(-q[0], -q[1], q[2]);
+    all.insert(all.end(), minus.begin(), minus.end());
+    std::sort(all.begin(), all.end(), [](cd p, cd r) { return p.real() > r.real(); });
+    ds::MultiDelayOptions o;
+    o.count = 8;
+    const ds::MultiDelayResult r =
+        ds::rightmostRoots(f.at({{"c", q[0]}, {"beta", q[1]}, {"tau", q[2]}}).dde, o);
+    ASSERT_TRUE(r.converged) << what;
+    expectRoots(r.roots, all, 7, what);
+    EXPECT_NEAR(r.max_re, all[0].real(), 1e-10 * (1 + std::abs(all[0]))) << what;
+  }
+  // |beta| > c: the factor lambda + c + |beta| e^{-lambda tau} has the pair +-i w,
+  // w = sqrt(beta^2 - c^2), at tau = acos(-c / |beta|) / w (c + |beta| cos(w tau) = 0,
+  // w = |beta| sin(w tau)); the other factor's real root -c + W_0(|beta| tau e^{c tau}) / tau > 0.
+  const double c = 0.6, beta = 0.9, w = std::sqrt(beta * beta - c * c);
+  const double tau = std::acos(-c / beta) / w;
+  ds::MultiDelayOptions o;
+  o.count = 8;
+  const ds::MultiDelayResult r =
+      ds::rightmostRoots(f.at({{"c", c}, {"beta", beta}, {"tau", tau}}).dde, o);
+  ASSERT_TRUE(r.converged);
+  EXPECT_LE(ds::checks::rootSetMismatch({cd(0, w), cd(0, -w)}, r.roots), 1e-10);
+  EXPECT_EQ(r.unstable, 1);
+  EXPECT_NEAR(r.max_re, (-c + ds::checks::lambertW(beta * tau * std::exp(c * tau), 0) / tau).real(),
+              1e-10);
+}
+
 TEST(SystemFile, WrightFileCrossesAtHalfPi) {
   const SystemFile f = SystemFile::load(kSystems + "/wright.yaml");
   const ds::MultiDelayResult r0 = ds::rightmostRoots(f.at().dde);
