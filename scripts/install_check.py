@@ -51,7 +51,12 @@ HELP_TOOLS = (
     ("trailer_control", "trailer_stability", ["chart"]),
     ("vsc_delay", "vsc_stability", []),
     ("vsc_delay", "vsc_stability", ["zeta-curve"]),
+    ("delay_stability", "dde_stability", []),
+    ("delay_stability", "dde_stability", ["roots"]),
+    ("delay_stability", "paper003_fig3.py", []),
 )
+# The Python module's test, run from a copy outside the trees against the install space.
+PYTHON_TEST = os.path.join("src", "delay_stability", "test", "test_python_module.py")
 
 
 def log(msg):
@@ -252,6 +257,21 @@ def check_pngs(sh, prefix, tmp, logs, cases):
         % (share, zeta, zeta), zeta + ".png", "vsc_stability_zeta_curve.log"), cases)
 
 
+def python_module_case(sh, ws, prefix, tmp, logs):
+    """`import delay_stability` under /usr/bin/python3 from the install space: the module's own
+    test (a copy, run outside the trees), which checks that the compiled part comes from the
+    prefix (DELAY_STABILITY_EXPECT_PREFIX); the failure or None."""
+    d = os.path.join(tmp, "python_test")
+    os.makedirs(d)
+    shutil.copy(os.path.join(ws, PYTHON_TEST), d)
+    cmd = "cd %s && /usr/bin/python3 -m unittest -v test_python_module" % d
+    r = sh.run(cmd, timeout=300, extra_env={"DELAY_STABILITY_EXPECT_PREFIX": prefix},
+               log_path=os.path.join(logs, "python_module.log"))
+    if r.returncode != 0:
+        return "exit %d: %s\n%s" % (r.returncode, cmd, tail(r.stderr + r.stdout, 30))
+    return None
+
+
 def sim_launch_case(sh, bag, logs):
     """sim.launch with record:=true against a master of its own; the failure or None."""
     from rosmaster.master import Master
@@ -321,6 +341,8 @@ def main():
     os.makedirs(logs)
     check_help(sh, logs, cases)
     check_pngs(sh, prefix, tmp, logs, cases)
+    check("python_module_from_install_space",
+          lambda: python_module_case(sh, a.ws, prefix, tmp, logs), cases)
     bag = os.path.join(tmp, "run.bag")
     check("sim_launch_record_own_master", lambda: sim_launch_case(sh, bag, logs), cases)
     check("bag_report_on_the_bag", lambda: report_case(sh, bag, tmp, logs), cases)
