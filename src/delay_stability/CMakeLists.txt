@@ -15,6 +15,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED ginac)
 pkg_check_modules(MUPARSER REQUIRED muparser)
 pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
+# The Python module (import delay_stability): python/delay_stability (setup.py) and its compiled
+# part delay_stability._delay_stability (pybind11, below), under the pinned /usr/bin/python3.
+find_package(pybind11 CONFIG REQUIRED)
+catkin_python_setup()
 
 catkin_package(
   INCLUDE_DIRS include
@@ -70,6 +74,17 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 catkin_install_python(PROGRAMS scripts/plot_margin.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS dde_stability RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# The compiled part of the Python module, next to the package's __init__.py in the devel space
+# (catkin's __init__.py there extends the package path to python/) and in the install space.
+# NO_EXTRAS: no link-time optimisation, as the other targets.
+pybind11_add_module(_delay_stability MODULE NO_EXTRAS src/python_module.cpp)
+target_link_libraries(_delay_stability PRIVATE ${PROJECT_NAME}_system)
+set_target_properties(_delay_stability PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+install(TARGETS _delay_stability LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+# The example: paper 003's Fig. 3 from Python (rosrun delay_stability paper003_fig3.py).
+catkin_install_python(PROGRAMS examples/paper003_fig3.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # The example system files (rosrun delay_stability dde_stability roots --system ...).
 install(DIRECTORY systems DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
@@ -100,4 +115,5 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_dde_stability_cli PRIVATE
     SYSTEMS_DIR="${PROJECT_SOURCE_DIR}/systems")
   target_link_libraries(test_dde_stability_cli ${PROJECT_NAME}_cli gtest_main)
+  catkin_add_nosetests(test/test_python_module.py DEPENDENCIES _delay_stability)
 endif()

@@ -22,9 +22,11 @@
   <build_export_depend>nlohmann-json3-dev</build_export_depend>
   <build_depend>libginac-dev</build_depend>
   <build_depend>libmuparser-dev</build_depend>
+  <build_depend>pybind11-dev</build_depend>
   <depend>sim_core</depend>
   <depend>yaml-cpp</depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>python3-scipy</test_depend>
 </package>

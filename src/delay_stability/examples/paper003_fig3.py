@@ -21,6 +21,7 @@ import delay_stability as ds
 DELAYS = (0.0, 0.1, 0.2, 0.3, 0.5, 0.7)  # [s], the panels (a)-(f)
 KV = (-1.5, 2.0)  # k_v [rad/(m s)], the window of the paper's panel (c)
 KR = (-4.0, 18.0)  # k_r [1/s]
+SPEED = 35.0  # u [m/s]
 
 
 def undelayed_chart(s, kv, kr):
@@ -28,7 +29,7 @@ def undelayed_chart(s, kv, kr):
     unstable = np.zeros((len(kv), len(kr)), dtype=int)
     for i, a in enumerate(kv):
         for j, b in enumerate(kr):
-            m = s.matrices(k_v=a, k_r=b)
+            m = s.matrices(k_v=a, k_r=b, u=SPEED)
             ev = np.linalg.eigvals(m["A0"] + sum(t[0] for t in m["terms"]))
             unstable[i, j] = int(np.sum(ev.real > 1e-9))
     return unstable
@@ -61,11 +62,14 @@ def main(argv=None):
             curves = []
         else:
             c = s.chart(x=("k_v", KV[0], KV[1], a.n), y=("k_r", KR[0], KR[1], a.n), threads=a.threads,
-                        u=35.0, tau=tau)
+                        u=SPEED, tau=tau)
             unstable = c["unstable_roots"]
-            curves = s.boundary(x=("k_v", KV[0], KV[1]), y=("k_r", KR[0], KR[1]), u=35.0, tau=tau)
-        levels = np.arange(-0.5, max(3, int(unstable.max())) + 1.5)
-        ax.contourf(kv, kr, unstable.T, levels=levels, cmap="Greys_r", alpha=0.6)
+            curves = s.boundary(x=("k_v", KV[0], KV[1]), y=("k_r", KR[0], KR[1]), u=SPEED,
+                                tau=tau)
+        # shaded: stable (no unstable root); lighter for 1, 2, ... unstable roots
+        top = max(3, int(unstable.max()))
+        shades = ["0.6"] + ["%.2f" % (1.0 - 0.07 * (k - 1)) for k in range(1, top + 1)]
+        ax.contourf(kv, kr, unstable.T, levels=np.arange(-0.5, top + 1.0), colors=shades)
         for cv in curves:
             ax.plot(cv["x"], cv["y"], "r-" if cv["kind"] == "static" else "k-", lw=1.2)
         stable = float(np.mean(unstable == 0))
@@ -76,7 +80,7 @@ def main(argv=None):
         if k % 3 == 0:
             ax.set_ylabel("k_r [1/s]")
     fig.suptitle("Paper 003, Fig. 3: oversteer vehicle, linearised, u = 35 m/s "
-                 "(white: stable; red: static, black: dynamic boundaries)")
+                 "(shaded: stable; red: static, black: dynamic boundaries)")
     fig.tight_layout()
     fig.savefig(a.out, dpi=110)
     print("wrote %s" % a.out)

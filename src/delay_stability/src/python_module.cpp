@@ -9,7 +9,6 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
-#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -56,7 +55,8 @@ MultiDelayOptions rootOptions(int count, int nodes, int max_nodes) {
 
 py::dict resultDict(const MultiDelayResult& r) {
   py::dict d;
-  d["roots"] = py::cast(Eigen::VectorXcd::Map(r.roots.data(), static_cast<long>(r.roots.size())));
+  d["roots"] = py::cast(Eigen::VectorXcd(
+      Eigen::VectorXcd::Map(r.roots.data(), static_cast<long>(r.roots.size()))));
   d["max_re"] = r.max_re;
   d["stable"] = r.unstable == 0;
   d["unstable_roots"] = r.unstable;
@@ -117,15 +117,13 @@ bool isDelay(const SystemFile& f, const std::string& name) {
   return false;
 }
 
-// The family (x, y) -> system of a file; at() is serialised (the evaluation costs microseconds,
-// the roots milliseconds).
+// The family (x, y) -> system of a file (SystemFile::at is safe to call from several threads).
 DdeFamily familyOf(const SystemFile& f, const NamedAxis& x, const NamedAxis& y,
-                   const ValueMap& fixed, std::mutex& m) {
-  return [&f, &m, fixed, xn = x.name, yn = y.name](double xv, double yv) {
+                   const ValueMap& fixed) {
+  return [&f, fixed, xn = x.name, yn = y.name](double xv, double yv) {
     ValueMap v = fixed;
     v[xn] = xv;
     v[yn] = yv;
-    std::lock_guard<std::mutex> lock(m);
     return f.at(v).dde;
   };
 }
@@ -184,8 +182,7 @@ class PySystem {
     std::vector<FamilyChartCell> cells;
     {
       py::gil_scoped_release release;
-      std::mutex m;
-      cells = familyChart(familyOf(file_, x, y, fixed, m), x.axis, y.axis, o);
+      cells = familyChart(familyOf(file_, x, y, fixed), x.axis, y.axis, o);
     }
     const long nx = x.axis.n, ny = y.axis.n;
     py::array_t<double> max_re({nx, ny}), omega({nx, ny});
@@ -229,8 +226,7 @@ class PySystem {
     std::vector<BoundaryCurve> curves;
     {
       py::gil_scoped_release release;
-      std::mutex m;
-      curves = familyBoundary(familyOf(file_, x, y, fixed, m), w, o);
+      curves = familyBoundary(familyOf(file_, x, y, fixed), w, o);
     }
     py::list out;
     for (const BoundaryCurve& c : curves) {
@@ -260,10 +256,11 @@ class PySystem {
       throw std::invalid_argument("delay '" + delay + "' is not a delay of " + file_.source() +
                                   "; its delays: " + known);
     }
+    const ValueMap set = overridesFrom(kw);  // Python objects: before the GIL is released
     FamilyMarginResult r;
     {
       py::gil_scoped_release release;
-      const SystemPoint p = file_.at(overridesFrom(kw));
+      const SystemPoint p = file_.at(set);
       r = familyDelayMargin(p.dde, termsOf(p, delay));
     }
     py::dict d;

@@ -164,6 +164,7 @@ class PythonModule(unittest.TestCase):
         for tau in (0.0, 0.1, 0.2, 0.3, 0.5):
             self.assertGreater(frac[tau], 0.0, r.stdout)
         # the stable region shrinks with the delay (paper 003, Fig. 3)
+        self.assertGreaterEqual(frac[0.0], frac[0.1])
         self.assertGreater(frac[0.1], frac[0.3])
         self.assertGreater(frac[0.3], frac[0.5])
 
