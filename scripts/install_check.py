@@ -17,6 +17,9 @@ nothing is written outside the temporary directory. Then, each a JUnit test case
 - `trailer_stability chart ... --png` and `vsc_stability zeta-curve ... --png` write their PNG;
 - `dde_stability roots --json` answers on the installed example systems (share/delay_stability/
   systems: bench_10x3.yaml, neural_network.yaml);
+- `import delay_stability` under /usr/bin/python3: the module's own test
+  (src/delay_stability/test/test_python_module.py, a copy run outside the trees) passes, with its
+  compiled part and the example systems from the prefix;
 - `roslaunch launch_configs sim.launch record:=true duration:=...` runs against its own
   master, started here in-process on a port the OS chooses (as rostest does: rosmaster's
   Master(port=0)), and leaves a bag;
