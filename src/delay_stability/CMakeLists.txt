@@ -76,12 +76,14 @@ catkin_install_python(PROGRAMS scripts/plot_margin.py
 install(TARGETS dde_stability RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # The compiled part of the Python module, next to the package's __init__.py in the devel space
 # (catkin's __init__.py there extends the package path to python/) and in the install space.
-# NO_EXTRAS: no link-time optimisation, as the other targets.
-pybind11_add_module(_delay_stability MODULE NO_EXTRAS src/python_module.cpp)
-target_link_libraries(_delay_stability PRIVATE ${PROJECT_NAME}_system)
-set_target_properties(_delay_stability PROPERTIES
+# (pybind11::module, as pybind11_add_module makes it, without link-time optimisation.)
+add_library(${PROJECT_NAME}_python MODULE src/python_module.cpp)
+target_link_libraries(${PROJECT_NAME}_python PRIVATE pybind11::module ${PROJECT_NAME}_system)
+set_target_properties(${PROJECT_NAME}_python PROPERTIES
+  PREFIX "" OUTPUT_NAME _${PROJECT_NAME} SUFFIX "${PYTHON_MODULE_EXTENSION}"
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
-install(TARGETS _delay_stability LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+install(TARGETS ${PROJECT_NAME}_python LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
 # The example: paper 003's Fig. 3 from Python (rosrun delay_stability paper003_fig3.py).
 catkin_install_python(PROGRAMS examples/paper003_fig3.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -115,5 +117,5 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_dde_stability_cli PRIVATE
     SYSTEMS_DIR="${PROJECT_SOURCE_DIR}/systems")
   target_link_libraries(test_dde_stability_cli ${PROJECT_NAME}_cli gtest_main)
-  catkin_add_nosetests(test/test_python_module.py DEPENDENCIES _delay_stability)
+  catkin_add_nosetests(test/test_python_module.py DEPENDENCIES ${PROJECT_NAME}_python)
 endif()

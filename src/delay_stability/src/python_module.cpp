@@ -55,8 +55,8 @@ MultiDelayOptions rootOptions(int count, int nodes, int max_nodes) {
 
 py::dict resultDict(const MultiDelayResult& r) {
   py::dict d;
-  d["roots"] = py::cast(Eigen::VectorXcd(
-      Eigen::VectorXcd::Map(r.roots.data(), static_cast<long>(r.roots.size()))));
+  d["roots"] = py::cast(
+      Eigen::VectorXcd(Eigen::VectorXcd::Map(r.roots.data(), static_cast<long>(r.roots.size()))));
   d["max_re"] = r.max_re;
   d["stable"] = r.unstable == 0;
   d["unstable_roots"] = r.unstable;
@@ -215,7 +215,8 @@ class PySystem {
     return d;
   }
 
-  py::list boundary(const py::tuple& xt, const py::tuple& yt, int scan, const py::kwargs& kw) const {
+  py::list boundary(const py::tuple& xt, const py::tuple& yt, int scan,
+                    const py::kwargs& kw) const {
     const NamedAxis x = axisFrom(xt, false, "x"), y = axisFrom(yt, false, "y");
     const ValueMap fixed = overridesFrom(kw);
     GainWindow w{x.axis.lo, x.axis.hi, y.axis.lo, y.axis.hi};
@@ -283,11 +284,12 @@ class PySystem {
 
 PYBIND11_MODULE(_delay_stability, m) {
   using namespace delay_stability;
-  m.doc() = "Rightmost characteristic roots, charts, D-subdivision boundaries and delay margins "
-            "of linear(ised) systems with several discrete delays (the delay_stability engine).";
+  m.doc() =
+      "Rightmost characteristic roots, charts, D-subdivision boundaries and delay margins "
+      "of linear(ised) systems with several discrete delays (the delay_stability engine).";
   py::register_exception<SystemFileError>(m, "SystemFileError", PyExc_ValueError);
-  m.def("rightmost_roots", &rightmostRootsPy, py::arg("A0"), py::arg("terms"),
-        py::arg("count") = 6, py::arg("nodes") = 0, py::arg("max_nodes") = 200,
+  m.def("rightmost_roots", &rightmostRootsPy, py::arg("A0"), py::arg("terms"), py::arg("count") = 6,
+        py::arg("nodes") = 0, py::arg("max_nodes") = 200,
         "Rightmost roots of x'(t) = A0 x(t) + sum_k A_k x(t - tau_k). terms: a list of (A_k, "
         "tau_k) or (B_k, C_k, tau_k) with A_k = B_k C_k. Returns a dict: roots (complex array, "
         "largest real part first), max_re, stable, unstable_roots, converged, nodes, residual, "
@@ -295,8 +297,7 @@ PYBIND11_MODULE(_delay_stability, m) {
   py::class_<PySystem>(m, "System", "A system file (YAML), loaded by load_system(path).")
       .def_property_readonly("source", [](const PySystem& s) { return s.file().source(); })
       .def_property_readonly("states", [](const PySystem& s) { return s.file().states(); })
-      .def_property_readonly("parameters",
-                             [](const PySystem& s) { return s.file().parameters(); })
+      .def_property_readonly("parameters", [](const PySystem& s) { return s.file().parameters(); })
       .def_property_readonly("delays", [](const PySystem& s) { return s.file().delays(); })
       .def_property_readonly("nonlinear", [](const PySystem& s) { return s.file().nonlinear(); })
       .def_property_readonly("defaults", [](const PySystem& s) { return s.file().defaults(); })
