@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "delay_stability/eigenvalues.h"
+
 namespace delay_stability {
 
 namespace {
@@ -641,8 +643,10 @@ Eigen::VectorXcd muOf(const MarginSetup& m, double om) {
   const Eigen::MatrixXcd P = characteristicMatrix(m.fixed, cd(0.0, om));
   const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(P);
   const Eigen::MatrixXcd G = lu.solve(m.Q.cast<cd>());
-  if (!G.allFinite()) return Eigen::VectorXcd::Constant(1, cd(INFINITY, 0.0));
-  return Eigen::ComplexEigenSolver<Eigen::MatrixXcd>(G, false).eigenvalues();
+  Eigen::VectorXcd mu;
+  if (!G.allFinite() || !eigenvalues(G, mu))
+    return Eigen::VectorXcd::Constant(1, cd(INFINITY, 0.0));
+  return mu;
 }
 
 int outside(const Eigen::VectorXcd& mu) {
