@@ -53,6 +53,10 @@ target_link_libraries(${PROJECT_NAME}_system ${PROJECT_NAME} ${GINAC_LIBRARIES}
 # The dde_stability tool as library functions (one file per command, tested in-process) and its
 # main.
 add_library(${PROJECT_NAME}_cli
+  src/dde_cli_boundary.cpp
+  src/dde_cli_chart.cpp
+  src/dde_cli_delay_margin.cpp
+  src/dde_cli_margin_chart.cpp
   src/dde_cli_roots.cpp
   src/dde_stability_cli.cpp
 )
@@ -66,8 +70,9 @@ install(TARGETS ${PROJECT_NAME} ${PROJECT_NAME}_cli ${PROJECT_NAME}_system
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-# The margin-map plot of trailer_stability and vsc_stability (found through findToolScript).
-catkin_install_python(PROGRAMS scripts/plot_margin.py
+# The plots (found through findToolScript): the margin map of trailer_stability, vsc_stability
+# and dde_stability margin-chart; the chart and boundary of dde_stability.
+catkin_install_python(PROGRAMS scripts/plot_dde_chart.py scripts/plot_margin.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS dde_stability RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # The example system files (rosrun delay_stability dde_stability roots --system ...).

@@ -1,0 +1,62 @@
+// dde_stability delay-margin: the largest value of one delay of a system file (the others fixed)
+// below which the system stays stable (see dde_stability_cli.h; JSON as trailer_stability
+// delay-margin).
+#include <cmath>
+#include <iomanip>
+
+#include "delay_stability/dde_stability_cli.h"
+
+namespace delay_stability {
+namespace dde_cli {
+
+namespace {
+
+using sim_core::cli::Args;
+using sim_core::json::Json;
+
+int cmdDelayMargin(const Args& a, std::ostream& out, std::ostream& /*err*/) {
+  const SystemFile sys = loadSystem(a);
+  const ValueMap set = setFlags(a, sys);
+  const SystemPoint p = sys.at(set);
+  const std::vector<int> terms = delayFlag(a, sys, p);
+  const FamilyMarginResult r = familyDelayMargin(p.dde, terms);
+  if (a.flag("json")) {
+    Json j = familyMarginJson(r);
+    j["delay"] = a.get("delay");
+    j["values"] = valuesJson(sys, p.values);
+    j["system"] = sys.source();
+    out << sim_core::json::text(j) << "\n";
+    return 0;
+  }
+  out << std::setprecision(12);
+  if (r.tau_margin == 0.0)
+    out << "unstable without delay (max_re " << r.max_re_0 << ")\n";
+  else if (std::isinf(r.tau_margin))
+    out << "stable for every delay\n";
+  else
+    out << "tau_margin " << r.tau_margin << " s at omega " << r.omega << " rad/s (" << r.method
+        << ")\n";
+  return 0;
+}
+
+}  // namespace
+
+sim_core::cli::Command delayMarginCommand() {
+  return {
+      "delay-margin",
+      "  dde_stability delay-margin --system F --delay NAME [--set NAME=VALUE ...] [--json]\n"
+      "the delay margin of the delay NAME of the file: the smallest value [s] at which a root\n"
+      "crosses the imaginary axis (0 when unstable without it, null/inf when stable for every\n"
+      "value), the other delays and parameters at the file's values and --set (a delay written as\n"
+      "an expression of NAME keeps its value). --json fields: tau_margin, omega, method,\n"
+      "crossing_omegas, crossings [{omega, tau}], max_re_0, stable_without_delay, delay_helps,\n"
+      "delay, values, system.\n",
+      {"system", "delay", "set"},
+      {"json"},
+      {"system", "delay"},
+      cmdDelayMargin,
+      {"set"}};
+}
+
+}  // namespace dde_cli
+}  // namespace delay_stability
