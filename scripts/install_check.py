@@ -14,7 +14,8 @@ nothing is written outside the temporary directory. Then, each a JUnit test case
   mounts, as on a machine that has only the install space), with the user's PATH and a
   python3 without the ROS modules first on it (e.g. pyenv's; found on PATH or under
   ~/.pyenv, reported), each tool answers --help with exit 0;
-- `trailer_stability chart ... --png` and `vsc_stability zeta-curve ... --png` write their PNG;
+- `trailer_stability chart ... --png`, `vsc_stability zeta-curve ... --png` and
+  `dde_stability chart ... --png` (scalar.yaml) write their PNG;
 - `dde_stability roots --json` answers on the installed example systems (share/delay_stability/
   systems: bench_10x3.yaml, neural_network.yaml);
 - `roslaunch launch_configs sim.launch record:=true duration:=...` runs against its own
@@ -51,6 +52,7 @@ HELP_TOOLS = (
     ("trailer_description", "viz_markers.py", []),
     ("delay_stability", "dde_stability", []),
     ("delay_stability", "dde_stability", ["roots"]),
+    ("delay_stability", "dde_stability", ["chart"]),
     ("trailer_control", "trailer_stability", []),
     ("trailer_control", "trailer_stability", ["chart"]),
     ("vsc_delay", "vsc_stability", []),
@@ -229,7 +231,7 @@ def check_help(sh, logs, cases):
 
 
 def check_pngs(sh, prefix, tmp, logs, cases):
-    """The two tools' charts, written as PNG from the installed parameter files."""
+    """The three tools' charts, written as PNG from the installed parameter and system files."""
     share = os.path.join(prefix, "share")
 
     def png_case(cmd, png, log_name):
@@ -249,6 +251,11 @@ def check_pngs(sh, prefix, tmp, logs, cases):
         "car_trailer_full.yaml --speed -1 --ppsi2 10 --py -2:0:12 --ppsi1 0:15:12 --out %s.csv "
         "--png %s.png" % (share, chart, chart), chart + ".png", "trailer_stability_chart.log"),
         cases)
+    dde = os.path.join(tmp, "dde_chart")
+    check("dde_stability_chart_png", lambda: png_case(
+        "rosrun delay_stability dde_stability chart --system %s/delay_stability/systems/"
+        "scalar.yaml --x a=-2:1:8 --y b=-2:1:8 --out %s.csv --png %s.png" % (share, dde, dde),
+        dde + ".png", "dde_stability_chart.log"), cases)
     zeta = os.path.join(tmp, "zeta")
     check("vsc_stability_zeta_curve_png", lambda: png_case(
         "rosrun vsc_delay vsc_stability zeta-curve --params %s/vsc_delay/config/"

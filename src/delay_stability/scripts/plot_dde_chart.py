@@ -68,8 +68,9 @@ def draw_chart(ax, fig, path):
     xn, yn, xs, ys, mre, uns = read_chart(path)
     X, Y = np.meshgrid(xs, ys, indexing="ij")
     top = max(1, int(np.max(uns)))
-    pc = ax.pcolormesh(X, Y, uns, shading="nearest", cmap="Blues", vmin=0, vmax=top + 0.5)
-    fig.colorbar(pc, ax=ax, label="unstable roots")
+    cmap = plt.get_cmap("Blues", top + 1)  # one colour per count
+    pc = ax.pcolormesh(X, Y, uns, shading="nearest", cmap=cmap, vmin=-0.5, vmax=top + 0.5)
+    fig.colorbar(pc, ax=ax, label="unstable roots", ticks=range(top + 1))
     stable = (uns == 0) & (mre < 0)
     if stable.any() and (~stable).any():
         ax.contour(X, Y, stable.astype(float), levels=[0.5], colors="k", linewidths=1.0)

@@ -54,14 +54,11 @@ int cmdBoundary(const Args& a, std::ostream& out, std::ostream& err) {
   }
   int rc = 0;
   if (a.has("png")) {
-    ValueMap v = set;
-    v[ax.x.name] = ax.x.axis.lo;
-    v[ax.y.name] = ax.y.axis.lo;
-    rc = plotScript("plot_dde_chart.py",
-                    {"--boundary", outFile, "--png", a.get("png"), "--xlim=" + range(w.x_lo, w.x_hi),
-                     "--ylim=" + range(w.y_lo, w.y_hi), "--title",
-                     plotTitle(sys, sys.at(v).values, ax)},
-                    err);
+    rc =
+        plotScript("plot_dde_chart.py",
+                   {"--boundary", outFile, "--png", a.get("png"), "--xlim=" + range(w.x_lo, w.x_hi),
+                    "--ylim=" + range(w.y_lo, w.y_hi), "--title", plotTitle(sys, set, ax)},
+                   err);
   }
   if (a.flag("json")) {
     Json j = boundaryJson(curves, {});

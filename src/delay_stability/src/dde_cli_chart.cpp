@@ -29,8 +29,8 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
   o.progress = ProgressEta(err, "chart", "points");
   o.roots.count = count;
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<FamilyChartCell> cells = familyChart(systemFamily(sys, set, ax), ax.x.axis,
-                                                         ax.y.axis, o);
+  const std::vector<FamilyChartCell> cells =
+      familyChart(systemFamily(sys, set, ax), ax.x.axis, ax.y.axis, o);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   try {
     writeFamilyChartCsv(outFile, cells, ax.x.name, ax.y.name);
@@ -46,27 +46,20 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
     err << "chart: warning: " << unconverged << " points did not converge (rightmostRoots)\n";
   int rc = 0;
   if (a.has("png")) {
-    ValueMap v = set;
-    v[ax.x.name] = ax.x.axis.lo;
-    v[ax.y.name] = ax.y.axis.lo;
     rc = plotScript("plot_dde_chart.py",
-                    {"--csv", outFile, "--png", a.get("png"), "--title",
-                     plotTitle(sys, sys.at(v).values, ax)},
+                    {"--csv", outFile, "--png", a.get("png"), "--title", plotTitle(sys, set, ax)},
                     err);
   }
   if (a.flag("json")) {
-    Json j{{"points", cells.size()},
-           {"stable_points", stable},
-           {"unconverged_points", unconverged},
-           {"seconds", number(secs)},
-           {"threads", threads},
-           {"out", outFile}};
+    Json j{
+        {"points", cells.size()},  {"stable_points", stable}, {"unconverged_points", unconverged},
+        {"seconds", number(secs)}, {"threads", threads},      {"out", outFile}};
     if (a.has("png")) j["png"] = a.get("png");
     addAxesJson(j, sys, set, ax);
     out << sim_core::json::text(j) << "\n";
   } else {
-    err << "chart: " << cells.size() << " points (" << stable << " stable) in " << secs
-        << " s -> " << outFile << "\n";
+    err << "chart: " << cells.size() << " points (" << stable << " stable) in " << secs << " s -> "
+        << outFile << "\n";
   }
   return rc;
 }

@@ -33,11 +33,7 @@ int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
     if (n->name == delay)
       throw UsageError("flags --delay and --" + n->flag + " both name '" + delay +
                        "': the margin is taken over the delay, the axes must be other names");
-  ValueMap corner = set;
-  corner[ax.x.name] = ax.x.axis.lo;
-  corner[ax.y.name] = ax.y.axis.lo;
-  const SystemPoint p0 = sys.at(corner);
-  const std::vector<int> terms = delayFlag(a, sys, p0);
+  const std::vector<int> terms = delayFlag(a, sys, cornerPoint(sys, set, ax));
   sim_core::cli::openOutput(outFile, "out");
 
   FamilyMarginChartOptions o;
@@ -60,9 +56,9 @@ int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
       t << std::setprecision(15) << l;  // as the levels were given
       lv += (lv.empty() ? "" : ",") + t.str();
     }
-    std::vector<std::string> args = {"--csv",   outFile, "--png", a.get("png"), "--title",
-                                     "delay margin of " + delay + ", " +
-                                         plotTitle(sys, p0.values, ax)};
+    std::vector<std::string> args = {
+        "--csv",      outFile,   "--png",
+        a.get("png"), "--title", "delay margin of " + delay + ", " + plotTitle(sys, set, ax)};
     if (!lv.empty()) args.insert(args.end(), {"--levels", lv});
     rc = plotScript("plot_margin.py", args, err);
   }

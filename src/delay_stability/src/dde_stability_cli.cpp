@@ -46,8 +46,8 @@ NamedAxis namedAxis(const Args& a, const std::string& flag, const SystemFile& sy
   const std::size_t eq = t.find('=');
   const std::vector<std::string> known = knownNames(sys);
   if (eq == std::string::npos || eq == 0)
-    throw UsageError("flag --" + flag + " = '" + t + "': expected " + what +
-                     " (NAME one of " + joined(known) + ")");
+    throw UsageError("flag --" + flag + " = '" + t + "': expected " + what + " (NAME one of " +
+                     joined(known) + ")");
   NamedAxis ax;
   ax.flag = flag;
   ax.name = t.substr(0, eq);
@@ -128,7 +128,15 @@ int plotScript(const std::string& script, const std::vector<std::string>& args, 
   return 0;
 }
 
-std::string plotTitle(const SystemFile& sys, const ValueMap& values, const AxisPair& ax) {
+SystemPoint cornerPoint(const SystemFile& sys, const ValueMap& set, const AxisPair& ax) {
+  ValueMap v = set;
+  v[ax.x.name] = ax.x.axis.lo;
+  v[ax.y.name] = ax.y.axis.lo;
+  return sys.at(v);
+}
+
+std::string plotTitle(const SystemFile& sys, const ValueMap& set, const AxisPair& ax) {
+  const ValueMap values = cornerPoint(sys, set, ax).values;
   std::ostringstream t;
   t.precision(6);
   t << sys.source().substr(sys.source().find_last_of('/') + 1);
@@ -150,10 +158,7 @@ void addAxesJson(Json& j, const SystemFile& sys, const ValueMap& set, const Axis
     win[a->name] = Json::array({number(a->axis.lo), number(a->axis.hi)});
   }
   if (window) j["window"] = win;
-  ValueMap v = set;
-  v[ax.x.name] = ax.x.axis.lo;
-  v[ax.y.name] = ax.y.axis.lo;
-  j["values"] = valuesJson(sys, sys.at(v).values);
+  j["values"] = valuesJson(sys, cornerPoint(sys, set, ax).values);
   j["system"] = sys.source();
 }
 
@@ -164,7 +169,8 @@ ValueMap setFlags(const Args& a, const SystemFile& sys) {
   for (const std::string& item : a.all("set")) {
     const std::size_t eq = item.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw UsageError("flag --set = '" + item + "': expected NAME=VALUE (NAME one of " + list + ")");
+      throw UsageError("flag --set = '" + item + "': expected NAME=VALUE (NAME one of " + list +
+                       ")");
     const std::string name = item.substr(0, eq);
     if (std::find(known.begin(), known.end(), name) == known.end())
       throw UsageError("flag --set = '" + item + "': unknown name '" + name +
@@ -221,9 +227,10 @@ const sim_core::cli::Tool& tool() {
     sim_core::cli::Tool t;
     t.name = "dde_stability";
     t.usage = kUsage;
-    for (const auto& c : {dde_cli::rootsCommand(), dde_cli::chartCommand(),
-                          dde_cli::boundaryCommand(), dde_cli::delayMarginCommand(),
-                          dde_cli::marginChartCommand()}) t.commands.push_back(guardedFile(c));
+    for (const auto& c :
+         {dde_cli::rootsCommand(), dde_cli::chartCommand(), dde_cli::boundaryCommand(),
+          dde_cli::delayMarginCommand(), dde_cli::marginChartCommand()})
+      t.commands.push_back(guardedFile(c));
     return t;
   }();
   return t;

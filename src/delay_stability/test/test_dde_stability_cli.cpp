@@ -80,8 +80,7 @@ bool nonEmptyFile(const std::string& path) {
 // The roots a + W_k(b tau e^{-a tau}) / tau of x' = a x + b x(t - tau), branches -40..40.
 std::vector<std::complex<double>> scalarRoots(double a, double b, double tau) {
   std::vector<std::complex<double>> r;
-  for (int k = -40; k <= 40; ++k)
-    r.push_back(a + lambertW(b * tau * std::exp(-a * tau), k) / tau);
+  for (int k = -40; k <= 40; ++k) r.push_back(a + lambertW(b * tau * std::exp(-a * tau), k) / tau);
   return r;
 }
 
@@ -163,7 +162,6 @@ TEST(DdeStabilityCli, HelpAndBadInput) {
   EXPECT_NE(r.err.find("unknown command 'chart2'"), std::string::npos) << r.err;
 }
 
-
 TEST(DdeStabilityCli, EveryCommandHasItsHelp) {
   for (const char* c : {"chart", "boundary", "delay-margin", "margin-chart"}) {
     const ToolRun r = run({c, "--help"});
@@ -180,10 +178,18 @@ TEST(DdeStabilityCli, ChartOfTheScalarFileAgainstLambertW) {
   const std::string out = tmp("chart.csv"), png = tmp("chart.png");
   std::remove(png.c_str());
   const bool plot = haveMatplotlib();
-  std::vector<std::string> args = {"chart",     "--system", kSystems + "/scalar.yaml",
-                                    "--x",       "a=-1.7:0.7:4",        "--y",
-                                    "b=-1.9:0.5:4", "--out",  out,
-                                    "--threads", "2",        "--json"};
+  std::vector<std::string> args = {"chart",
+                                   "--system",
+                                   kSystems + "/scalar.yaml",
+                                   "--x",
+                                   "a=-1.7:0.7:4",
+                                   "--y",
+                                   "b=-1.9:0.5:4",
+                                   "--out",
+                                   out,
+                                   "--threads",
+                                   "2",
+                                   "--json"};
   if (plot) args.insert(args.end(), {"--png", png});
   const ToolRun r = run(args);
   ASSERT_EQ(r.rc, 0) << r.err;
@@ -245,9 +251,9 @@ TEST(DdeStabilityCli, BoundaryOfTheScalarFileIsTheClosedForm) {
   const std::string out = tmp("boundary.csv"), png = tmp("boundary.png");
   std::remove(png.c_str());
   const bool plot = haveMatplotlib();
-  std::vector<std::string> args = {"boundary", "--system", kSystems + "/scalar.yaml", "--x",
-                                   "a=-2:1",   "--y",      "b=-2:1",
-                                   "--out",    out,        "--json"};
+  std::vector<std::string> args = {
+      "boundary", "--system", kSystems + "/scalar.yaml", "--x", "a=-2:1", "--y", "b=-2:1", "--out",
+      out,        "--json"};
   if (plot) args.insert(args.end(), {"--png", png});
   const ToolRun r = run(args);
   ASSERT_EQ(r.rc, 0) << r.err;
@@ -291,8 +297,8 @@ TEST(DdeStabilityCli, BoundaryOfTheWrightFileHasEveryHopfBranch) {
   // D = lambda + b e^{-lambda h}: D(i w) = 0 at w = b, b h = pi / 2 + 2 pi k. In (b, h) in
   // [0.2, 3]^2 (b h up to 9): k = 0 and k = 1; no static branch (D(0) = b > 0).
   const std::string out = tmp("boundary_wright.csv");
-  const ToolRun r = run({"boundary", "--system", kSystems + "/wright.yaml", "--x", "b=0.2:3",
-                         "--y", "h=0.2:3", "--out", out, "--threads", "1"});
+  const ToolRun r = run({"boundary", "--system", kSystems + "/wright.yaml", "--x", "b=0.2:3", "--y",
+                         "h=0.2:3", "--out", out, "--threads", "1"});
   ASSERT_EQ(r.rc, 0) << r.err;
   const Csv c = readCsv(out);
   EXPECT_EQ(c.header, "curve,kind,omega,b,h");
@@ -336,9 +342,9 @@ TEST(DdeStabilityCli, DelayMarginOfTheScalarAndWrightFiles) {
     double a, b;
   };
   for (const Case k : {Case{-0.5, -1.0}, Case{0.3, -2.0}, Case{-1.0, 0.5}, Case{-1.0, -0.5}}) {
-    const ToolRun r = run({"delay-margin", "--system", kSystems + "/scalar.yaml", "--delay", "tau",
-                           "--set", "a=" + std::to_string(k.a), "--set",
-                           "b=" + std::to_string(k.b), "--json"});
+    const ToolRun r =
+        run({"delay-margin", "--system", kSystems + "/scalar.yaml", "--delay", "tau", "--set",
+             "a=" + std::to_string(k.a), "--set", "b=" + std::to_string(k.b), "--json"});
     ASSERT_EQ(r.rc, 0) << r.err;
     const auto j = sim_core::json::parse(r.out);
     const double want = scalarMargin(k.a, k.b);
@@ -375,10 +381,11 @@ TEST(DdeStabilityCli, MarginChartOfTheScalarFile) {
   const std::string out = tmp("margin.csv"), png = tmp("margin.png");
   std::remove(png.c_str());
   const bool plot = haveMatplotlib();
-  std::vector<std::string> args = {
-      "margin-chart", "--system", kSystems + "/scalar.yaml", "--delay", "tau", "--x",
-      "a=-0.9:-0.3:3", "--y",     "b=-2:-0.5:4",             "--out",   out,   "--levels",
-      "1,2",          "--json"};
+  std::vector<std::string> args = {"margin-chart",  "--system", kSystems + "/scalar.yaml",
+                                   "--delay",       "tau",      "--x",
+                                   "a=-0.9:-0.3:3", "--y",      "b=-2:-0.5:4",
+                                   "--out",         out,        "--levels",
+                                   "1,2",           "--json"};
   if (plot) args.insert(args.end(), {"--png", png});
   const ToolRun r = run(args);
   ASSERT_EQ(r.rc, 0) << r.err;
@@ -440,16 +447,14 @@ TEST(DdeStabilityCli, BadAxesDelaysAndFlags) {
       {{"chart", "--system", sc, "--x", "a=1:0:3", "--y", "b=0:1:3", "--out", out}, {"--x"}},
       {{"chart", "--system", sc, "--x", "a=0:1:3", "--y", "a=0:1:3", "--out", out},
        {"--x and --y", "'a'"}},
-      {{"chart", "--system", sc, "--x", "a=0:1:3", "--y", "b=0:1:3", "--set", "b=1", "--out",
-        out},
+      {{"chart", "--system", sc, "--x", "a=0:1:3", "--y", "b=0:1:3", "--set", "b=1", "--out", out},
        {"--set", "--y"}},
       {{"chart", "--system", sc, "--x", "tau=0:2:3", "--y", "b=0:1:3", "--out", out},
        {"--x", "delay", "> 0"}},
       {{"chart", "--system", sc, "--x", "a=0:1:3", "--y", "b=0:1:3", "--out", out, "--threads",
         "0"},
        {"--threads"}},
-      {{"chart", "--system", sc, "--x", "a=0:1:3", "--y", "b=0:1:3", "--out", out, "--count",
-        "0"},
+      {{"chart", "--system", sc, "--x", "a=0:1:3", "--y", "b=0:1:3", "--out", out, "--count", "0"},
        {"--count"}},
       {{"chart", "--system", sc, "--x", "a=0:1:3", "--y", "b=0:1:3", "--out",
         "/nonexistent/dir/c.csv"},
@@ -480,7 +485,8 @@ TEST(DdeStabilityCli, BadAxesDelaysAndFlags) {
     std::string cmd;
     for (const auto& s : b.args) cmd += s + " ";
     EXPECT_EQ(r.rc, 2) << cmd << "\n" << r.err;
-    for (const auto& s : b.says) EXPECT_NE(r.err.find(s), std::string::npos) << cmd << "\n" << r.err;
+    for (const auto& s : b.says)
+      EXPECT_NE(r.err.find(s), std::string::npos) << cmd << "\n" << r.err;
   }
   // A delay that enters no term.
   const std::string two = tmp("two_delays.yaml");

@@ -79,8 +79,11 @@ std::vector<int> delayFlag(const sim_core::cli::Args& a, const SystemFile& sys,
 // 0, or 1 with the message on `err` when the script is missing or fails.
 int plotScript(const std::string& script, const std::vector<std::string>& args, std::ostream& err);
 
+// The system at the grid's first point (both axes at their lower ends, the rest from --set).
+SystemPoint cornerPoint(const SystemFile& sys, const ValueMap& set, const AxisPair& ax);
+
 // The plot title: the system file and the values of the names not on an axis.
-std::string plotTitle(const SystemFile& sys, const ValueMap& values, const AxisPair& ax);
+std::string plotTitle(const SystemFile& sys, const ValueMap& set, const AxisPair& ax);
 
 // The JSON members every grid command adds: "x" and "y" {name, lo, hi, n} (a window: {name, lo,
 // hi} and "window" {<x>: [lo, hi], <y>: [lo, hi]} as trailer_stability boundary), "values" (the
