@@ -47,11 +47,7 @@ int cmdBoundary(const Args& a, std::ostream& out, std::ostream& err) {
     throw UsageError(std::string("boundary: ") + e.what());
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  try {
-    writeBoundaryCsv(outFile, curves, ax.x.name, ax.y.name);
-  } catch (const std::runtime_error& e) {
-    throw UsageError(std::string("flag --out: ") + e.what());
-  }
+  writeOutFile([&] { writeBoundaryCsv(outFile, curves, ax.x.name, ax.y.name); });
   int rc = 0;
   if (a.has("png")) {
     rc =

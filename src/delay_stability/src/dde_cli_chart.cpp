@@ -1,7 +1,6 @@
 // dde_stability chart: the rightmost root over a grid of any two parameters or delays of a system
 // file (see dde_stability_cli.h; CSV and JSON as trailer_stability chart, with omega appended).
 #include <chrono>
-#include <stdexcept>
 
 #include "delay_stability/dde_stability_cli.h"
 
@@ -11,7 +10,6 @@ namespace dde_cli {
 namespace {
 
 using sim_core::cli::Args;
-using sim_core::cli::UsageError;
 using sim_core::json::Json;
 using sim_core::json::number;
 
@@ -32,11 +30,7 @@ int cmdChart(const Args& a, std::ostream& out, std::ostream& err) {
   const std::vector<FamilyChartCell> cells =
       familyChart(systemFamily(sys, set, ax), ax.x.axis, ax.y.axis, o);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  try {
-    writeFamilyChartCsv(outFile, cells, ax.x.name, ax.y.name);
-  } catch (const std::runtime_error& e) {
-    throw UsageError(std::string("flag --out: ") + e.what());
-  }
+  writeOutFile([&] { writeFamilyChartCsv(outFile, cells, ax.x.name, ax.y.name); });
   long stable = 0, unconverged = 0;
   for (const FamilyChartCell& c : cells) {
     stable += c.unstable_roots == 0 && c.max_re < 0;

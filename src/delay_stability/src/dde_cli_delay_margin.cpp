@@ -1,7 +1,6 @@
 // dde_stability delay-margin: the largest value of one delay of a system file (the others fixed)
 // below which the system stays stable (see dde_stability_cli.h; JSON as trailer_stability
 // delay-margin).
-#include <cmath>
 #include <iomanip>
 
 #include "delay_stability/dde_stability_cli.h"
@@ -28,14 +27,8 @@ int cmdDelayMargin(const Args& a, std::ostream& out, std::ostream& /*err*/) {
     out << sim_core::json::text(j) << "\n";
     return 0;
   }
-  out << std::setprecision(12);
-  if (r.tau_margin == 0.0)
-    out << "unstable without delay (max_re " << r.max_re_0 << ")\n";
-  else if (std::isinf(r.tau_margin))
-    out << "stable for every delay\n";
-  else
-    out << "tau_margin " << r.tau_margin << " s at omega " << r.omega << " rad/s (" << r.method
-        << ")\n";
+  out << std::setprecision(12);  // as trailer_stability delay-margin
+  writeMarginLine(out, r.tau_margin, r.omega, r.method, r.max_re_0);
   return 0;
 }
 

@@ -43,11 +43,7 @@ int cmdMarginChart(const Args& a, std::ostream& out, std::ostream& err) {
   const std::vector<MarginPoint> pts =
       familyMarginChart(systemFamily(sys, set, ax), terms, ax.x.axis, ax.y.axis, o);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  try {
-    writeMarginCsv(outFile, pts, ax.x.name, ax.y.name);
-  } catch (const std::runtime_error& e) {
-    throw UsageError(std::string("flag --out: ") + e.what());
-  }
+  writeOutFile([&] { writeMarginCsv(outFile, pts, ax.x.name, ax.y.name); });
   int rc = 0;
   if (a.has("png")) {
     std::string lv;

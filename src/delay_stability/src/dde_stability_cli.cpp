@@ -97,6 +97,14 @@ DdeFamily systemFamily(const SystemFile& sys, const ValueMap& set, const AxisPai
   };
 }
 
+void writeOutFile(const std::function<void()>& write) {
+  try {
+    write();
+  } catch (const std::runtime_error& e) {
+    throw UsageError(std::string("flag --out: ") + e.what());
+  }
+}
+
 int threadsFlag(const Args& a) { return a.integer("threads", 1, 64, 2); }
 
 std::vector<int> delayFlag(const Args& a, const SystemFile& sys, const SystemPoint& p) {

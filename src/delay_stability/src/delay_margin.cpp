@@ -362,4 +362,14 @@ std::vector<MarginPoint> MarginMap::grid(const std::vector<double>& xs,
   return out;
 }
 
+void writeMarginLine(std::ostream& out, double tau_margin, double omega, const std::string& method,
+                     double max_re_0) {
+  if (tau_margin == 0.0)
+    out << "unstable without delay (max_re " << max_re_0 << ")\n";
+  else if (std::isinf(tau_margin))
+    out << "stable for every delay\n";
+  else
+    out << "tau_margin " << tau_margin << " s at omega " << omega << " rad/s (" << method << ")\n";
+}
+
 }  // namespace delay_stability

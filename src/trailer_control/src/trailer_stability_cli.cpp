@@ -363,13 +363,7 @@ int cmdDelayMargin(const Args& a, std::ostream& out) {
     print(out, j);
   } else {
     out << std::setprecision(12);
-    if (r.tau_margin == 0.0)
-      out << "unstable without delay (max_re " << r.max_re_0 << ")\n";
-    else if (std::isinf(r.tau_margin))
-      out << "stable for every delay\n";
-    else
-      out << "tau_margin " << r.tau_margin << " s at omega " << r.omega << " rad/s (" << r.method
-          << ")\n";
+    delay_stability::writeMarginLine(out, r.tau_margin, r.omega, r.method, r.max_re_0);
   }
   return 0;
 }

@@ -232,13 +232,8 @@ int cmdDelayMargin(const Args& a, const Setup& s, std::ostream& out) {
                     {"model", modelName(s)},
                     {"v0", number(s.eq.v)},
                     {"r0", number(s.eq.r)}});
-  } else if (r.tau_margin == 0.0) {
-    out << "unstable without delay (max_re " << r.max_re_0 << ")\n";
-  } else if (std::isinf(r.tau_margin)) {
-    out << "stable for every delay\n";
   } else {
-    out << "tau_margin " << r.tau_margin << " s at omega " << r.omega << " rad/s (" << r.method
-        << ")\n";
+    delay_stability::writeMarginLine(out, r.tau_margin, r.omega, r.method, r.max_re_0);
   }
   return 0;
 }

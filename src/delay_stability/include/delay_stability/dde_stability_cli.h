@@ -17,6 +17,7 @@
 // logs go to `err`.
 #pragma once
 
+#include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -65,6 +66,10 @@ AxisPair axisFlags(const sim_core::cli::Args& a, const SystemFile& sys, const Va
 // The system at (x, y): the file at the --set values with the two axis names overridden
 // (SystemFile::at; safe from several threads). `sys` must outlive the family.
 DdeFamily systemFamily(const SystemFile& sys, const ValueMap& set, const AxisPair& ax);
+
+// Runs write() (a CSV writer of boundary_io.h or multi_delay_analysis.h); the std::runtime_error
+// it throws when the file cannot be written becomes a UsageError naming --out.
+void writeOutFile(const std::function<void()>& write);
 
 // --threads T in [1, 64] (default 2, as the vehicle tools).
 int threadsFlag(const sim_core::cli::Args& a);

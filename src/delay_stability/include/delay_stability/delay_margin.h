@@ -17,6 +17,7 @@
 #include <complex>
 #include <functional>
 #include <limits>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,12 @@ struct DelayMarginOptions {
 
 // The loop's tau is ignored. Throws std::invalid_argument on a bad system.
 DelayMarginResult delayMargin(const RankOneDde& sys, const DelayMarginOptions& opt = {});
+
+// The text answer of the tools' delay-margin commands (without --json), one line in the stream's
+// precision: "unstable without delay (max_re M)" (tau_margin 0), "stable for every delay"
+// (+inf), else "tau_margin T s at omega W rad/s (METHOD)".
+void writeMarginLine(std::ostream& out, double tau_margin, double omega, const std::string& method,
+                     double max_re_0);
 
 // Second method: the smallest tau in [0, tau_max] with max_re(tau) >= 0, by scanning with steps
 // `step` and bisection to `tol` (+inf if none). Used as the fallback and by the tests.
