@@ -40,6 +40,7 @@
   <test_depend>mesa-utils</test_depend>
   <test_depend>python3-pil</test_depend>
   <test_depend>xvfb</test_depend>
+  <exec_depend>delay_stability</exec_depend>
   <test_depend>delay_stability</test_depend>
   <test_depend>dynamic_reconfigure</test_depend>
   <test_depend>eigen</test_depend>

@@ -20,6 +20,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from delay_stability.boundary_csv import read_boundary  # noqa: E402
 
 
 def read_chart(path):
@@ -40,23 +41,6 @@ def read_chart(path):
     a = a[np.lexsort((a[:, 1], a[:, 0]))]  # x outer, y inner
     return (header[0], header[1], xs, ys, a[:, 2].reshape(len(xs), len(ys)),
             a[:, 3].reshape(len(xs), len(ys)))
-
-
-def read_boundary(path):
-    """Returns (x name, y name, [(kind, [x...], [y...])])."""
-    curves = {}
-    with open(path, newline="") as f:
-        r = csv.reader(f)
-        header = next(r)
-        if header[:3] != ["curve", "kind", "omega"] or len(header) < 5:
-            raise ValueError("%s: unexpected header %s" % (path, header))
-        for row in r:
-            if not row:
-                continue
-            c = curves.setdefault(int(row[0]), (row[1], [], []))
-            c[1].append(float(row[3]))
-            c[2].append(float(row[4]))
-    return header[3], header[4], [curves[k] for k in sorted(curves)]
 
 
 def limits(text):

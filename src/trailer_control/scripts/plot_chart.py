@@ -23,6 +23,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from delay_stability.boundary_csv import read_boundary  # noqa: E402
 
 
 def read_chart(path):
@@ -55,23 +56,6 @@ def decay_levels(mre, stable, n=6):
         return []
     step = -lo / (n + 1)
     return sorted(-step * k for k in range(1, n + 1))
-
-
-def read_boundary(path):
-    """Returns a list of (kind, [x...], [y...]) curves of a boundary CSV."""
-    curves = {}
-    with open(path, newline="") as f:
-        r = csv.reader(f)
-        header = next(r)
-        if header[:3] != ["curve", "kind", "omega"] or len(header) < 5:
-            raise ValueError("%s: unexpected header %s" % (path, header))
-        for row in r:
-            if not row:
-                continue
-            c = curves.setdefault(int(row[0]), (row[1], [], []))
-            c[1].append(float(row[3]))
-            c[2].append(float(row[4]))
-    return [curves[k] for k in sorted(curves)]
 
 
 def read_regions(path):
@@ -115,7 +99,7 @@ def draw_exact(ax, boundary, regions, color="tab:blue", fill=True, boundary_colo
                 codes += [Path.MOVETO] + [Path.LINETO] * (len(pts) - 1) + [Path.CLOSEPOLY]
             ax.add_patch(PathPatch(Path(verts, codes), facecolor=color, alpha=0.35,
                                    edgecolor="none"))
-    for kind, xs, ys in read_boundary(boundary):
+    for kind, xs, ys in read_boundary(boundary)[2]:
         if kind == "static":
             ax.plot(xs, ys, color="r", linewidth=1.5)
         else:

@@ -119,14 +119,14 @@ def chart(params_file, V, P_psi2, py_range, ppsi1_range, out_csv, tau=0.0, T_f=0
 
 
 def read_boundary_csv(path):
-    """Curves of a `trailer_stability boundary` CSV: list of (kind, [PY...], [Ppsi1...])."""
-    curves = {}
-    with open(path) as f:
-        for r in csv.DictReader(f):
-            c = curves.setdefault(int(r["curve"]), (r["kind"], [], []))
-            c[1].append(float(r["PY"]))
-            c[2].append(float(r["Ppsi1"]))
-    return [curves[k] for k in sorted(curves)]
+    """Curves of a `trailer_stability boundary` CSV: list of (kind, [PY...], [Ppsi1...])
+    (delay_stability's reader of the tools' boundary CSV)."""
+    from delay_stability.boundary_csv import read_boundary
+
+    xn, yn, curves = read_boundary(path)
+    if (xn, yn) != ("PY", "Ppsi1"):
+        raise TheoryError("boundary %s: axes %s, %s (allowed: PY, Ppsi1)" % (path, xn, yn))
+    return curves
 
 
 def read_chart_csv(path):
