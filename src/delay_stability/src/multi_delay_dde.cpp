@@ -2,7 +2,6 @@
 // See include/delay_stability/multi_delay_dde.h for the contract.
 #include "delay_stability/multi_delay_dde.h"
 
-#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -11,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "delay_stability/dde_roots.h"
 #include "delay_stability/eigenvalues.h"
@@ -93,19 +94,116 @@ Prepared prepare(const MultiDelayDde& sys, double rank_tol) {
   return p;
 }
 
-// M(lambda) and M'(lambda); false when an entry is not finite (e^{-lambda tau} overflows).
+// M(lambda) and M'(lambda); false when an entry is not finite (e^{-lambda tau} overflows). Real
+// and imaginary parts are formed separately (the A_k are real).
 bool characteristicPair(const Prepared& p, cd lambda, Eigen::MatrixXcd& M, Eigen::MatrixXcd* Md) {
   const Eigen::Index n = p.A0.rows();
-  M = -p.A0.cast<cd>();
-  M.diagonal().array() += lambda;
-  if (Md) *Md = Eigen::MatrixXcd::Identity(n, n);
+  thread_local Eigen::MatrixXd re, im, dre, dim;
+  re = -p.A0;
+  re.diagonal().array() += lambda.real();
+  im.setZero(n, n);
+  im.diagonal().setConstant(lambda.imag());
+  if (Md) {
+    dre.setIdentity(n, n);
+    dim.setZero(n, n);
+  }
   for (const DelayBlock& b : p.blocks) {
     const cd e = std::exp(-lambda * b.tau);
-    M -= e * b.A.cast<cd>();
-    if (Md) *Md += (b.tau * e) * b.A.cast<cd>();
+    re -= e.real() * b.A;
+    im -= e.imag() * b.A;
+    if (Md) {
+      dre += (b.tau * e.real()) * b.A;
+      dim += (b.tau * e.imag()) * b.A;
+    }
+  }
+  M.resize(n, n);
+  M.real() = re;
+  M.imag() = im;
+  if (Md) {
+    Md->resize(n, n);
+    Md->real() = dre;
+    Md->imag() = dim;
   }
   return M.allFinite() && (!Md || Md->allFinite());
 }
+
+// LU with partial pivoting of the small complex characteristic matrix, in place (column major):
+// at n ~ 10 Eigen's blocked PartialPivLU and its triangular solves cost several times more.
+class SmallLu {
+ public:
+  // False when a pivot is exactly zero (M singular: lambda is a root exactly).
+  bool compute(const Eigen::MatrixXcd& m) {
+    a_ = m;
+    const int n = static_cast<int>(a_.rows());
+    piv_.resize(n);
+    inv_.resize(n);
+    for (int k = 0; k < n; ++k) {
+      int p = k;
+      double best = std::abs(a_(k, k).real()) + std::abs(a_(k, k).imag());
+      for (int i = k + 1; i < n; ++i) {
+        const double v = std::abs(a_(i, k).real()) + std::abs(a_(i, k).imag());
+        if (v > best) {
+          best = v;
+          p = i;
+        }
+      }
+      piv_[k] = p;
+      if (best == 0.0) return false;
+      if (p != k) a_.row(k).swap(a_.row(p));
+      const cd inv = 1.0 / a_(k, k);
+      inv_[k] = inv;
+      for (int i = k + 1; i < n; ++i) a_(i, k) *= inv;
+      for (int j = k + 1; j < n; ++j) {
+        const cd akj = a_(k, j);
+        if (akj == cd(0.0)) continue;
+        cd* cj = &a_(0, j);
+        const cd* ck = &a_(0, k);
+        for (int i = k + 1; i < n; ++i) cj[i] -= ck[i] * akj;
+      }
+    }
+    return true;
+  }
+  // x := M^-1 x.
+  void solve(cd* x) const {
+    const int n = static_cast<int>(a_.rows());
+    for (int k = 0; k < n; ++k)
+      if (piv_[k] != k) std::swap(x[k], x[piv_[k]]);
+    for (int j = 0; j < n; ++j) {  // L (unit lower), column oriented
+      const cd xj = x[j];
+      const cd* c = &a_(0, j);
+      for (int i = j + 1; i < n; ++i) x[i] -= c[i] * xj;
+    }
+    for (int j = n - 1; j >= 0; --j) {  // U
+      x[j] *= inv_[j];
+      const cd xj = x[j];
+      const cd* c = &a_(0, j);
+      for (int i = 0; i < j; ++i) x[i] -= c[i] * xj;
+    }
+  }
+  // x := M^-H x (M = P^T L U, so M^-H = P^T L^-H U^-H).
+  void solveAdjoint(cd* x) const {
+    const int n = static_cast<int>(a_.rows());
+    for (int j = 0; j < n; ++j) {  // U^H y = x: row j of U^H is column j of U, conjugated
+      const cd* c = &a_(0, j);
+      cd s = x[j];
+      for (int i = 0; i < j; ++i) s -= std::conj(c[i]) * x[i];
+      x[j] = s * std::conj(inv_[j]);
+    }
+    for (int j = n - 1; j >= 0; --j) {  // L^H z = y
+      const cd* c = &a_(0, j);
+      cd s = x[j];
+      for (int i = j + 1; i < n; ++i) s -= std::conj(c[i]) * x[i];
+      x[j] = s;
+    }
+    for (int k = n - 1; k >= 0; --k)
+      if (piv_[k] != k) std::swap(x[k], x[piv_[k]]);
+  }
+
+ private:
+  Eigen::MatrixXcd a_;
+  std::vector<int> piv_;
+  std::vector<cd> inv_;  // 1 / U(k, k)
+};
 
 struct Eval {
   cd logDeriv;  // D'(lambda) / D(lambda) = tr(M^-1 M')
@@ -115,30 +213,69 @@ struct Eval {
 
 Eval evaluate(const Prepared& p, cd lambda) {
   Eval r;
-  Eigen::MatrixXcd M, Md;
+  thread_local Eigen::MatrixXcd M, Md;
+  thread_local SmallLu lu;
   if (!characteristicPair(p, lambda, M, &Md)) {
     r.ok = false;
     return r;
   }
-  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(M);
-  const Eigen::VectorXcd d = lu.matrixLU().diagonal();
-  for (Eigen::Index i = 0; i < d.size(); ++i)
-    if (d[i] == cd(0.0)) r.singular = true;
-  if (r.singular) return r;
-  r.logDeriv = lu.solve(Md).trace();
-  r.ok = std::isfinite(std::abs(r.logDeriv));
+  if (!lu.compute(M)) {
+    r.singular = true;
+    return r;
+  }
+  // tr(M^-1 M') from the columns of M^-1 M'.
+  cd tr = 0.0;
+  for (Eigen::Index j = 0; j < Md.cols(); ++j) {
+    lu.solve(&Md(0, j));
+    tr += Md(j, j);
+  }
+  r.logDeriv = tr;
+  r.ok = std::isfinite(r.logDeriv.real()) && std::isfinite(r.logDeriv.imag());
   return r;
 }
 
+double residualScale(const Prepared& p, cd lambda) {
+  double scale = std::abs(lambda) + p.normA0;
+  for (std::size_t k = 0; k < p.blocks.size(); ++k)
+    scale += std::abs(std::exp(-lambda * p.blocks[k].tau)) * p.normA[k];
+  return scale;
+}
+
+// relativeResidual by the SVD (sigma_min exactly, to rounding).
 double residualOf(const Prepared& p, cd lambda) {
   Eigen::MatrixXcd M;
   if (!characteristicPair(p, lambda, M, nullptr)) return std::numeric_limits<double>::infinity();
   const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M);
   const Eigen::VectorXd& s = svd.singularValues();
-  double scale = std::abs(lambda) + p.normA0;
-  for (std::size_t k = 0; k < p.blocks.size(); ++k)
-    scale += std::abs(std::exp(-lambda * p.blocks[k].tau)) * p.normA[k];
+  const double scale = residualScale(p, lambda);
   return scale > 0.0 ? s[s.size() - 1] / scale : 0.0;
+}
+
+// An upper bound of relativeResidual from one LU of M instead of an SVD (about 20 times
+// cheaper): ||M v|| / ||v|| >= sigma_min(M) for every v != 0, with M v formed explicitly; v from
+// two steps of inverse iteration on M^H M, v <- M^-1 M^-H v, from a fixed start of varied phases
+// (orthogonal to no coordinate direction). Each step multiplies the error of v by
+// (sigma_min / sigma_next)^2: at a root, where sigma_min is at rounding level, the bound is
+// sigma_min to rounding. So the acceptance test residualBound <= residual_tol never accepts what
+// the SVD test rejects. Falls back to the SVD when the LU is exactly singular or overflows.
+double residualBound(const Prepared& p, cd lambda) {
+  thread_local Eigen::MatrixXcd M;
+  thread_local SmallLu lu;
+  if (!characteristicPair(p, lambda, M, nullptr)) return std::numeric_limits<double>::infinity();
+  const Eigen::Index n = M.rows();
+  if (!lu.compute(M)) return residualOf(p, lambda);
+  Eigen::VectorXcd v(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    v[i] = std::polar(1.0 + 0.1 * static_cast<double>(i % 7), 0.9 + 2.3 * static_cast<double>(i));
+  for (int it = 0; it < 2; ++it) {
+    lu.solveAdjoint(v.data());
+    lu.solve(v.data());
+    const double nv = v.norm();
+    if (!(nv > 0.0) || !std::isfinite(nv)) return residualOf(p, lambda);
+    v /= nv;
+  }
+  const double scale = residualScale(p, lambda);
+  return scale > 0.0 ? (M * v).norm() / scale : 0.0;
 }
 
 struct NewtonOutcome {
@@ -193,6 +330,13 @@ NewtonOutcome newton(const Prepared& p, cd start, const std::vector<cd>& found, 
   return o;
 }
 
+// The eigenvalues of a collocation matrix (or of A0) without the Schur form (eigenvalues.h).
+Eigen::VectorXcd spectrumOf(const Eigen::MatrixXd& m) {
+  Eigen::VectorXcd ev;
+  if (!eigenvaluesOnly(m, ev)) throw std::runtime_error("eigenvalue computation failed");
+  return ev;
+}
+
 bool lessByRe(const cd& a, const cd& b) {
   if (a.real() != b.real()) return a.real() > b.real();
   return a.imag() > b.imag();
@@ -207,6 +351,7 @@ bool near(const std::vector<cd>& set, cd z, double rel) {
 // The refined roots of one node count.
 struct Level {
   std::vector<cd> found;     // accepted roots, conjugates included
+  std::vector<double> res;   // residualBound of each entry of found
   std::vector<cd> rejected;  // estimates whose refinement failed
   int steps = 0;
   int size = 0;
@@ -218,14 +363,19 @@ cd tryRoot(const Prepared& p, cd mu, const MultiDelayOptions& opt, Level& L) {
   const NewtonOutcome o = newton(p, mu, L.found, opt.tol, 60);
   L.steps += o.steps;
   cd lam = o.lambda;
-  if (!o.converged || !(residualOf(p, lam) <= opt.residual_tol) || near(L.found, lam, 1e-8)) {
+  const double res = o.converged ? residualBound(p, lam) : 0.0;
+  if (!o.converged || !(res <= opt.residual_tol) || near(L.found, lam, 1e-8)) {
     L.rejected.push_back(mu);
     return cd(std::nan(""), 0.0);
   }
   if (std::abs(lam.imag()) <= 1e-9 * (1.0 + std::abs(lam))) lam.imag(0.0);
   if (lam.imag() < 0.0) lam = std::conj(lam);
   L.found.push_back(lam);
-  if (lam.imag() != 0.0) L.found.push_back(std::conj(lam));
+  L.res.push_back(res);
+  if (lam.imag() != 0.0) {
+    L.found.push_back(std::conj(lam));
+    L.res.push_back(res);
+  }
   return lam;
 }
 
@@ -237,7 +387,7 @@ double cutOf(std::vector<cd> found, int count) {
 }
 
 Level refineLevel(const Prepared& p, const Eigen::MatrixXd& colloc, const MultiDelayOptions& opt) {
-  const Eigen::VectorXcd ev = eigenvaluesOf(colloc);
+  const Eigen::VectorXcd ev = spectrumOf(colloc);
   std::vector<cd> cand;
   for (Eigen::Index i = 0; i < ev.size(); ++i)
     if (ev[i].imag() >= 0.0 && std::isfinite(std::abs(ev[i]))) cand.push_back(ev[i]);
@@ -281,16 +431,21 @@ bool persistentRejection(const Level& prev, const Level& cur, int count) {
 MultiDelayResult assemble(const Prepared& p, const Level& prev, const Level& cur,
                           const std::vector<int>& N, bool converged, int steps, int count) {
   MultiDelayResult r;
-  std::vector<cd> keep;  // the roots that survive the change of N
-  for (const cd& z : cur.found)
-    if (near(prev.found, z, 1e-8)) keep.push_back(z);
-  std::sort(keep.begin(), keep.end(), lessByRe);
-  for (const cd& z : keep)
-    if (z.real() > 1e-9) ++r.unstable;
+  std::vector<std::pair<cd, double>> keep;  // the roots that survive the change of N, residuals
+  for (std::size_t i = 0; i < cur.found.size(); ++i)
+    if (near(prev.found, cur.found[i], 1e-8))
+      keep.emplace_back(cur.found[i],
+                        i < cur.res.size() ? cur.res[i] : residualBound(p, cur.found[i]));
+  std::sort(keep.begin(), keep.end(),
+            [](const auto& a, const auto& b) { return lessByRe(a.first, b.first); });
+  for (const auto& z : keep)
+    if (z.first.real() > 1e-9) ++r.unstable;
   if (static_cast<int>(keep.size()) > count) keep.resize(count);
-  r.roots = keep;
-  r.max_re = keep.empty() ? -std::numeric_limits<double>::infinity() : keep.front().real();
-  for (const cd& z : keep) r.residual = std::max(r.residual, residualOf(p, z));
+  for (const auto& z : keep) {
+    r.roots.push_back(z.first);
+    r.residual = std::max(r.residual, z.second);
+  }
+  r.max_re = keep.empty() ? -std::numeric_limits<double>::infinity() : r.roots.front().real();
   for (const DelayBlock& b : p.blocks) {
     r.delays.push_back(b.tau);
     r.ranks.push_back(static_cast<int>(b.B.cols()));
@@ -315,7 +470,7 @@ void validateOptions(const MultiDelayOptions& o) {
 }
 
 MultiDelayResult noDelayRoots(const Prepared& p, const MultiDelayOptions& opt) {
-  const Eigen::VectorXcd ev = eigenvaluesOf(p.A0);
+  const Eigen::VectorXcd ev = spectrumOf(p.A0);
   Level L;
   L.found.assign(ev.data(), ev.data() + ev.size());
   L.size = static_cast<int>(ev.size());
