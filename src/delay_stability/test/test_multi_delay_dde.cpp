@@ -451,3 +451,52 @@ TEST(MultiDelayDde, BadInputIsNamed) {
   o.count = 0;
   EXPECT_THROW(rightmostRoots(good, o), std::invalid_argument);
 }
+
+// eigenvaluesOnly (the engine's eigenvalue solver): matrices Q T Q^T of known spectrum (Q
+// orthogonal, T block diagonal with real eigenvalues and 2 x 2 blocks [[a, b], [-b, a]] of
+// a +- i b), sizes 1 to 150, and a collocation matrix against Eigen's EigenSolver.
+TEST(MultiDelayDde, EigenvaluesOnlyKnownSpectra) {
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int n : {1, 2, 3, 5, 8, 13, 40, 97, 150}) {
+    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, n);
+    std::vector<cd> want;
+    int i = 0;
+    while (i < n) {
+      const double a = 3.0 * u(gen), b = 0.1 + 2.0 * std::abs(u(gen));
+      if (i + 1 < n && i % 3 != 2) {
+        T(i, i) = T(i + 1, i + 1) = a;
+        T(i, i + 1) = b;
+        T(i + 1, i) = -b;
+        want.push_back(cd(a, b));
+        want.push_back(cd(a, -b));
+        i += 2;
+      } else {
+        T(i, i) = a;
+        want.push_back(cd(a, 0.0));
+        ++i;
+      }
+    }
+    const Eigen::MatrixXd R = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return u(gen); });
+    const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(R).householderQ();
+    Eigen::VectorXcd got;
+    ASSERT_TRUE(eigenvaluesOnly(Q * T * Q.transpose(), got)) << n;
+    expectSameSet(std::vector<cd>(got.data(), got.data() + got.size()), want, 1e-11,
+                  "n=" + std::to_string(n));
+  }
+  const Multi m = threeDelays(3);
+  const std::vector<DelayBlock> blocks = factorDelays(m.sys);
+  const Eigen::MatrixXd M = lowRankCollocationMatrix(m.sys.A0, blocks, {12, 16, 20});
+  Eigen::VectorXcd got, ref;
+  ASSERT_TRUE(eigenvaluesOnly(M, got));
+  ASSERT_TRUE(eigenvalues(M, ref));
+  std::vector<cd> g(got.data(), got.data() + got.size()), r(ref.data(), ref.data() + ref.size());
+  std::sort(g.begin(), g.end(), byRe);
+  std::sort(r.begin(), r.end(), byRe);
+  // The rightmost 20 (well conditioned; far collocation eigenvalues are not).
+  expectSameSet(std::vector<cd>(g.begin(), g.begin() + 20),
+                std::vector<cd>(r.begin(), r.begin() + 20), 1e-9, "collocation");
+  Eigen::MatrixXd bad = Eigen::MatrixXd::Identity(3, 3);
+  bad(1, 2) = std::nan("");
+  EXPECT_FALSE(eigenvaluesOnly(bad, got));
+}

@@ -17,8 +17,15 @@
 // deflation of the roots already found and a multiplicity estimate at clusters.
 //
 // Spurious-root rule: a refined root is accepted only when Newton converged (step below
-// tol (1 + |lambda|)) and its relative residual (relativeResidual) is <= residual_tol; it is
-// reported only when it is also found at the next node count (it survives a change of N).
+// tol (1 + |lambda|)) and its relative residual is <= residual_tol; it is reported only when it
+// is also found at the next node count (it survives a change of N). The residual tested is an
+// upper bound of relativeResidual from one LU instead of an SVD: ||M v|| / ||v|| >= sigma_min(M)
+// for any v, with v from two steps of inverse iteration, so at a root (sigma_min at rounding
+// level, far below the next singular value) it equals relativeResidual to rounding, and the test
+// never accepts what the SVD test rejects.
+//
+// The collocation eigenvalues come from eigenvaluesOnly (eigenvalues.h: Hessenberg QR without
+// the Schur form), in both methods.
 // Collocation estimates that fail are counted in `rejected`.
 //
 // Convergence criterion: the node counts are raised together, N_k -> N_k + N_k / 4 + 2, until the
@@ -58,7 +65,7 @@ struct MultiDelayOptions {
   int max_nodes = 200;         // adaptive limit of every N_k
   double tol = 1e-10;          // Newton tolerance on |lambda| change (relative to 1 + |lambda|)
   double rank_tol = 1e-12;     // numerical rank: singular values > rank_tol * sigma_max(A_k)
-  double residual_tol = 1e-9;  // largest relativeResidual of an accepted root
+  double residual_tol = 1e-9;  // largest residual (bound of relativeResidual) of an accepted root
 };
 
 // A merged delay with its factorisation (after factorDelays).
@@ -77,11 +84,12 @@ struct MultiDelayResult {
   std::vector<int> nodes;                   // N_k per entry of `delays`
   std::vector<int> ranks;                   // r_k used per entry of `delays`
   int size = 0;                             // eigenproblem size n + sum r_k N_k (full: n(N+1))
-  double residual = 0.0;                    // largest relativeResidual of the returned roots
-  bool converged = false;                   // convergence criterion met
-  int unstable = 0;                         // accepted roots with Re > 1e-9
-  int rejected = 0;                         // collocation estimates rejected at the last node count
-  int newton_steps = 0;                     // total Newton steps spent (diagnostics)
+  double residual = 0.0;   // largest residual bound (>= relativeResidual, equal to rounding at a
+                           // root) of the returned roots
+  bool converged = false;  // convergence criterion met
+  int unstable = 0;        // accepted roots with Re > 1e-9
+  int rejected = 0;        // collocation estimates rejected at the last node count
+  int newton_steps = 0;    // total Newton steps spent (diagnostics)
 };
 
 // Validates, merges delays equal to 1e-14 relative, and factorises each (given factors are kept
