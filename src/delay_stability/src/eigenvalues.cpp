@@ -209,10 +209,162 @@ void eigenvalues2x2(double a, double b, double c, double d, std::complex<double>
   e2 = std::complex<double>(d, -im);
 }
 
+// The upper Hessenberg matrix of dlahqr, column major (0-based indices).
+struct Hess {
+  double* h;
+  Eigen::Index ld;
+  double& operator()(int i, int j) const { return h[i + j * ld]; }
+};
+
+// dlahqr's search for a single small subdiagonal element in rows l+1..i (Ahues & Tisseur's
+// conservative deflation criterion): the row k where the active block starts (l if none).
+int smallSubdiagonal(const Hess& H, int l, int i, int ilo, int ihi, double smlnum) {
+  int k;
+  for (k = i; k > l; --k) {
+    if (std::abs(H(k, k - 1)) <= smlnum) break;
+    double tst = std::abs(H(k - 1, k - 1)) + std::abs(H(k, k));
+    if (tst == 0.0) {
+      if (k - 2 >= ilo) tst += std::abs(H(k - 1, k - 2));
+      if (k + 1 <= ihi) tst += std::abs(H(k + 1, k));
+    }
+    if (std::abs(H(k, k - 1)) <= kUlp * tst) {
+      const double ab = std::max(std::abs(H(k, k - 1)), std::abs(H(k - 1, k)));
+      const double ba = std::min(std::abs(H(k, k - 1)), std::abs(H(k - 1, k)));
+      const double aa = std::max(std::abs(H(k, k)), std::abs(H(k - 1, k - 1) - H(k, k)));
+      const double bb = std::min(std::abs(H(k, k)), std::abs(H(k - 1, k - 1) - H(k, k)));
+      const double s = aa + ab;
+      if (ba * (ab / s) <= std::max(smlnum, kUlp * (bb * (aa / s)))) break;
+    }
+  }
+  return k;
+}
+
+// dlahqr's shifts of the active block l..i: rt = (rt1r, rt1i, rt2r, rt2i); exceptional shifts
+// at every kexsh-th iteration without deflation.
+void francisShifts(const Hess& H, int l, int i, int kdefl, double rt[4]) {
+  const double dat1 = 0.75, dat2 = -0.4375;
+  const int kexsh = 10;
+  double h11, h12, h21, h22;
+  if (kdefl % (2 * kexsh) == 0) {  // exceptional shift
+    const double s = std::abs(H(i, i - 1)) + std::abs(H(i - 1, i - 2));
+    h11 = dat1 * s + H(i, i);
+    h12 = dat2 * s;
+    h21 = s;
+    h22 = h11;
+  } else if (kdefl % kexsh == 0) {  // exceptional shift
+    const double s = std::abs(H(l + 1, l)) + std::abs(H(l + 2, l + 1));
+    h11 = dat1 * s + H(l, l);
+    h12 = dat2 * s;
+    h21 = s;
+    h22 = h11;
+  } else {  // Francis' double shift
+    h11 = H(i - 1, i - 1);
+    h21 = H(i, i - 1);
+    h12 = H(i - 1, i);
+    h22 = H(i, i);
+  }
+  const double s = std::abs(h11) + std::abs(h12) + std::abs(h21) + std::abs(h22);
+  if (s == 0.0) {
+    rt[0] = rt[1] = rt[2] = rt[3] = 0.0;
+    return;
+  }
+  h11 /= s;
+  h21 /= s;
+  h12 /= s;
+  h22 /= s;
+  const double tr = (h11 + h22) / 2.0;
+  const double det = (h11 - tr) * (h22 - tr) - h12 * h21;
+  const double rtdisc = std::sqrt(std::abs(det));
+  if (det >= 0.0) {  // complex conjugate shifts
+    rt[0] = rt[2] = tr * s;
+    rt[1] = rtdisc * s;
+    rt[3] = -rt[1];
+    return;
+  }
+  // Real shifts (use only one of them).
+  const double r1 = tr + rtdisc, r2 = tr - rtdisc;
+  rt[0] = rt[2] = (std::abs(r1 - h22) <= std::abs(r2 - h22) ? r1 : r2) * s;
+  rt[1] = rt[3] = 0.0;
+}
+
+// dlahqr's search for two consecutive small subdiagonal elements: the row m where the
+// double-shift sweep starts, and its first reflector vector v.
+int sweepStart(const Hess& H, int l, int i, const double rt[4], double v[3]) {
+  int m;
+  for (m = i - 2; m >= l; --m) {
+    double h21s = H(m + 1, m);
+    double sc = std::abs(H(m, m) - rt[2]) + std::abs(rt[3]) + std::abs(h21s);
+    h21s = H(m + 1, m) / sc;
+    v[0] = h21s * H(m, m + 1) + (H(m, m) - rt[0]) * ((H(m, m) - rt[2]) / sc) - rt[1] * (rt[3] / sc);
+    v[1] = h21s * (H(m, m) + H(m + 1, m + 1) - rt[0] - rt[2]);
+    v[2] = h21s * H(m + 2, m + 1);
+    sc = std::abs(v[0]) + std::abs(v[1]) + std::abs(v[2]);
+    v[0] /= sc;
+    v[1] /= sc;
+    v[2] /= sc;
+    if (m == l) break;
+    const double h00 = std::abs(H(m, m - 1)) * (std::abs(v[1]) + std::abs(v[2]));
+    const double h01 = kUlp * std::abs(v[0]) *
+                       (std::abs(H(m - 1, m - 1)) + std::abs(H(m, m)) + std::abs(H(m + 1, m + 1)));
+    if (h00 <= h01) break;
+  }
+  return m;
+}
+
+// dlahqr's double-shift QR sweep over rows and columns m..i of the active block l..i: only that
+// block is updated (WANTT false: i1 = l, i2 = i).
+void francisSweep(const Hess& H, int l, int m, int i, double v[3]) {
+  const int i1 = l, i2 = i;
+  for (int k = m; k <= i - 1; ++k) {
+    const int nr = std::min(3, i - k + 1);
+    if (k > m)
+      for (int q = 0; q < nr; ++q) v[q] = H(k + q, k - 1);
+    const double t1 = householderSmall(nr, v);
+    if (k > m) {
+      H(k, k - 1) = v[0];
+      H(k + 1, k - 1) = 0.0;
+      if (k < i - 1) H(k + 2, k - 1) = 0.0;
+    } else if (m > l) {
+      // Instead of H(k, k-1) = -H(k, k-1), to avoid a bug when v(2) and v(3) underflow.
+      H(k, k - 1) *= (1.0 - t1);
+    }
+    const double v2 = v[1], t2 = t1 * v2;
+    double* c0 = &H(0, k);
+    double* c1 = &H(0, k + 1);
+    if (nr == 3) {
+      const double v3 = v[2], t3 = t1 * v3;
+      for (int j = k; j <= i2; ++j) {
+        const double sum = H(k, j) + v2 * H(k + 1, j) + v3 * H(k + 2, j);
+        H(k, j) -= sum * t1;
+        H(k + 1, j) -= sum * t2;
+        H(k + 2, j) -= sum * t3;
+      }
+      double* c2 = &H(0, k + 2);
+      for (int j = i1, jmax = std::min(k + 3, i); j <= jmax; ++j) {
+        const double sum = c0[j] + v2 * c1[j] + v3 * c2[j];
+        c0[j] -= sum * t1;
+        c1[j] -= sum * t2;
+        c2[j] -= sum * t3;
+      }
+    } else if (nr == 2) {
+      for (int j = k; j <= i2; ++j) {
+        const double sum = H(k, j) + v2 * H(k + 1, j);
+        H(k, j) -= sum * t1;
+        H(k + 1, j) -= sum * t2;
+      }
+      for (int j = i1; j <= i; ++j) {
+        const double sum = c0[j] + v2 * c1[j];
+        c0[j] -= sum * t1;
+        c1[j] -= sum * t2;
+      }
+    }
+  }
+}
+
 // dlahqr (WANTT = WANTZ = false) on the upper Hessenberg h (n x n, entries below the
 // subdiagonal ignored). False when the iteration did not converge.
 bool hessenbergEigenvalues(double* h, Eigen::Index ld, int n, std::complex<double>* w) {
-  auto H = [h, ld](int i, int j) -> double& { return h[i + j * ld]; };
+  const Hess H{h, ld};
   if (n == 0) return true;
   if (n == 1) {
     w[0] = H(0, 0);
@@ -221,170 +373,30 @@ bool hessenbergEigenvalues(double* h, Eigen::Index ld, int n, std::complex<doubl
   for (int j = 0; j < n; ++j)  // clear out the trash
     for (int i = j + 2; i < n; ++i) H(i, j) = 0.0;
   const int ilo = 0, ihi = n - 1;
-  const int nh = ihi - ilo + 1;
-  const double smlnum = kSafMin * (static_cast<double>(nh) / kUlp);
-  const double dat1 = 0.75, dat2 = -0.4375;
-  const int kexsh = 10;
-  const int itmax = 30 * std::max(10, nh);
+  const double smlnum = kSafMin * (static_cast<double>(ihi - ilo + 1) / kUlp);
+  const int itmax = 30 * std::max(10, ihi - ilo + 1);
   int kdefl = 0;
-  int i = ihi;
-  while (i >= ilo) {
+  for (int i = ihi; i >= ilo;) {
     int l = ilo;
     bool split = false;
     for (int its = 0; its <= itmax; ++its) {
-      // Look for a single small subdiagonal element.
-      int k;
-      for (k = i; k > l; --k) {
-        if (std::abs(H(k, k - 1)) <= smlnum) break;
-        double tst = std::abs(H(k - 1, k - 1)) + std::abs(H(k, k));
-        if (tst == 0.0) {
-          if (k - 2 >= ilo) tst += std::abs(H(k - 1, k - 2));
-          if (k + 1 <= ihi) tst += std::abs(H(k + 1, k));
-        }
-        // Ahues & Tisseur's conservative small subdiagonal deflation criterion.
-        if (std::abs(H(k, k - 1)) <= kUlp * tst) {
-          const double ab = std::max(std::abs(H(k, k - 1)), std::abs(H(k - 1, k)));
-          const double ba = std::min(std::abs(H(k, k - 1)), std::abs(H(k - 1, k)));
-          const double aa = std::max(std::abs(H(k, k)), std::abs(H(k - 1, k - 1) - H(k, k)));
-          const double bb = std::min(std::abs(H(k, k)), std::abs(H(k - 1, k - 1) - H(k, k)));
-          const double s = aa + ab;
-          if (ba * (ab / s) <= std::max(smlnum, kUlp * (bb * (aa / s)))) break;
-        }
-      }
-      l = k;
+      l = smallSubdiagonal(H, l, i, ilo, ihi, smlnum);
       if (l > ilo) H(l, l - 1) = 0.0;  // H(l, l-1) is negligible
       if (l >= i - 1) {                // a block of order 1 or 2 has split off
         split = true;
         break;
       }
       ++kdefl;
-      // The active block is rows and columns l..i: the only part updated (WANTT false).
-      const int i1 = l, i2 = i;
-      double h11, h12, h21, h22;
-      if (kdefl % (2 * kexsh) == 0) {  // exceptional shift
-        const double s = std::abs(H(i, i - 1)) + std::abs(H(i - 1, i - 2));
-        h11 = dat1 * s + H(i, i);
-        h12 = dat2 * s;
-        h21 = s;
-        h22 = h11;
-      } else if (kdefl % kexsh == 0) {  // exceptional shift
-        const double s = std::abs(H(l + 1, l)) + std::abs(H(l + 2, l + 1));
-        h11 = dat1 * s + H(l, l);
-        h12 = dat2 * s;
-        h21 = s;
-        h22 = h11;
-      } else {  // Francis' double shift
-        h11 = H(i - 1, i - 1);
-        h21 = H(i, i - 1);
-        h12 = H(i - 1, i);
-        h22 = H(i, i);
-      }
-      double rt1r, rt1i, rt2r, rt2i;
-      const double s = std::abs(h11) + std::abs(h12) + std::abs(h21) + std::abs(h22);
-      if (s == 0.0) {
-        rt1r = rt1i = rt2r = rt2i = 0.0;
-      } else {
-        h11 /= s;
-        h21 /= s;
-        h12 /= s;
-        h22 /= s;
-        const double tr = (h11 + h22) / 2.0;
-        const double det = (h11 - tr) * (h22 - tr) - h12 * h21;
-        const double rtdisc = std::sqrt(std::abs(det));
-        if (det >= 0.0) {  // complex conjugate shifts
-          rt1r = tr * s;
-          rt2r = rt1r;
-          rt1i = rtdisc * s;
-          rt2i = -rt1i;
-        } else {  // real shifts (use only one of them)
-          rt1r = tr + rtdisc;
-          rt2r = tr - rtdisc;
-          if (std::abs(rt1r - h22) <= std::abs(rt2r - h22)) {
-            rt1r *= s;
-            rt2r = rt1r;
-          } else {
-            rt2r *= s;
-            rt1r = rt2r;
-          }
-          rt1i = rt2i = 0.0;
-        }
-      }
-      // Look for two consecutive small subdiagonal elements.
-      double v[3];
-      int m;
-      for (m = i - 2; m >= l; --m) {
-        double h21s = H(m + 1, m);
-        double sc = std::abs(H(m, m) - rt2r) + std::abs(rt2i) + std::abs(h21s);
-        h21s = H(m + 1, m) / sc;
-        v[0] = h21s * H(m, m + 1) + (H(m, m) - rt1r) * ((H(m, m) - rt2r) / sc) - rt1i * (rt2i / sc);
-        v[1] = h21s * (H(m, m) + H(m + 1, m + 1) - rt1r - rt2r);
-        v[2] = h21s * H(m + 2, m + 1);
-        sc = std::abs(v[0]) + std::abs(v[1]) + std::abs(v[2]);
-        v[0] /= sc;
-        v[1] /= sc;
-        v[2] /= sc;
-        if (m == l) break;
-        const double h00 = std::abs(H(m, m - 1)) * (std::abs(v[1]) + std::abs(v[2]));
-        const double h01 =
-            kUlp * std::abs(v[0]) *
-            (std::abs(H(m - 1, m - 1)) + std::abs(H(m, m)) + std::abs(H(m + 1, m + 1)));
-        if (h00 <= h01) break;
-      }
-      // Double-shift QR step.
-      for (int k2 = m; k2 <= i - 1; ++k2) {
-        const int nr = std::min(3, i - k2 + 1);
-        if (k2 > m)
-          for (int q = 0; q < nr; ++q) v[q] = H(k2 + q, k2 - 1);
-        const double t1 = householderSmall(nr, v);
-        if (k2 > m) {
-          H(k2, k2 - 1) = v[0];
-          H(k2 + 1, k2 - 1) = 0.0;
-          if (k2 < i - 1) H(k2 + 2, k2 - 1) = 0.0;
-        } else if (m > l) {
-          // Instead of H(k, k-1) = -H(k, k-1), to avoid a bug when v(2) and v(3) underflow.
-          H(k2, k2 - 1) *= (1.0 - t1);
-        }
-        const double v2 = v[1], t2 = t1 * v2;
-        if (nr == 3) {
-          const double v3 = v[2], t3 = t1 * v3;
-          for (int j = k2; j <= i2; ++j) {
-            const double sum = H(k2, j) + v2 * H(k2 + 1, j) + v3 * H(k2 + 2, j);
-            H(k2, j) -= sum * t1;
-            H(k2 + 1, j) -= sum * t2;
-            H(k2 + 2, j) -= sum * t3;
-          }
-          const int jmax = std::min(k2 + 3, i);
-          double* c0 = &H(0, k2);
-          double* c1 = &H(0, k2 + 1);
-          double* c2 = &H(0, k2 + 2);
-          for (int j = i1; j <= jmax; ++j) {
-            const double sum = c0[j] + v2 * c1[j] + v3 * c2[j];
-            c0[j] -= sum * t1;
-            c1[j] -= sum * t2;
-            c2[j] -= sum * t3;
-          }
-        } else if (nr == 2) {
-          for (int j = k2; j <= i2; ++j) {
-            const double sum = H(k2, j) + v2 * H(k2 + 1, j);
-            H(k2, j) -= sum * t1;
-            H(k2 + 1, j) -= sum * t2;
-          }
-          double* c0 = &H(0, k2);
-          double* c1 = &H(0, k2 + 1);
-          for (int j = i1; j <= i; ++j) {
-            const double sum = c0[j] + v2 * c1[j];
-            c0[j] -= sum * t1;
-            c1[j] -= sum * t2;
-          }
-        }
-      }
+      double rt[4], v[3];
+      francisShifts(H, l, i, kdefl, rt);
+      const int m = sweepStart(H, l, i, rt, v);
+      francisSweep(H, l, m, i, v);
     }
     if (!split) return false;  // no convergence in itmax iterations
-    if (l == i) {              // one eigenvalue has converged
+    if (l == i)                // one eigenvalue has converged
       w[i] = H(i, i);
-    } else {  // a pair (l == i - 1)
+    else  // a pair (l == i - 1)
       eigenvalues2x2(H(i - 1, i - 1), H(i - 1, i), H(i, i - 1), H(i, i), w[i - 1], w[i]);
-    }
     kdefl = 0;
     i = l - 1;
   }
