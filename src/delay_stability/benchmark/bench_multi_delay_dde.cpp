@@ -90,17 +90,21 @@ BENCHMARK(BM_Bench10x3_FullNp1)->Unit(benchmark::kMicrosecond);
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
-  // The ratio measured in this run, and the agreement of the two methods' roots.
+  // The ratio measured in this run, and the agreement of the two methods' roots. The two
+  // methods alternate in rounds of 30 calls each (warm caches within a round, as in a chart), so
+  // that a change of the machine's load during the measurement falls on both alike.
   const MultiDelayDde s = bench10x3();
-  const int reps = 300;
-  double d = 0.0;
-  auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < reps; ++i) d += solve(s, false).max_re;
-  auto t1 = std::chrono::steady_clock::now();
-  for (int i = 0; i < reps; ++i) d -= solve(s, true).max_re;
-  auto t2 = std::chrono::steady_clock::now();
-  const double a = std::chrono::duration<double, std::micro>(t1 - t0).count() / reps;
-  const double b = std::chrono::duration<double, std::micro>(t2 - t1).count() / reps;
+  const int rounds = 10, per = 30, reps = rounds * per;
+  double d = 0.0, a = 0.0, b = 0.0;
+  for (int k = 0; k < rounds; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < per; ++i) d += solve(s, false).max_re;
+    const auto t1 = std::chrono::steady_clock::now();
+    for (int i = 0; i < per; ++i) d -= solve(s, true).max_re;
+    const auto t2 = std::chrono::steady_clock::now();
+    a += std::chrono::duration<double, std::micro>(t1 - t0).count() / reps;
+    b += std::chrono::duration<double, std::micro>(t2 - t1).count() / reps;
+  }
   const MultiDelayResult lr = solve(s, false), fu = solve(s, true);
   double diff = 0.0;
   for (std::size_t i = 0; i < std::min(lr.roots.size(), fu.roots.size()); ++i)
