@@ -14,7 +14,13 @@ nothing is written outside the temporary directory. Then, each a JUnit test case
   mounts, as on a machine that has only the install space), with the user's PATH and a
   python3 without the ROS modules first on it (e.g. pyenv's; found on PATH or under
   ~/.pyenv, reported), each tool answers --help with exit 0;
-- `trailer_stability chart ... --png` and `vsc_stability zeta-curve ... --png` write their PNG;
+- `trailer_stability chart ... --png`, `vsc_stability zeta-curve ... --png` and
+  `dde_stability chart ... --png` (scalar.yaml) write their PNG;
+- `dde_stability roots --json` answers on the installed example systems (share/delay_stability/
+  systems: bench_10x3.yaml, neural_network.yaml);
+- `import delay_stability` under /usr/bin/python3: the module's own test
+  (src/delay_stability/test/test_python_module.py, a copy run outside the trees) passes, with its
+  compiled part and the example systems from the prefix;
 - `roslaunch launch_configs sim.launch record:=true duration:=...` runs against its own
   master, started here in-process on a port the OS chooses (as rostest does: rosmaster's
   Master(port=0)), and leaves a bag;
@@ -47,11 +53,17 @@ HELP_TOOLS = (
     ("trailer_description", "joint_sliders.py", []),
     ("trailer_description", "rviz_screenshot.py", []),
     ("trailer_description", "viz_markers.py", []),
+    ("delay_stability", "dde_stability", []),
+    ("delay_stability", "dde_stability", ["roots"]),
+    ("delay_stability", "dde_stability", ["chart"]),
     ("trailer_control", "trailer_stability", []),
     ("trailer_control", "trailer_stability", ["chart"]),
     ("vsc_delay", "vsc_stability", []),
     ("vsc_delay", "vsc_stability", ["zeta-curve"]),
+    ("delay_stability", "paper003_fig3.py", []),
 )
+# The Python module's test, run from a copy outside the trees against the install space.
+PYTHON_TEST = os.path.join("src", "delay_stability", "test", "test_python_module.py")
 
 
 def log(msg):
@@ -225,7 +237,7 @@ def check_help(sh, logs, cases):
 
 
 def check_pngs(sh, prefix, tmp, logs, cases):
-    """The two tools' charts, written as PNG from the installed parameter files."""
+    """The three tools' charts, written as PNG from the installed parameter and system files."""
     share = os.path.join(prefix, "share")
 
     def png_case(cmd, png, log_name):
@@ -245,11 +257,54 @@ def check_pngs(sh, prefix, tmp, logs, cases):
         "car_trailer_full.yaml --speed -1 --ppsi2 10 --py -2:0:12 --ppsi1 0:15:12 --out %s.csv "
         "--png %s.png" % (share, chart, chart), chart + ".png", "trailer_stability_chart.log"),
         cases)
+    dde = os.path.join(tmp, "dde_chart")
+    check("dde_stability_chart_png", lambda: png_case(
+        "rosrun delay_stability dde_stability chart --system %s/delay_stability/systems/"
+        "scalar.yaml --x a=-2:1:8 --y b=-2:1:8 --out %s.csv --png %s.png" % (share, dde, dde),
+        dde + ".png", "dde_stability_chart.log"), cases)
     zeta = os.path.join(tmp, "zeta")
     check("vsc_stability_zeta_curve_png", lambda: png_case(
         "rosrun vsc_delay vsc_stability zeta-curve --params %s/vsc_delay/config/"
         "vsc_understeer.yaml --speed 35 --linear --tau 0.05:0.3:4 --out %s.csv --png %s.png"
         % (share, zeta, zeta), zeta + ".png", "vsc_stability_zeta_curve.log"), cases)
+
+
+def python_module_case(sh, ws, prefix, tmp, logs):
+    """`import delay_stability` under /usr/bin/python3 from the install space: the module's own
+    test (a copy, run outside the trees), which checks that the compiled part comes from the
+    prefix (DELAY_STABILITY_EXPECT_PREFIX); the failure or None."""
+    d = os.path.join(tmp, "python_test")
+    os.makedirs(d)
+    shutil.copy(os.path.join(ws, PYTHON_TEST), d)
+    cmd = "cd %s && /usr/bin/python3 -m unittest -v test_python_module" % d
+    r = sh.run(cmd, timeout=300, extra_env={"DELAY_STABILITY_EXPECT_PREFIX": prefix},
+               log_path=os.path.join(logs, "python_module.log"))
+    if r.returncode != 0:
+        return "exit %d: %s\n%s" % (r.returncode, cmd, tail(r.stderr + r.stdout, 30))
+    return None
+
+
+def check_dde_roots(sh, prefix, logs, cases):
+    """dde_stability roots on the installed example system files (the share's systems/)."""
+    systems = os.path.join(prefix, "share", "delay_stability", "systems")
+
+    def roots_case(name):
+        cmd = "rosrun delay_stability dde_stability roots --system %s --json" % os.path.join(
+            systems, name)
+        r = sh.run(cmd, timeout=60, log_path=os.path.join(logs, "dde_roots_%s.log" % name))
+        if r.returncode != 0:
+            return "exit %d: %s\n%s" % (r.returncode, cmd, tail(r.stderr + r.stdout))
+        try:
+            j = json.loads(r.stdout)
+        except ValueError:
+            return "%s printed no JSON:\n%s" % (cmd, tail(r.stdout))
+        if not j.get("converged") or len(j.get("roots", [])) != 6:
+            return "%s: not converged or not 6 roots:\n%s" % (cmd, tail(r.stdout))
+        return None
+
+    for name in ("bench_10x3.yaml", "neural_network.yaml"):
+        check("dde_stability_roots_%s" % name.replace(".yaml", ""),
+              lambda name=name: roots_case(name), cases)
 
 
 def sim_launch_case(sh, bag, logs):
@@ -321,6 +376,9 @@ def main():
     os.makedirs(logs)
     check_help(sh, logs, cases)
     check_pngs(sh, prefix, tmp, logs, cases)
+    check("python_module_from_install_space",
+          lambda: python_module_case(sh, a.ws, prefix, tmp, logs), cases)
+    check_dde_roots(sh, prefix, logs, cases)
     bag = os.path.join(tmp, "run.bag")
     check("sim_launch_record_own_master", lambda: sim_launch_case(sh, bag, logs), cases)
     check("bag_report_on_the_bag", lambda: report_case(sh, bag, tmp, logs), cases)
