@@ -99,7 +99,7 @@ install(DIRECTORY systems DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(bench_multi_delay_dde benchmark/bench_multi_delay_dde.cpp)
-  target_link_libraries(bench_multi_delay_dde ${PROJECT_NAME} benchmark::benchmark)
+  target_link_libraries(bench_multi_delay_dde ${PROJECT_NAME}_system benchmark::benchmark)
   install(TARGETS bench_multi_delay_dde RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 

@@ -3,8 +3,8 @@
 // C_k x only, each on its own interval) against the textbook full collocation of the whole state
 // on [-0.5, 0] (n (N + 1)), both with the same Newton refinement, spurious-root rule and
 // convergence criterion (the same accuracy). The ratio of the two times, measured in this run,
-// is printed at the end (target <= 1/5). The matrices are written out below (a later system
-// file, systems/bench_10x3.yaml, holds the same numbers).
+// is printed at the end (target <= 1/5). The system is the committed file
+// systems/bench_10x3.yaml.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -12,6 +12,8 @@
 #include <cstdio>
 
 #include "delay_stability/multi_delay_dde.h"
+#include "delay_stability/system_file.h"
+#include "delay_stability/tool_process.h"
 
 using delay_stability::MultiDelayDde;
 using delay_stability::MultiDelayOptions;
@@ -19,41 +21,14 @@ using delay_stability::MultiDelayResult;
 
 namespace {
 
+// The system file systems/bench_10x3.yaml (found through ROS_PACKAGE_PATH or CMAKE_PREFIX_PATH,
+// as the tools find their data; test_system_file checks its numbers), loaded once.
 MultiDelayDde bench10x3() {
-  MultiDelayDde s;
-  s.A0 = Eigen::MatrixXd::Zero(10, 10);
-  const double diag[] = {-0.6, -0.75, -0.9, -1.05, -1.2, -1.35, -1.5, -1.65, -1.8, -1.95};
-  const double up[] = {0.8, 0.75, 0.7, 0.65, 0.6, 0.55, 0.5, 0.45, 0.4};
-  const double down[] = {-0.5, -0.54, -0.58, -0.62, -0.66, -0.7, -0.74, -0.78, -0.82};
-  for (int i = 0; i < 10; ++i) s.A0(i, i) = diag[i];
-  for (int i = 0; i < 9; ++i) {
-    s.A0(i, i + 1) = up[i];
-    s.A0(i + 1, i) = down[i];
-  }
-  s.A0(0, 9) = 0.3;
-  s.A0(9, 0) = -0.2;
-  // B_k^T (2 x 10) and C_k (2 x 10) of the delays 0.1, 0.25, 0.5 s.
-  const double Bt[3][2][10] = {{{0.42, 0.21, -0.48, -0.09, 0.5, -0.04, -0.49, 0.16, 0.45, -0.28},
-                                {0.4, 0.25, -0.09, -0.36, -0.36, -0.08, 0.25, 0.4, 0.24, -0.1}},
-                               {{0.45, -0.26, -0.39, 0.36, 0.29, -0.44, -0.18, 0.49, 0.05, -0.5},
-                                {-0.17, -0.39, -0.32, 0.0, 0.31, 0.39, 0.18, -0.17, -0.39, -0.31}},
-                               {{0.07, -0.5, 0.06, 0.48, -0.18, -0.44, 0.3, 0.36, -0.39, -0.26},
-                                {-0.26, 0.07, 0.35, 0.37, 0.1, -0.24, -0.4, -0.26, 0.08, 0.36}}};
-  const double C[3][2][10] = {{{0.6, 0.27, -0.35, -0.59, -0.18, 0.43, 0.57, 0.09, -0.49, -0.53},
-                               {0.15, 0.42, 0.5, 0.34, 0.02, -0.31, -0.49, -0.44, -0.19, 0.16}},
-                              {{0.53, -0.02, -0.54, -0.47, 0.11, 0.58, 0.41, -0.2, -0.6, -0.34},
-                               {0.48, 0.45, 0.21, -0.13, -0.41, -0.5, -0.35, -0.04, 0.29, 0.48}},
-                              {{0.32, -0.3, -0.6, -0.24, 0.38, 0.59, 0.15, -0.45, -0.56, -0.06},
-                               {0.37, 0.07, -0.26, -0.48, -0.46, -0.23, 0.11, 0.4, 0.5, 0.37}}};
-  const double tau[] = {0.1, 0.25, 0.5};
-  for (int k = 0; k < 3; ++k) {
-    delay_stability::DelayTerm t;
-    t.tau = tau[k];
-    t.A = Eigen::MatrixXd::Zero(10, 10);
-    for (int i = 0; i < 10; ++i)
-      for (int j = 0; j < 10; ++j) t.A(i, j) = Bt[k][0][i] * C[k][0][j] + Bt[k][1][i] * C[k][1][j];
-    s.terms.push_back(t);  // rank 2, found by the SVD
-  }
+  static const MultiDelayDde s =
+      delay_stability::SystemFile::load(
+          delay_stability::findPackageFile("delay_stability", "systems/bench_10x3.yaml"))
+          .at()
+          .dde;
   return s;
 }
 

@@ -363,9 +363,10 @@ TEST(SystemFile, WrightFileCrossesAtHalfPi) {
 
 namespace {
 
-// bench10x3() of benchmark/bench_multi_delay_dde.cpp, copied: the file must hold these numbers.
+// The benchmark system, written out independently of the file (bench_multi_delay_dde
+// loads the file): the file must hold these numbers.
 // function-length: table -- the benchmark's matrices, entry for entry
-ds::MultiDelayDde bench10x3Copy() {
+ds::MultiDelayDde bench10x3Numbers() {
   ds::MultiDelayDde s;
   s.A0 = Eigen::MatrixXd::Zero(10, 10);
   const double diag[] = {-0.6, -0.75, -0.9, -1.05, -1.2, -1.35, -1.5, -1.65, -1.8, -1.95};
@@ -407,7 +408,7 @@ ds::MultiDelayDde bench10x3Copy() {
 TEST(SystemFile, BenchFileHoldsTheBenchmarkNumbers) {
   const SystemFile f = SystemFile::load(kSystems + "/bench_10x3.yaml");
   const SystemPoint p = f.at();
-  const ds::MultiDelayDde ref = bench10x3Copy();
+  const ds::MultiDelayDde ref = bench10x3Numbers();
   EXPECT_EQ(p.dde.A0, ref.A0);
   ASSERT_EQ(p.dde.terms.size(), 3u);
   for (int k = 0; k < 3; ++k) {
