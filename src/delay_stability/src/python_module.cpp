@@ -41,6 +41,23 @@ DelayTerm termFromPython(const py::handle& item, std::size_t index) {
   return term;
 }
 
+// An axis from Python: (name, lo, hi, n) for grids, (name, lo, hi) for windows.
+struct NamedAxis {
+  std::string name;
+  GridAxis axis;
+};
+
+int checkedThreads(int threads) {
+  if (threads < 1 || threads > 256)
+    throw std::invalid_argument("threads " + std::to_string(threads) + ": allowed 1 to 256");
+  return threads;
+}
+
+void checkDistinct(const NamedAxis& x, const NamedAxis& y) {
+  if (x.name == y.name)
+    throw std::invalid_argument("x and y both name '" + x.name + "': two different names needed");
+}
+
 MultiDelayOptions rootOptions(int count, int nodes, int max_nodes) {
   MultiDelayOptions o;
   if (count < 1) throw std::invalid_argument("count " + std::to_string(count) + ": allowed >= 1");
@@ -86,12 +103,6 @@ ValueMap overridesFrom(const py::kwargs& kw) {
   for (const auto& item : kw) m[item.first.cast<std::string>()] = item.second.cast<double>();
   return m;
 }
-
-// An axis from Python: (name, lo, hi, n) for grids, (name, lo, hi) for windows.
-struct NamedAxis {
-  std::string name;
-  GridAxis axis;
-};
 
 NamedAxis axisFrom(const py::tuple& t, bool with_n, const char* which) {
   const std::size_t want = with_n ? 4 : 3;
@@ -175,9 +186,10 @@ class PySystem {
   py::dict chart(const py::tuple& xt, const py::tuple& yt, int threads, int count,
                  const py::kwargs& kw) const {
     const NamedAxis x = axisFrom(xt, true, "x"), y = axisFrom(yt, true, "y");
+    checkDistinct(x, y);
     const ValueMap fixed = overridesFrom(kw);
     FamilyChartOptions o;
-    o.threads = threads;
+    o.threads = checkedThreads(threads);
     o.roots = rootOptions(count, 0, 200);
     std::vector<FamilyChartCell> cells;
     {
@@ -218,6 +230,7 @@ class PySystem {
   py::list boundary(const py::tuple& xt, const py::tuple& yt, int scan,
                     const py::kwargs& kw) const {
     const NamedAxis x = axisFrom(xt, false, "x"), y = axisFrom(yt, false, "y");
+    checkDistinct(x, y);
     const ValueMap fixed = overridesFrom(kw);
     GainWindow w{x.axis.lo, x.axis.hi, y.axis.lo, y.axis.hi};
     FamilyBoundaryOptions o;

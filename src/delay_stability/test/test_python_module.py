@@ -132,6 +132,12 @@ class PythonModule(unittest.TestCase):
             ds.load_system("/nonexistent/system.yaml")
         with self.assertRaises(ValueError):
             s.chart(x=("b", -3.0, -0.6, 0), y=("tau", 0.2, 2.0, 4))
+        with self.assertRaises(ValueError) as e:
+            s.chart(x=("b", -3.0, -0.6, 3), y=("tau", 0.2, 2.0, 3), threads=0)
+        self.assertIn("threads 0: allowed 1 to 256", str(e.exception))
+        with self.assertRaises(ValueError) as e:
+            s.boundary(x=("b", -3.0, -0.6), y=("b", -2.0, 2.0))
+        self.assertIn("'b'", str(e.exception))
 
     def test_imported_from_where_it_is_installed(self):
         # the compiled part from the devel space, or (scripts/install_check.py) from the prefix
