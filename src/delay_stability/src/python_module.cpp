@@ -24,8 +24,10 @@ namespace {
 
 // One delayed term from Python: (A, tau) or (B, C, tau).
 DelayTerm termFromPython(const py::handle& item, std::size_t index) {
-  const auto t = py::reinterpret_borrow<py::tuple>(item);
   const std::string which = "terms[" + std::to_string(index) + "]";
+  if (!py::isinstance<py::sequence>(item) || py::isinstance<py::str>(item))
+    throw std::invalid_argument(which + ": a tuple (A, tau) or (B, C, tau) is allowed");
+  const auto t = py::reinterpret_borrow<py::sequence>(item);
   DelayTerm term;
   if (t.size() == 2) {
     term.A = t[0].cast<Eigen::MatrixXd>();

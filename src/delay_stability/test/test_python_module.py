@@ -55,6 +55,8 @@ class PythonModule(unittest.TestCase):
         r1 = ds.rightmost_roots(A0, [(B @ C, 0.3), (np.array([[0, 0.1], [0.0, 0]]), 0.7)])
         r2 = ds.rightmost_roots(A0, [(B, C, 0.3), (np.array([[0, 0.1], [0.0, 0]]), 0.7)])
         np.testing.assert_allclose(r1["roots"], r2["roots"], rtol=0, atol=1e-10)
+        r3 = ds.rightmost_roots(A0, [[B, C, 0.3], [np.array([[0, 0.1], [0.0, 0]]), 0.7]])
+        np.testing.assert_allclose(r1["roots"], r3["roots"], rtol=0, atol=1e-10)  # lists too
 
     def test_system_file_roots_and_overrides(self):
         s = ds.load_system(ds.system_path("scalar.yaml"))
@@ -121,6 +123,10 @@ class PythonModule(unittest.TestCase):
         with self.assertRaises(ValueError) as e:
             ds.rightmost_roots(np.array([[-1.0]]), [(np.array([[1.0]]),)])
         self.assertIn("(A, tau) or (B, C, tau)", str(e.exception))
+        for bad in (0.5, "ab", None):
+            with self.assertRaises(ValueError) as e:
+                ds.rightmost_roots(np.array([[-1.0]]), [bad])
+            self.assertIn("terms[0]", str(e.exception))
         s = ds.load_system(ds.system_path("scalar.yaml"))
         with self.assertRaises(ValueError) as e:
             s.roots(kappa=1.0)
