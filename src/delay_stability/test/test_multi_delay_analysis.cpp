@@ -25,16 +25,6 @@ using cd = std::complex<double>;
 
 namespace {
 
-MultiDelayDde scalar(double a, double b, double tau) {
-  MultiDelayDde s;
-  s.A0 = Eigen::MatrixXd::Constant(1, 1, a);
-  DelayTerm t;
-  t.tau = tau;
-  t.A = Eigen::MatrixXd::Constant(1, 1, b);
-  s.terms.push_back(t);
-  return s;
-}
-
 // tau* of the closed form (0 unstable at tau = 0, inf no crossing).
 double closedMargin(double a, double b) {
   if (a + b >= 0.0) return 0.0;
@@ -128,7 +118,7 @@ void expectSidesDiffer(const DdeFamily& f, const BoundaryCurve& c) {
 
 TEST(FamilyChart, CellsMatchLambertW) {
   const double tau = 1.0;
-  const DdeFamily f = [&](double a, double b) { return scalar(a, b, tau); };
+  const DdeFamily f = [&](double a, double b) { return checks::scalarMultiDelay(a, b, tau); };
   const GridAxis ax{-2.0, 1.0, 5}, ay{-3.0, 2.0, 4};
   FamilyChartOptions o;
   o.threads = 2;
@@ -166,7 +156,7 @@ TEST(FamilyChart, CellsMatchLambertW) {
 }
 
 TEST(FamilyChart, WritesTheCsvHeaderAndRows) {
-  const DdeFamily f = [](double a, double b) { return scalar(a, b, 1.0); };
+  const DdeFamily f = [](double a, double b) { return checks::scalarMultiDelay(a, b, 1.0); };
   const auto cells = familyChart(f, GridAxis{-1.0, 0.0, 2}, GridAxis{-0.5, -0.5, 1});
   const std::string path = testing::TempDir() + "family_chart.csv";
   writeFamilyChartCsv(path, cells, "kappa", "beta");
@@ -180,14 +170,16 @@ TEST(FamilyChart, WritesTheCsvHeaderAndRows) {
 }
 
 TEST(FamilyChart, RejectsBadAxesAndNamesThePoint) {
-  const DdeFamily f = [](double a, double b) { return scalar(a, b, 1.0); };
+  const DdeFamily f = [](double a, double b) { return checks::scalarMultiDelay(a, b, 1.0); };
   try {
     familyChart(f, GridAxis{0.0, 1.0, 0}, GridAxis{0.0, 1.0, 2});
     ADD_FAILURE() << "n = 0 accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("chart axis x"), std::string::npos) << e.what();
   }
-  const DdeFamily bad = [](double a, double b) { return scalar(a, b, b < 0.5 ? 1.0 : -1.0); };
+  const DdeFamily bad = [](double a, double b) {
+    return checks::scalarMultiDelay(a, b, b < 0.5 ? 1.0 : -1.0);
+  };
   try {
     familyChart(bad, GridAxis{0.0, 1.0, 2}, GridAxis{0.0, 1.0, 2});
     ADD_FAILURE() << "negative delay accepted";
@@ -200,7 +192,7 @@ TEST(FamilyChart, RejectsBadAxesAndNamesThePoint) {
 
 TEST(FamilyBoundary, ScalarHopfCurveAndStaticLineInTheGainPlane) {
   const double tau = 1.0;
-  const DdeFamily f = [&](double a, double b) { return scalar(a, b, tau); };
+  const DdeFamily f = [&](double a, double b) { return checks::scalarMultiDelay(a, b, tau); };
   const GainWindow w{-2.0, 2.0, -3.0, 3.0};
   FamilyBoundaryOptions o;
   o.scan = 12;
@@ -273,7 +265,9 @@ TEST(FamilyBoundary, ScalarHopfCurveAndStaticLineInTheGainPlane) {
 // x^2 + y^2 = 1.5 + w cot w with w / sin w = 2; the static line a + b = 0 is the circle of
 // radius sqrt(3.5), whose arcs cut the window's corners.
 TEST(FamilyBoundary, ClosedCurveFromTheSeedScan) {
-  const DdeFamily f = [](double x, double y) { return scalar(x * x + y * y - 1.5, -2.0, 1.0); };
+  const DdeFamily f = [](double x, double y) {
+    return checks::scalarMultiDelay(x * x + y * y - 1.5, -2.0, 1.0);
+  };
   const GainWindow w{-1.5, 1.5, -1.5, 1.5};
   FamilyBoundaryOptions o;
   o.scan = 8;
@@ -312,7 +306,7 @@ TEST(FamilyBoundary, ClosedCurveFromTheSeedScan) {
 // is 2 at both upper corners); it is found as the copy tau + 2 pi / w of the k = 0 branch.
 TEST(FamilyBoundary, DelayAxisCopies) {
   const double b = -2.0;
-  const DdeFamily f = [&](double a, double tau) { return scalar(a, b, tau); };
+  const DdeFamily f = [&](double a, double tau) { return checks::scalarMultiDelay(a, b, tau); };
   const GainWindow w{-1.5, 1.5, 0.05, 4.5};
   for (bool copies : {false, true}) {
     FamilyBoundaryOptions o;
@@ -415,7 +409,7 @@ TEST(FamilyBoundary, TwoStateClosedForm) {
 }
 
 TEST(FamilyBoundary, RejectsBadInput) {
-  const DdeFamily f = [](double a, double b) { return scalar(a, b, 1.0); };
+  const DdeFamily f = [](double a, double b) { return checks::scalarMultiDelay(a, b, 1.0); };
   const auto msg = [&](const GainWindow& w, const FamilyBoundaryOptions& o) {
     try {
       familyBoundary(f, w, o);
@@ -428,7 +422,7 @@ TEST(FamilyBoundary, RejectsBadInput) {
   FamilyBoundaryOptions o;
   o.scan = 1;
   EXPECT_NE(msg({0.0, 1.0, 0.0, 1.0}, o).find("scan = 1"), std::string::npos);
-  const DdeFamily bad = [](double a, double) { return scalar(a, 1.0, -1.0); };
+  const DdeFamily bad = [](double a, double) { return checks::scalarMultiDelay(a, 1.0, -1.0); };
   try {
     familyBoundary(bad, {0.0, 1.0, 0.0, 1.0});
     ADD_FAILURE() << "negative delay accepted";
@@ -443,7 +437,7 @@ TEST(FamilyDelayMargin, ScalarClosedForm) {
   for (const auto& ab : std::vector<std::pair<double, double>>{
            {-1.0, -2.0}, {0.5, -1.0}, {0.0, -1.0}, {-0.3, -5.0}, {2.0, -4.0}, {-1.0, 1.5}}) {
     const double a = ab.first, b = ab.second;
-    const FamilyMarginResult r = familyDelayMargin(scalar(a, b, 7.0), {0});
+    const FamilyMarginResult r = familyDelayMargin(checks::scalarMultiDelay(a, b, 7.0), {0});
     const double want = closedMargin(a, b);
     EXPECT_NEAR(r.tau_margin, want, 1e-10 * (1.0 + want)) << a << " " << b;
     if (a + b < 0.0) {
@@ -457,7 +451,7 @@ TEST(FamilyDelayMargin, ScalarClosedForm) {
       EXPECT_EQ(r.tau_margin, 0.0);
     }
   }
-  const FamilyMarginResult inf = familyDelayMargin(scalar(-2.0, 1.0, 1.0), {0});
+  const FamilyMarginResult inf = familyDelayMargin(checks::scalarMultiDelay(-2.0, 1.0, 1.0), {0});
   EXPECT_TRUE(std::isinf(inf.tau_margin));
   EXPECT_EQ(inf.method, "no crossing (stable for every tau)");
   EXPECT_TRUE(inf.crossings.empty());
@@ -467,7 +461,8 @@ TEST(FamilyDelayMargin, ScalarClosedForm) {
   EXPECT_TRUE(j["tau_margin"].is_null());
   EXPECT_EQ(j["method"], "no crossing (stable for every tau)");
   EXPECT_EQ(j["stable_without_delay"], true);
-  const auto k = familyMarginJson(familyDelayMargin(scalar(-1.0, -2.0, 1.0), {0}));
+  const auto k =
+      familyMarginJson(familyDelayMargin(checks::scalarMultiDelay(-1.0, -2.0, 1.0), {0}));
   EXPECT_NEAR(k["tau_margin"].get<double>(), closedMargin(-1.0, -2.0), 1e-10);
   ASSERT_EQ(k["crossings"].size(), 1u);
   EXPECT_NEAR(k["crossings"][0]["omega"].get<double>(), std::sqrt(3.0), 1e-10);
@@ -524,7 +519,7 @@ TEST(FamilyDelayMargin, TwoDelaysWorkedByHand) {
 }
 
 TEST(FamilyDelayMargin, RejectsBadTermIndices) {
-  const MultiDelayDde s = scalar(-1.0, -2.0, 1.0);
+  const MultiDelayDde s = checks::scalarMultiDelay(-1.0, -2.0, 1.0);
   const auto msg = [&](const std::vector<int>& terms) {
     try {
       familyDelayMargin(s, terms);
@@ -540,7 +535,7 @@ TEST(FamilyDelayMargin, RejectsBadTermIndices) {
 }
 
 TEST(FamilyMarginChart, GridMatchesClosedForm) {
-  const DdeFamily f = [](double a, double b) { return scalar(a, b, 1.0); };
+  const DdeFamily f = [](double a, double b) { return checks::scalarMultiDelay(a, b, 1.0); };
   const GridAxis ax{-2.0, 1.0, 4}, ay{-4.0, 1.0, 3};
   FamilyMarginChartOptions o;
   o.threads = 2;

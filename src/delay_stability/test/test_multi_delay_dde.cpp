@@ -60,16 +60,6 @@ double hadamardResidual(const Eigen::MatrixXcd& M) {
   return std::abs(M.determinant()) / scale;
 }
 
-MultiDelayDde scalarSystem(double a, double b, double tau) {
-  MultiDelayDde s;
-  s.A0 = Eigen::MatrixXd::Constant(1, 1, a);
-  DelayTerm t;
-  t.tau = tau;
-  t.A = Eigen::MatrixXd::Constant(1, 1, b);
-  s.terms.push_back(t);
-  return s;
-}
-
 }  // namespace
 
 // x' = a x + b x(t - tau): lambda = a + W_k(b tau e^{-a tau}) / tau.
@@ -94,7 +84,7 @@ TEST(MultiDelayDde, ScalarMatchesLambertW) {
     std::sort(all.begin(), all.end(), byRe);
     MultiDelayOptions o;
     o.count = 6;
-    const MultiDelayResult r = rightmostRoots(scalarSystem(a, b, tau), o);
+    const MultiDelayResult r = rightmostRoots(checks::scalarMultiDelay(a, b, tau), o);
     const std::string what =
         "a=" + std::to_string(a) + " b=" + std::to_string(b) + " tau=" + std::to_string(tau);
     ASSERT_TRUE(r.converged) << what;
@@ -378,7 +368,7 @@ TEST(MultiDelayDde, NilpotentCoupledLongDelay) {
 // Convergence needs a change of N: capped at max_nodes = 8 (the scalar case below chooses 25),
 // no second node count is left and the result is not converged; a fixed N gets its check level.
 TEST(MultiDelayDde, ConvergenceNeedsAChangeOfN) {
-  const MultiDelayDde s = scalarSystem(-2.0, 1.5, 20.0);
+  const MultiDelayDde s = checks::scalarMultiDelay(-2.0, 1.5, 20.0);
   MultiDelayOptions o;
   o.max_nodes = 8;
   const MultiDelayResult capped = rightmostRoots(s, o);
@@ -419,7 +409,7 @@ void expectInvalid(const MultiDelayDde& s, const std::string& fragment) {
 }  // namespace
 
 TEST(MultiDelayDde, BadInputIsNamed) {
-  const MultiDelayDde good = scalarSystem(-1.0, 0.5, 1.0);
+  const MultiDelayDde good = checks::scalarMultiDelay(-1.0, 0.5, 1.0);
   MultiDelayDde s = good;
   s.A0 = Eigen::MatrixXd::Zero(2, 3);
   expectInvalid(s, "A0 is 2 x 3, must be square");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "delay_stability/dde_roots.h"
+#include "delay_stability/multi_delay_dde.h"
 
 namespace delay_stability {
 namespace checks {
@@ -111,6 +112,17 @@ inline RankOneDde scalar(double a, double tau) {
   s.b = Eigen::VectorXd::Ones(1);
   s.k = Eigen::VectorXd::Constant(1, -a);
   s.tau = tau;
+  return s;
+}
+
+// x' = a x(t) + b x(t - tau) (one state) for the several-delay engine.
+inline MultiDelayDde scalarMultiDelay(double a, double b, double tau) {
+  MultiDelayDde s;
+  s.A0 = Eigen::MatrixXd::Constant(1, 1, a);
+  DelayTerm t;
+  t.tau = tau;
+  t.A = Eigen::MatrixXd::Constant(1, 1, b);
+  s.terms.push_back(t);
   return s;
 }
 
